@@ -1,0 +1,151 @@
+"""Base classes and mixins of sksom's estimators.
+
+Every sksom estimator that takes sequences converts its input once, in
+:meth:`SequenceEstimatorMixin._validate_sequences`, into a
+:class:`~sksom.utils.SequenceBatch`; subclasses then work on all frames at
+once and never see the container the user chose.
+"""
+
+import numpy as np
+from sklearn.base import BaseEstimator, TransformerMixin, _fit_context
+from sklearn.utils.validation import check_is_fitted, validate_data
+
+from .skeleton import get_layout
+from .utils import as_sequence_batch, sequence_kind
+
+__all__ = ["BaseSequenceTransformer", "SequenceEstimatorMixin", "SkeletonMixin"]
+
+
+class SequenceEstimatorMixin:
+    """Validation of sequence collections for sksom estimators.
+
+    Class attributes a subclass may set:
+
+    ``_frame_ndim``
+        1 if the estimator needs feature frames ``(F,)``, 2 for skeleton
+        frames ``(J, C)``, ``None`` for either.
+    ``_ensure_finite``
+        ``False`` for estimators that repair NaN / inf themselves.
+    """
+
+    _frame_ndim = None
+    _ensure_finite = True
+
+    def _validate_sequences(self, X, *, reset):
+        """Check ``X`` against the sequence contract and the fitted frame shape.
+
+        On ``reset`` it records ``n_features_in_`` (the flattened frame size),
+        ``frame_shape_in_`` and, for DataFrames, ``feature_names_in_``.
+        """
+        kind = sequence_kind(X)
+        expected_shape = None if reset else self.frame_shape_in_
+        if kind == "table":
+            X = validate_data(
+                self,
+                X,
+                reset=reset,
+                dtype=[np.float64, np.float32],
+                ensure_all_finite=False,
+            )
+            batch = as_sequence_batch(
+                X, ensure_frame_ndim=self._frame_ndim, ensure_finite=self._ensure_finite
+            )
+        else:
+            batch = as_sequence_batch(
+                X,
+                frame_shape=expected_shape,
+                ensure_frame_ndim=self._frame_ndim,
+                ensure_finite=self._ensure_finite,
+            )
+            validate_data(
+                self,
+                batch.flat_frames,
+                reset=reset,
+                ensure_all_finite=False,
+                dtype=None,
+                skip_check_array=True,
+            )
+        if reset:
+            self.frame_shape_in_ = batch.frame_shape
+        elif batch.frame_shape != tuple(self.frame_shape_in_):
+            raise ValueError(
+                f"X has frames of shape {batch.frame_shape}, but {type(self).__name__} "
+                f"was fitted on frames of shape {tuple(self.frame_shape_in_)}."
+            )
+        return batch
+
+
+class SkeletonMixin:
+    """Resolution of the ``layout`` parameter for estimators on raw skeletons."""
+
+    _frame_ndim = 2
+
+    def _resolve_layout(self, batch):
+        """The fitted layout, checked against the frames' joint count."""
+        layout = get_layout(self.layout)
+        n_joints = batch.frame_shape[0]
+        if layout.n_joints != n_joints:
+            raise ValueError(
+                f"{type(self).__name__}: frames have {n_joints} joints but layout "
+                f"{layout.name!r} has {layout.n_joints}. Pass the matching layout, "
+                "e.g. layout=get_layout(...).subset(...) after a JointSelector."
+            )
+        return layout
+
+
+class BaseSequenceTransformer(SequenceEstimatorMixin, TransformerMixin, BaseEstimator):
+    """Base class of transformers that map sequences to sequences.
+
+    Subclasses implement ``_fit(batch, y)`` (optional) and ``_transform(batch)``,
+    which returns a new :class:`~sksom.utils.SequenceBatch`; this class does
+    the validation, the fitted checks and the conversion back to the user's
+    container (list, padded array or table).
+    """
+
+    @_fit_context(prefer_skip_nested_validation=True)
+    def fit(self, X, y=None):
+        """Fit the transformer on a collection of sequences.
+
+        Parameters
+        ----------
+        X : list of array-like of shape (T_i, ...), or ndarray
+            Training sequences (any form of the sequence contract).
+        y : None
+            Ignored.
+
+        Returns
+        -------
+        self : object
+            Fitted transformer.
+        """
+        batch = self._validate_sequences(X, reset=True)
+        self._fit(batch, y)
+        return self
+
+    def transform(self, X):
+        """Transform every frame of every sequence.
+
+        Parameters
+        ----------
+        X : list of array-like of shape (T_i, ...), or ndarray
+            Sequences (any form of the sequence contract).
+
+        Returns
+        -------
+        Xt : list of ndarray, or ndarray
+            Transformed sequences, in the same kind of container as ``X``.
+        """
+        check_is_fitted(self)
+        batch = self._validate_sequences(X, reset=False)
+        return self._transform(batch).to_container()
+
+    def _fit(self, batch, y):
+        """Learn from the validated training batch; stateless by default."""
+
+    def _transform(self, batch):
+        raise NotImplementedError
+
+    def __sklearn_tags__(self):
+        tags = super().__sklearn_tags__()
+        tags.transformer_tags.preserves_dtype = ["float64", "float32"]
+        return tags

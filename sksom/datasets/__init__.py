@@ -1,0 +1,13 @@
+"""Datasets: the real MSR-Action3D loader, skeleton file readers and the built-in generator."""
+
+from ._generator import make_skeleton_actions
+from ._msr import ACTION_SUBSETS, MSR_ACTION_NAMES, load_msr_action3d
+from ._readers import read_skeleton_file
+
+__all__ = [
+    "ACTION_SUBSETS",
+    "MSR_ACTION_NAMES",
+    "load_msr_action3d",
+    "make_skeleton_actions",
+    "read_skeleton_file",
+]

@@ -1,0 +1,3 @@
+# PLACEHOLDER - to be replaced by the generator helper.
+def make_skeleton_actions(*args, **kwargs):
+    raise NotImplementedError

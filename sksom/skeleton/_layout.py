@@ -1,0 +1,294 @@
+"""Skeleton layouts: joint names, the kinematic tree, semantic roles and groups."""
+
+from dataclasses import dataclass, field
+import numpy as np
+
+__all__ = ["SkeletonLayout", "available_layouts", "get_layout", "register_layout"]
+
+ROLES = (
+    "origin",
+    "left_hip",
+    "right_hip",
+    "spine",
+    "neck",
+    "head",
+    "left_shoulder",
+    "right_shoulder",
+    "left_hand",
+    "right_hand",
+    "left_foot",
+    "right_foot",
+)
+"""Roles that later stages look up by meaning rather than by joint name.
+
+``origin`` is the stomach / hip centre (the ego-centred frame's origin);
+``spine`` and ``neck`` give the body's "up" direction.
+"""
+
+
+@dataclass(frozen=True, eq=False)
+class SkeletonLayout:
+    """Names, kinematic tree, roles and groups of a skeleton's joints.
+
+    Parameters
+    ----------
+    name : str
+        Short name of the layout, such as ``"msr_action3d"``.
+    joints : sequence of str
+        Joint names in the order of the data's joint axis.
+    parents : sequence of int or None
+        Index of each joint's parent; ``None`` (or -1) for the root. Bones are
+        the pairs ``(parents[j], j)``.
+    roles : mapping of str to str
+        Joint name for each role in :data:`ROLES` the layout has (``origin``,
+        ``left_hip``, ``right_hip``, ``spine``, ``neck``, ...). Roles not given
+        are inferred from joint names where they match a role's name.
+    groups : mapping of str to sequence of str
+        Named joint groups such as ``"left_arm"``. Groups ``"all"`` and one per
+        role are always available.
+
+    Examples
+    --------
+    >>> from sksom.skeleton import SkeletonLayout
+    >>> arm = SkeletonLayout(
+    ...     "arm", ["shoulder", "elbow", "hand"], [None, 0, 1],
+    ...     roles={"origin": "shoulder"}, groups={"forearm": ["elbow", "hand"]},
+    ... )
+    >>> arm.bones.tolist()
+    [[0, 1], [1, 2]]
+    >>> arm.indices("forearm").tolist(), arm.index("origin")
+    ([1, 2], 0)
+    """
+
+    name: str
+    joints: tuple
+    parents: tuple
+    roles: dict = field(default_factory=dict)
+    groups: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        joints = tuple(str(j) for j in self.joints)
+        if len(set(joints)) != len(joints):
+            raise ValueError(f"Layout {self.name!r}: joint names must be unique.")
+        parents = tuple(-1 if p is None else int(p) for p in self.parents)
+        if len(parents) != len(joints):
+            raise ValueError(
+                f"Layout {self.name!r}: {len(parents)} parents for {len(joints)} joints."
+            )
+        _check_tree(self.name, parents)
+        roles = dict(self.roles)
+        for role in ROLES:
+            if role not in roles and role in joints:
+                roles[role] = role
+        for role, joint in roles.items():
+            if joint not in joints:
+                raise ValueError(
+                    f"Layout {self.name!r}: role {role!r} names unknown joint {joint!r}."
+                )
+        groups = {g: tuple(members) for g, members in self.groups.items()}
+        for group, members in groups.items():
+            unknown = [m for m in members if m not in joints]
+            if unknown:
+                raise ValueError(
+                    f"Layout {self.name!r}: group {group!r} names unknown joints {unknown}."
+                )
+        object.__setattr__(self, "joints", joints)
+        object.__setattr__(self, "parents", parents)
+        object.__setattr__(self, "roles", roles)
+        object.__setattr__(self, "groups", groups)
+
+    def __repr__(self):
+        return f"SkeletonLayout({self.name!r}, n_joints={self.n_joints})"
+
+    def __eq__(self, other):
+        if not isinstance(other, SkeletonLayout):
+            return NotImplemented
+        return (self.joints, self.parents, dict(self.roles), dict(self.groups)) == (
+            other.joints,
+            other.parents,
+            dict(other.roles),
+            dict(other.groups),
+        )
+
+    def __hash__(self):
+        return hash((self.joints, self.parents))
+
+    @property
+    def n_joints(self):
+        return len(self.joints)
+
+    @property
+    def root(self):
+        """Index of the root joint of the kinematic tree."""
+        return self.parents.index(-1)
+
+    @property
+    def bones(self):
+        """Bones as ``(parent, child)`` index pairs, ordered root to leaves."""
+        order = self.topological_order()
+        return np.array(
+            [(self.parents[j], j) for j in order if self.parents[j] >= 0], dtype=np.intp
+        ).reshape(-1, 2)
+
+    @property
+    def bone_names(self):
+        """Bones as ``"parent-child"`` joint-name strings, in :attr:`bones` order."""
+        return [f"{self.joints[p]}-{self.joints[c]}" for p, c in self.bones]
+
+    def topological_order(self):
+        """Joint indices ordered so that every parent comes before its children."""
+        children = {j: [] for j in range(self.n_joints)}
+        for j, p in enumerate(self.parents):
+            if p >= 0:
+                children[p].append(j)
+        order, stack = [], [self.root]
+        while stack:
+            j = stack.pop(0)
+            order.append(j)
+            stack.extend(children[j])
+        return np.array(order, dtype=np.intp)
+
+    def index(self, joint):
+        """Index of one joint, given by name, role or index."""
+        if isinstance(joint, (int, np.integer)):
+            if not -self.n_joints <= joint < self.n_joints:
+                raise ValueError(
+                    f"Joint index {joint} is out of range for layout {self.name!r} "
+                    f"with {self.n_joints} joints."
+                )
+            return int(joint) % self.n_joints
+        if joint in self.roles:
+            return self.joints.index(self.roles[joint])
+        if joint in self.joints:
+            return self.joints.index(joint)
+        raise ValueError(
+            f"Layout {self.name!r} has no joint or role {joint!r}; joints: "
+            f"{', '.join(self.joints)}; roles: {', '.join(self.roles)}."
+        )
+
+    def has_role(self, role):
+        return role in self.roles
+
+    def indices(self, selection):
+        """Joint indices of a selection.
+
+        Parameters
+        ----------
+        selection : str, int or sequence of str / int
+            A group name (``"left_arm"``, ``"all"``), a joint name, a role, an
+            index, or a sequence mixing them. Duplicates are dropped, order is
+            kept.
+
+        Returns
+        -------
+        indices : ndarray of int
+        """
+        if isinstance(selection, (str, int, np.integer)):
+            selection = [selection]
+        result = []
+        for item in selection:
+            if isinstance(item, str) and item == "all":
+                result.extend(range(self.n_joints))
+            elif isinstance(item, str) and item in self.groups:
+                result.extend(self.joints.index(m) for m in self.groups[item])
+            else:
+                result.append(self.index(item))
+        return np.array(list(dict.fromkeys(result)), dtype=np.intp)
+
+    def subset(self, selection, *, name=None):
+        """Layout of the selected joints, each attached to its nearest kept ancestor.
+
+        Roles and groups are kept for the joints that remain. A kept joint with
+        no kept ancestor becomes a root; when several would, the first kept
+        joint in tree order is the root and the others hang from it.
+        """
+        kept = self.indices(selection)
+        kept_set = set(kept.tolist())
+        position = {j: k for k, j in enumerate(kept)}
+        order = {j: r for r, j in enumerate(self.topological_order())}
+        new_root = min(kept, key=order.__getitem__)
+        parents = []
+        for j in kept:
+            p = self.parents[j]
+            while p >= 0 and p not in kept_set:
+                p = self.parents[p]
+            if p < 0 and j != new_root:
+                p = new_root
+            parents.append(position[p] if p >= 0 else None)
+        names = [self.joints[j] for j in kept]
+        roles = {r: n for r, n in self.roles.items() if n in names}
+        groups = {
+            g: [m for m in members if m in names]
+            for g, members in self.groups.items()
+            if any(m in names for m in members)
+        }
+        return SkeletonLayout(name or f"{self.name}[{len(kept)}]", names, parents, roles, groups)
+
+    def feature_names(self, quantities=("x", "y", "z"), joints=None):
+        """Feature names ``joint_quantity`` for flattened ``(J, len(quantities))`` frames."""
+        joints = self.joints if joints is None else joints
+        return np.array([f"{j}_{q}" for j in joints for q in quantities], dtype=object)
+
+
+def _check_tree(name, parents):
+    roots = [j for j, p in enumerate(parents) if p < 0]
+    if len(roots) != 1:
+        raise ValueError(f"Layout {name!r}: a skeleton needs exactly one root, got {len(roots)}.")
+    for j, p in enumerate(parents):
+        if p >= len(parents):
+            raise ValueError(f"Layout {name!r}: joint {j} has parent {p}, out of range.")
+    for j in range(len(parents)):
+        seen, p = {j}, parents[j]
+        while p >= 0:
+            if p in seen:
+                raise ValueError(f"Layout {name!r}: the parents of joint {j} form a cycle.")
+            seen.add(p)
+            p = parents[p]
+
+
+_REGISTRY = {}
+
+
+def register_layout(layout, *, aliases=()):
+    """Make a layout available to :func:`get_layout` by its name (and aliases).
+
+    Examples
+    --------
+    >>> from sksom.skeleton import SkeletonLayout, get_layout, register_layout
+    >>> register_layout(SkeletonLayout("two", ["a", "b"], [None, 0]))
+    >>> get_layout("two").n_joints
+    2
+    """
+    for key in (layout.name, *aliases):
+        _REGISTRY[key.lower()] = layout
+
+
+def available_layouts():
+    """Names of the registered layouts.
+
+    Examples
+    --------
+    >>> from sksom.skeleton import available_layouts
+    >>> {"msr_action3d", "kinect_v1", "kinect_v2", "openni"} <= set(available_layouts())
+    True
+    """
+    return sorted({layout.name for layout in _REGISTRY.values()})
+
+
+def get_layout(layout):
+    """Resolve a layout given as a name or a :class:`SkeletonLayout`.
+
+    Examples
+    --------
+    >>> from sksom.skeleton import get_layout
+    >>> get_layout("msr_action3d").joints[:3]
+    ('right_shoulder', 'left_shoulder', 'neck')
+    """
+    if isinstance(layout, SkeletonLayout):
+        return layout
+    if isinstance(layout, str) and layout.lower() in _REGISTRY:
+        return _REGISTRY[layout.lower()]
+    raise ValueError(
+        f"Unknown skeleton layout {layout!r}; available: {', '.join(available_layouts())}, "
+        "or pass a SkeletonLayout."
+    )

@@ -1,0 +1,513 @@
+"""The sequence contract shared by every sksom estimator.
+
+A *collection* of action sequences comes in one of three forms:
+
+``"list"``
+    A list (or tuple) of float arrays, time first: raw skeletons ``(T_i, J, 3)``
+    or feature frames ``(T_i, F)``. Sequences may differ in length.
+``"padded"``
+    One array ``(n, T_max, ...)`` of three or more dimensions, in which trailing
+    all-NaN frames of a sequence are padding.
+``"table"``
+    A plain 2D table ``(n, F)``, read as ``n`` sequences of one frame each, so
+    that scikit-learn's estimator checks and tabular tools work unchanged.
+
+Internally every form is converted once into a :class:`SequenceBatch`: all
+frames stacked into one array plus the offsets where each sequence starts, so
+that estimators work on all frames at once instead of looping over them.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = [
+    "SequenceBatch",
+    "as_sequence_batch",
+    "check_sequences",
+    "pack_sequences",
+    "pad_sequences",
+    "sequence_kind",
+    "unpack_sequences",
+    "unpad_sequences",
+]
+
+_FLOAT_DTYPES = (np.float64, np.float32)
+
+
+@dataclass(frozen=True, eq=False)
+class SequenceBatch:
+    """Frames of a collection of sequences, stacked for vectorised work.
+
+    Parameters
+    ----------
+    frames : ndarray of shape (n_frames_total, *frame_shape)
+        All frames, sequence after sequence. It may share memory with the
+        user's input: estimators must never write into it.
+    offsets : ndarray of shape (n_sequences + 1,)
+        Sequence ``i`` is ``frames[offsets[i]:offsets[i + 1]]``.
+    kind : {"list", "padded", "table"}
+        The container the collection came in; :meth:`to_container` returns
+        the same kind.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from sksom.utils import as_sequence_batch
+    >>> batch = as_sequence_batch([np.zeros((3, 2)), np.ones((2, 2))])
+    >>> batch.n_sequences, batch.lengths.tolist(), batch.frame_shape
+    (2, [3, 2], (2,))
+    """
+
+    frames: np.ndarray
+    offsets: np.ndarray
+    kind: str = "list"
+
+    @property
+    def n_sequences(self):
+        return len(self.offsets) - 1
+
+    @property
+    def n_frames(self):
+        return int(self.offsets[-1])
+
+    @property
+    def lengths(self):
+        return np.diff(self.offsets)
+
+    @property
+    def frame_shape(self):
+        return self.frames.shape[1:]
+
+    @property
+    def flat_frames(self):
+        """Frames as a 2D array ``(n_frames_total, n_features)``."""
+        return self.frames.reshape(self.frames.shape[0], -1)
+
+    @property
+    def sequence_index(self):
+        """Index of the sequence each frame belongs to."""
+        return np.repeat(np.arange(self.n_sequences), self.lengths)
+
+    @property
+    def first_frame_mask(self):
+        """Boolean mask of the frames that start a sequence."""
+        mask = np.zeros(self.n_frames, dtype=bool)
+        mask[self.offsets[:-1]] = True
+        return mask
+
+    def sequence(self, i):
+        """Frames of sequence ``i`` (a view)."""
+        return self.frames[self.offsets[i] : self.offsets[i + 1]]
+
+    def to_list(self):
+        """The sequences as a list of arrays (views into :attr:`frames`)."""
+        return unpack_sequences(self.frames, self.offsets)
+
+    def with_frames(self, frames, offsets=None):
+        """A batch of the same kind holding new frames (same offsets by default)."""
+        offsets = self.offsets if offsets is None else np.asarray(offsets, dtype=np.int64)
+        if frames.shape[0] != offsets[-1]:
+            raise ValueError(
+                f"{frames.shape[0]} frames do not match offsets ending at {offsets[-1]}."
+            )
+        return SequenceBatch(frames, offsets, self.kind)
+
+    def to_container(self):
+        """The collection in the form it arrived in (list, padded array or table)."""
+        if self.kind == "table" and np.all(self.lengths == 1):
+            return self.flat_frames
+        if self.kind == "padded":
+            return pad_sequences(self.to_list())
+        return [np.array(seq) for seq in self.to_list()]
+
+
+def sequence_kind(X):
+    """Tell which form of the sequence contract ``X`` uses.
+
+    Parameters
+    ----------
+    X : object
+        A collection of sequences.
+
+    Returns
+    -------
+    kind : {"list", "padded", "table"}
+        ``"list"`` for a list or tuple whose items have at least two
+        dimensions, ``"padded"`` for an array of three or more dimensions,
+        ``"table"`` for anything else (a 2D table, or input that the 2D
+        validation will reject with its own message).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from sksom.utils import sequence_kind
+    >>> sequence_kind([np.zeros((4, 20, 3))]), sequence_kind(np.zeros((2, 5, 3)))
+    ('list', 'padded')
+    >>> sequence_kind([[1.0, 2.0], [3.0, 4.0]])
+    'table'
+    """
+    if isinstance(X, (list, tuple)):
+        if len(X) == 0:
+            return "list"
+        try:
+            first_ndim = np.ndim(X[0])
+        except ValueError:
+            first_ndim = 2  # ragged nested lists: a sequence whose conversion fails later
+        return "list" if first_ndim >= 2 else "table"
+    ndim = getattr(X, "ndim", None)
+    if ndim is not None and ndim >= 3:
+        return "padded"
+    return "table"
+
+
+def _result_dtype(arrays, dtype):
+    if dtype is not None and not isinstance(dtype, (list, tuple)):
+        return np.dtype(dtype)
+    candidates = _FLOAT_DTYPES if dtype is None else tuple(dtype)
+    dtypes = {np.asarray(a).dtype for a in arrays}
+    if len(dtypes) == 1 and next(iter(dtypes)) in candidates:
+        return next(iter(dtypes))
+    return np.dtype(candidates[0])
+
+
+def _as_float_sequence(seq, i, dtype):
+    if hasattr(seq, "toarray") or hasattr(seq, "tocsr"):
+        raise TypeError(f"Sequence {i} is a sparse matrix; sksom needs dense arrays.")
+    try:
+        arr = np.asarray(seq)
+        if np.iscomplexobj(arr):
+            raise ValueError("complex values are not supported")
+        arr = arr.astype(dtype, copy=False)
+    except (TypeError, ValueError) as exc:
+        raise type(exc)(f"Sequence {i} cannot be read as a float array: {exc}") from exc
+    if arr.ndim < 2:
+        raise ValueError(
+            f"Sequence {i} has shape {arr.shape}; a sequence must be time first with "
+            "at least two dimensions: (n_frames, n_features) or (n_frames, n_joints, 3)."
+        )
+    return arr
+
+
+def _check_frames(sequences, frame_shape, min_frames, ensure_finite, ensure_frame_ndim):
+    expected = sequences[0].shape[1:] if frame_shape is None else tuple(frame_shape)
+    for i, seq in enumerate(sequences):
+        if seq.shape[1:] != expected:
+            raise ValueError(
+                f"Sequence {i} has frames of shape {seq.shape[1:]}, but "
+                f"{'the estimator expects' if frame_shape is not None else 'sequence 0 has'} "
+                f"{expected}; all frames must have the same shape."
+            )
+        if seq.shape[0] < min_frames:
+            problem = "is empty" if seq.shape[0] == 0 else f"has {seq.shape[0]} frame(s)"
+            raise ValueError(f"Sequence {i} {problem}; at least {min_frames} frame(s) needed.")
+    if ensure_frame_ndim is not None and len(expected) != ensure_frame_ndim:
+        wanted = "(n_features,)" if ensure_frame_ndim == 1 else "(n_joints, n_coords)"
+        raise ValueError(
+            f"Frames have shape {expected}, but this estimator needs frames of shape "
+            f"{wanted}."
+        )
+    if ensure_finite:
+        for i, seq in enumerate(sequences):
+            _check_finite_sequence(seq, i)
+
+
+def _check_finite_sequence(seq, i):
+    bad = ~np.isfinite(seq.reshape(seq.shape[0], -1)).all(axis=1)
+    if bad.any():
+        frames = np.flatnonzero(bad)
+        shown = ", ".join(map(str, frames[:5])) + (", ..." if len(frames) > 5 else "")
+        what = "NaN" if np.isnan(seq[bad]).any() else "inf"
+        raise ValueError(
+            f"Sequence {i} contains {what} (NaN or inf) in {len(frames)} frame(s): "
+            f"frame {shown}."
+        )
+
+
+def _unpad_one(seq):
+    finite_or_value = ~np.isnan(seq.reshape(seq.shape[0], -1)).all(axis=1)
+    kept = np.flatnonzero(finite_or_value)
+    length = kept[-1] + 1 if len(kept) else 0
+    return seq[:length]
+
+
+def unpad_sequences(padded):
+    """Split a NaN-padded array ``(n, T_max, ...)`` into a list of sequences.
+
+    Only trailing all-NaN frames are padding; NaN elsewhere is kept as data.
+
+    Parameters
+    ----------
+    padded : array-like of shape (n_sequences, T_max, ...)
+        Padded collection.
+
+    Returns
+    -------
+    sequences : list of ndarray
+        Views into ``padded``, one per sequence, without the padding.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from sksom.utils import unpad_sequences
+    >>> padded = np.full((2, 3, 1), np.nan)
+    >>> padded[0, :3] = 1.0; padded[1, :1] = 2.0
+    >>> [s.shape for s in unpad_sequences(padded)]
+    [(3, 1), (1, 1)]
+    """
+    padded = np.asarray(padded)
+    if padded.ndim < 3:
+        raise ValueError(
+            f"A padded collection has shape (n, T_max, ...) with at least three "
+            f"dimensions; got shape {padded.shape}."
+        )
+    return [_unpad_one(seq) for seq in padded]
+
+
+def pad_sequences(sequences, *, length=None, fill_value=np.nan):
+    """Stack sequences of different lengths into one padded array.
+
+    Parameters
+    ----------
+    sequences : list of array-like of shape (T_i, ...)
+        Sequences with the same frame shape.
+    length : int, default=None
+        Length of the padded time axis; by default the longest sequence's.
+    fill_value : float, default=np.nan
+        Value of the padding frames.
+
+    Returns
+    -------
+    padded : ndarray of shape (n_sequences, length, ...)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from sksom.utils import pad_sequences
+    >>> pad_sequences([np.ones((2, 1)), np.ones((1, 1))])[:, :, 0]
+    array([[ 1.,  1.],
+           [ 1., nan]])
+    """
+    sequences = [np.asarray(s) for s in sequences]
+    if not sequences:
+        raise ValueError("Cannot pad an empty collection of sequences.")
+    longest = max(s.shape[0] for s in sequences)
+    length = longest if length is None else length
+    if length < longest:
+        raise ValueError(f"length={length} is shorter than the longest sequence ({longest}).")
+    dtype = np.result_type(*sequences, np.float32)
+    padded = np.full((len(sequences), length) + sequences[0].shape[1:], fill_value, dtype=dtype)
+    for i, seq in enumerate(sequences):
+        padded[i, : seq.shape[0]] = seq
+    return padded
+
+
+def pack_sequences(sequences):
+    """Stack a list of sequences into one frame array plus offsets.
+
+    Parameters
+    ----------
+    sequences : list of array-like of shape (T_i, ...)
+        Sequences with the same frame shape.
+
+    Returns
+    -------
+    frames : ndarray of shape (sum(T_i), ...)
+        All frames, sequence after sequence.
+    offsets : ndarray of shape (n_sequences + 1,)
+        Sequence ``i`` is ``frames[offsets[i]:offsets[i + 1]]``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from sksom.utils import pack_sequences
+    >>> frames, offsets = pack_sequences([np.zeros((3, 2)), np.ones((2, 2))])
+    >>> frames.shape, offsets.tolist()
+    ((5, 2), [0, 3, 5])
+    """
+    sequences = [np.asarray(s) for s in sequences]
+    if not sequences:
+        raise ValueError("Cannot pack an empty collection of sequences.")
+    offsets = np.zeros(len(sequences) + 1, dtype=np.int64)
+    np.cumsum([s.shape[0] for s in sequences], out=offsets[1:])
+    return np.concatenate(sequences, axis=0), offsets
+
+
+def unpack_sequences(frames, offsets):
+    """Split a packed frame array back into a list of sequences.
+
+    Parameters
+    ----------
+    frames : ndarray of shape (n_frames_total, ...)
+        Packed frames.
+    offsets : array-like of shape (n_sequences + 1,)
+        Start of each sequence, and the total number of frames last.
+
+    Returns
+    -------
+    sequences : list of ndarray
+        Views into ``frames``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from sksom.utils import unpack_sequences
+    >>> [s.tolist() for s in unpack_sequences(np.arange(5.0)[:, None], [0, 3, 5])]
+    [[[0.0], [1.0], [2.0]], [[3.0], [4.0]]]
+    """
+    offsets = np.asarray(offsets)
+    return [frames[offsets[i] : offsets[i + 1]] for i in range(len(offsets) - 1)]
+
+
+def _convert_table(X, dtype):
+    if hasattr(X, "toarray") or hasattr(X, "tocsr"):
+        raise TypeError(
+            "A sparse matrix was passed, but sksom needs dense data: use X.toarray()."
+        )
+    try:
+        arr = np.asarray(X)
+        if np.iscomplexobj(arr):
+            raise ValueError("Complex data not supported.")
+        arr = arr.astype(_result_dtype([arr], dtype), copy=False)
+    except (TypeError, ValueError) as exc:
+        raise type(exc)(f"X cannot be read as a float array: {exc}") from exc
+    if arr.ndim != 2:
+        raise ValueError(
+            f"Expected a collection of sequences or a 2D array, got an array of shape "
+            f"{arr.shape}. Reshape your data either using array.reshape(-1, 1) if your "
+            "data has a single feature or array.reshape(1, -1) if it contains a single "
+            "sample."
+        )
+    return arr
+
+
+def _collect_sequences(X, kind, dtype):
+    if kind == "list":
+        if len(X) == 0:
+            raise ValueError("X contains no sequences; at least one is needed.")
+        sequences = [_as_float_sequence(s, i, None) for i, s in enumerate(X)]
+        result = _result_dtype(sequences, dtype)
+        return [s.astype(result, copy=False) for s in sequences]
+    if kind == "padded":
+        arr = np.asarray(X)
+        if np.iscomplexobj(arr):
+            raise ValueError("Complex data not supported.")
+        arr = arr.astype(_result_dtype([arr], dtype), copy=False)
+        if arr.shape[0] == 0:
+            raise ValueError("X contains no sequences; at least one is needed.")
+        return unpad_sequences(arr)
+    table = _convert_table(X, dtype)
+    return table
+
+
+def as_sequence_batch(
+    X,
+    *,
+    dtype=_FLOAT_DTYPES,
+    frame_shape=None,
+    ensure_frame_ndim=None,
+    min_frames=1,
+    ensure_finite=True,
+):
+    """Validate a collection of sequences and stack its frames.
+
+    Parameters
+    ----------
+    X : list of array-like, ndarray of shape (n, T_max, ...) or (n, F)
+        The collection, in any form of the sequence contract.
+    dtype : dtype or tuple of dtypes, default=(np.float64, np.float32)
+        Result dtype; with a tuple the input's dtype is kept when it is one of
+        them, otherwise the first is used.
+    frame_shape : tuple of int, default=None
+        Required shape of every frame (for example the fitted one).
+    ensure_frame_ndim : int, default=None
+        Required number of frame dimensions: 1 for feature frames ``(F,)``,
+        2 for skeleton frames ``(J, 3)``.
+    min_frames : int, default=1
+        Minimum number of frames of every sequence.
+    ensure_finite : bool, default=True
+        Whether NaN and inf are errors. Padding is removed first either way.
+
+    Returns
+    -------
+    batch : SequenceBatch
+        Validated frames. They may share memory with ``X``.
+
+    Raises
+    ------
+    ValueError
+        Naming the offending sequence (its index) and the problem.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from sksom.utils import as_sequence_batch
+    >>> as_sequence_batch(np.zeros((4, 3))).lengths.tolist()
+    [1, 1, 1, 1]
+    >>> as_sequence_batch([np.zeros((2, 3)), np.zeros((2, 4))])
+    Traceback (most recent call last):
+    ...
+    ValueError: Sequence 1 has frames of shape (4,), but sequence 0 has (3,); all frames must have the same shape.
+    """
+    kind = sequence_kind(X)
+    collected = _collect_sequences(X, kind, dtype)
+    if kind == "table":
+        table = collected
+        if table.shape[0] == 0:
+            raise ValueError(
+                f"Found array with 0 sample(s) (shape={table.shape}) while a minimum of 1 "
+                "is required."
+            )
+        if frame_shape is not None and table.shape[1:] != tuple(frame_shape):
+            raise ValueError(
+                f"X has {table.shape[1]} features per frame, but the estimator expects "
+                f"frames of shape {tuple(frame_shape)}."
+            )
+        if ensure_frame_ndim is not None and ensure_frame_ndim != 1:
+            raise ValueError(
+                f"A 2D table has frames of shape {table.shape[1:]}, but this estimator "
+                "needs skeleton sequences with frames of shape (n_joints, n_coords)."
+            )
+        if ensure_finite:
+            bad = ~np.isfinite(table).all(axis=1)
+            if bad.any():
+                rows = np.flatnonzero(bad)
+                raise ValueError(
+                    f"Input contains NaN or inf in {len(rows)} row(s) (sequence "
+                    f"{', '.join(map(str, rows[:5]))}{', ...' if len(rows) > 5 else ''})."
+                )
+        offsets = np.arange(table.shape[0] + 1, dtype=np.int64)
+        return SequenceBatch(table, offsets, "table")
+    _check_frames(collected, frame_shape, min_frames, ensure_finite, ensure_frame_ndim)
+    frames, offsets = pack_sequences(collected)
+    return SequenceBatch(frames, offsets, kind)
+
+
+def check_sequences(X, **kwargs):
+    """Validate a collection of sequences and return it as a list of arrays.
+
+    Parameters
+    ----------
+    X : list of array-like, ndarray of shape (n, T_max, ...) or (n, F)
+        The collection, in any form of the sequence contract.
+    **kwargs
+        Options of :func:`as_sequence_batch` (``dtype``, ``frame_shape``,
+        ``ensure_frame_ndim``, ``min_frames``, ``ensure_finite``).
+
+    Returns
+    -------
+    sequences : list of ndarray
+        One float array per sequence, padding removed.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from sksom.utils import check_sequences
+    >>> [s.shape for s in check_sequences([np.zeros((5, 20, 3)), np.zeros((7, 20, 3))])]
+    [(5, 20, 3), (7, 20, 3)]
+    >>> check_sequences([np.zeros((5, 3)), np.full((2, 3), np.nan)])
+    Traceback (most recent call last):
+    ...
+    ValueError: Sequence 1 contains NaN (NaN or inf) in 2 frame(s): frame 0, 1.
+    """
+    return as_sequence_batch(X, **kwargs).to_list()
