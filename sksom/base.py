@@ -13,7 +13,12 @@ from sklearn.utils.validation import check_is_fitted, validate_data
 from .skeleton import get_layout
 from .utils import as_sequence_batch, sequence_kind
 
-__all__ = ["BaseSequenceTransformer", "SequenceEstimatorMixin", "SkeletonMixin"]
+__all__ = [
+    "BaseSequenceEncoder",
+    "BaseSequenceTransformer",
+    "SequenceEstimatorMixin",
+    "SkeletonMixin",
+]
 
 
 class SequenceEstimatorMixin:
@@ -93,14 +98,8 @@ class SkeletonMixin:
         return layout
 
 
-class BaseSequenceTransformer(SequenceEstimatorMixin, TransformerMixin, BaseEstimator):
-    """Base class of transformers that map sequences to sequences.
-
-    Subclasses implement ``_fit(batch, y)`` (optional) and ``_transform(batch)``,
-    which returns a new :class:`~sksom.utils.SequenceBatch`; this class does
-    the validation, the fitted checks and the conversion back to the user's
-    container (list, padded array or table).
-    """
+class _BaseSequenceFitTransform(SequenceEstimatorMixin, TransformerMixin, BaseEstimator):
+    """Validation, parameter checks and fitted checks shared by sequence transformers."""
 
     @_fit_context(prefer_skip_nested_validation=True)
     def fit(self, X, y=None):
@@ -123,7 +122,7 @@ class BaseSequenceTransformer(SequenceEstimatorMixin, TransformerMixin, BaseEsti
         return self
 
     def transform(self, X):
-        """Transform every frame of every sequence.
+        """Transform a collection of sequences.
 
         Parameters
         ----------
@@ -133,19 +132,47 @@ class BaseSequenceTransformer(SequenceEstimatorMixin, TransformerMixin, BaseEsti
         Returns
         -------
         Xt : list of ndarray, or ndarray
-            Transformed sequences, in the same kind of container as ``X``.
+            The transformed collection (see the subclass).
         """
         check_is_fitted(self)
         batch = self._validate_sequences(X, reset=False)
-        return self._transform(batch).to_container()
+        return self._output(batch)
 
     def _fit(self, batch, y):
         """Learn from the validated training batch; stateless by default."""
-
-    def _transform(self, batch):
-        raise NotImplementedError
 
     def __sklearn_tags__(self):
         tags = super().__sklearn_tags__()
         tags.transformer_tags.preserves_dtype = ["float64", "float32"]
         return tags
+
+
+class BaseSequenceTransformer(_BaseSequenceFitTransform):
+    """Base class of transformers that map sequences to sequences.
+
+    Subclasses implement ``_fit(batch, y)`` (optional) and ``_transform(batch)``,
+    which returns a new :class:`~sksom.utils.SequenceBatch`; this class does
+    the validation, the fitted checks and the conversion back to the user's
+    container (list, padded array or table).
+    """
+
+    def _output(self, batch):
+        return self._transform(batch).to_container()
+
+    def _transform(self, batch):
+        raise NotImplementedError
+
+
+class BaseSequenceEncoder(_BaseSequenceFitTransform):
+    """Base class of transformers that turn each sequence into one fixed-length vector.
+
+    Subclasses implement ``_fit(batch, y)`` (optional) and ``_encode(batch)``,
+    which returns an array ``(n_sequences, n_features_out)``. The output is a
+    2D table whatever the input container, ready for any sklearn estimator.
+    """
+
+    def _output(self, batch):
+        return self._encode(batch)
+
+    def _encode(self, batch):
+        raise NotImplementedError

@@ -3,6 +3,7 @@
 from ._generator import make_skeleton_actions
 from ._msr import ACTION_SUBSETS, MSR_ACTION_NAMES, load_msr_action3d
 from ._readers import read_skeleton_file
+from ._summary import summarize_dataset
 
 __all__ = [
     "ACTION_SUBSETS",
@@ -10,4 +11,5 @@ __all__ = [
     "load_msr_action3d",
     "make_skeleton_actions",
     "read_skeleton_file",
+    "summarize_dataset",
 ]

@@ -171,14 +171,15 @@ def _result_dtype(arrays, dtype):
     return np.dtype(candidates[0])
 
 
-def _as_float_sequence(seq, i, dtype):
+def _as_float_sequence(seq, i):
     if hasattr(seq, "toarray") or hasattr(seq, "tocsr"):
         raise TypeError(f"Sequence {i} is a sparse matrix; sksom needs dense arrays.")
     try:
         arr = np.asarray(seq)
         if np.iscomplexobj(arr):
             raise ValueError("complex values are not supported")
-        arr = arr.astype(dtype, copy=False)
+        if arr.dtype not in _FLOAT_DTYPES:
+            arr = arr.astype(np.float64)
     except (TypeError, ValueError) as exc:
         raise type(exc)(f"Sequence {i} cannot be read as a float array: {exc}") from exc
     if arr.ndim < 2:
@@ -385,7 +386,7 @@ def _collect_sequences(X, kind, dtype):
     if kind == "list":
         if len(X) == 0:
             raise ValueError("X contains no sequences; at least one is needed.")
-        sequences = [_as_float_sequence(s, i, None) for i, s in enumerate(X)]
+        sequences = [_as_float_sequence(s, i) for i, s in enumerate(X)]
         result = _result_dtype(sequences, dtype)
         return [s.astype(result, copy=False) for s in sequences]
     if kind == "padded":

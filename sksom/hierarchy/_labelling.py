@@ -1,0 +1,290 @@
+"""The labelling layer: a single-layer network that names the second map's clusters."""
+
+from numbers import Integral, Real
+
+import numba
+import numpy as np
+from sklearn.base import BaseEstimator, ClassifierMixin, _fit_context
+from sklearn.utils import check_random_state
+from sklearn.utils._available_if import available_if
+from sklearn.utils._param_validation import Interval, StrOptions
+from sklearn.utils.multiclass import check_classification_targets
+from sklearn.utils.validation import check_is_fitted, validate_data
+
+__all__ = ["MapLabelClassifier"]
+
+UNLABELLED = -1
+
+
+@numba.njit(cache=True)
+def _delta_rule(weights, X, targets, order, learning_rate):
+    """Online delta rule ``w += β (t − w·x) x`` with rows kept at unit length."""
+    n_classes, n_features = weights.shape
+    for sample in order:
+        x = X[sample]
+        for c in range(n_classes):
+            output = 0.0
+            for f in range(n_features):
+                output += weights[c, f] * x[f]
+            step = learning_rate * (targets[sample, c] - output)
+            norm = 0.0
+            for f in range(n_features):
+                weights[c, f] += step * x[f]
+                norm += weights[c, f] * weights[c, f]
+            if norm > 0.0:
+                norm = np.sqrt(norm)
+                for f in range(n_features):
+                    weights[c, f] /= norm
+
+
+def _unit_rows(X):
+    norms = np.linalg.norm(X, axis=1, keepdims=True)
+    return np.divide(X, norms, out=np.zeros_like(X), where=norms > 0)
+
+
+def _softmax(scores, temperature):
+    shifted = (scores - scores.max(axis=1, keepdims=True)) / temperature
+    exp = np.exp(shifted)
+    return exp / exp.sum(axis=1, keepdims=True)
+
+
+def _labelled_part(y):
+    """Mask of labelled samples: integer labels equal to -1 mark unlabelled ones."""
+    y = np.asarray(y)
+    if y.dtype.kind in "iuf":
+        return y != UNLABELLED
+    return np.ones(y.shape[0], dtype=bool)
+
+
+class MapLabelClassifier(ClassifierMixin, BaseEstimator):
+    """Third layer of the hierarchy: label the second map's activity with classes.
+
+    The second map clusters action patterns without labels; this layer
+    learns which class each region of the map stands for. It takes the map's
+    activation vector of every sample (``SOMTransformer(output="activation")``
+    gives it).
+
+    - ``method="delta"`` (the thesis): a single-layer network with one output
+      per class, ``o = W x̂`` on the unit-normalised activation ``x̂``, trained
+      online by the delta rule ``w_c += β (t_c − o_c) x̂`` with every row of
+      ``W`` kept at unit length, for ``max_iter`` epochs in random order.
+    - ``method="vote"``: every unit takes the majority label of the training
+      samples it wins; a sample gets the label of the most active labelled
+      unit, so unlabelled units defer to the nearest labelled one.
+
+    **Semi-supervised use.** Samples labelled ``-1`` are ignored by this layer,
+    while the unsupervised maps before it in a
+    :class:`~sklearn.pipeline.Pipeline` still learn from them: fit the whole
+    pipeline on all sequences with ``y`` set to ``-1`` where the label is
+    unknown.
+
+    Parameters
+    ----------
+    method : {"delta", "vote"}, default="delta"
+        Learning rule, see above.
+    learning_rate : float, default=0.1
+        ``β`` of the delta rule.
+    max_iter : int, default=100
+        Epochs of the delta rule.
+    softmax_temperature : float, default=0.1
+        Temperature of the softmax that turns the class outputs (cosines in
+        ``[-1, 1]`` for the delta rule) into ``predict_proba``.
+    random_state : int, RandomState instance or None, default=None
+        Seeds the initial weights and the sample order.
+
+    Attributes
+    ----------
+    classes_ : ndarray of shape (n_classes,)
+        Class labels seen in ``fit`` (without the unlabelled marker -1).
+    coef_ : ndarray of shape (n_classes, n_features_in_)
+        Unit-length weight rows of the delta-rule network (``method="delta"``).
+    unit_labels_ : ndarray of shape (n_features_in_,)
+        Index into ``classes_`` of every unit's label, -1 for units that won
+        no labelled sample (``method="vote"``).
+    n_iter_ : int
+        Epochs run.
+    n_features_in_ : int
+        Number of map units.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from sksom.hierarchy import MapLabelClassifier
+    >>> activation = np.array([[1.0, 0.1, 0.0], [0.9, 0.2, 0.1], [0.0, 0.2, 1.0], [0.1, 0.1, 0.8]])
+    >>> clf = MapLabelClassifier(random_state=0).fit(activation, ["wave", "wave", "kick", "kick"])
+    >>> clf.predict([[0.8, 0.0, 0.1], [0.0, 0.3, 0.9]]).tolist()
+    ['wave', 'kick']
+    >>> MapLabelClassifier(method="vote").fit(activation, [0, -1, 1, -1]).predict(activation).tolist()
+    [0, 0, 1, 1]
+    """
+
+    _parameter_constraints = {
+        "method": [StrOptions({"delta", "vote"})],
+        "learning_rate": [Interval(Real, 0, None, closed="neither")],
+        "max_iter": [Interval(Integral, 1, None, closed="left")],
+        "softmax_temperature": [Interval(Real, 0, None, closed="neither")],
+        "random_state": ["random_state"],
+    }
+
+    def __init__(
+        self,
+        method="delta",
+        *,
+        learning_rate=0.1,
+        max_iter=100,
+        softmax_temperature=0.1,
+        random_state=None,
+    ):
+        self.method = method
+        self.learning_rate = learning_rate
+        self.max_iter = max_iter
+        self.softmax_temperature = softmax_temperature
+        self.random_state = random_state
+
+    @_fit_context(prefer_skip_nested_validation=True)
+    def fit(self, X, y):
+        """Fit the labelling layer.
+
+        Parameters
+        ----------
+        X : array-like of shape (n_samples, n_units)
+            Activation of the map's units for every sample.
+        y : array-like of shape (n_samples,)
+            Class labels; ``-1`` marks an unlabelled sample, which is ignored.
+
+        Returns
+        -------
+        self : MapLabelClassifier
+        """
+        X, y = self._labelled(*validate_data(self, X, y, reset=True, dtype=np.float64))
+        self.classes_ = np.unique(y)
+        self._rng = check_random_state(self.random_state)
+        if self.method == "vote":
+            self._fit_votes(X, y)
+            self.n_iter_ = 1
+        else:
+            self.coef_ = _unit_rows(self._rng.uniform(size=(len(self.classes_), X.shape[1])))
+            self.n_iter_ = 0
+            self._run_delta_rule(X, y, self.max_iter)
+        return self
+
+    @available_if(lambda self: self.method == "delta")
+    def partial_fit(self, X, y, classes=None):
+        """Run one more epoch of the delta rule on a batch of samples (``method="delta"``).
+
+        Parameters
+        ----------
+        X : array-like of shape (n_samples, n_units)
+            Activation of the map's units.
+        y : array-like of shape (n_samples,)
+            Class labels; ``-1`` marks an unlabelled sample.
+        classes : array-like of shape (n_classes,), default=None
+            All classes; required on the first call.
+
+        Returns
+        -------
+        self : MapLabelClassifier
+        """
+        first_call = not hasattr(self, "classes_")
+        if first_call:
+            self._validate_params()
+            if classes is None:
+                raise ValueError("classes must be passed on the first call to partial_fit.")
+        X, y = self._labelled(*validate_data(self, X, y, reset=first_call, dtype=np.float64))
+        if first_call:
+            self.classes_ = np.unique(np.asarray(classes)[_labelled_part(classes)])
+            self._rng = check_random_state(self.random_state)
+            self.coef_ = _unit_rows(self._rng.uniform(size=(len(self.classes_), X.shape[1])))
+            self.n_iter_ = 0
+        unknown = np.setdiff1d(y, self.classes_)
+        if unknown.size:
+            raise ValueError(f"partial_fit got labels {unknown.tolist()} not in classes_.")
+        self._run_delta_rule(X, y, 1)
+        return self
+
+    def _labelled(self, X, y):
+        check_classification_targets(y)
+        keep = _labelled_part(y)
+        if not keep.any():
+            raise ValueError("All samples are unlabelled (-1); at least one label is needed.")
+        return X[keep], y[keep]
+
+    def _run_delta_rule(self, X, y, epochs):
+        targets = (y[:, None] == self.classes_[None, :]).astype(np.float64)
+        order = np.concatenate([self._rng.permutation(len(X)) for _ in range(epochs)])
+        weights = np.array(self.coef_, dtype=np.float64, order="C")
+        inputs = np.ascontiguousarray(_unit_rows(X), dtype=np.float64)
+        _delta_rule(weights, inputs, targets, order, float(self.learning_rate))
+        self.coef_ = weights
+        self.n_iter_ += epochs
+
+    def _fit_votes(self, X, y):
+        winners = np.argmax(X, axis=1)
+        class_index = np.searchsorted(self.classes_, y)
+        votes = np.zeros((X.shape[1], len(self.classes_)), dtype=np.int64)
+        np.add.at(votes, (winners, class_index), 1)
+        self.unit_votes_ = votes
+        self.unit_labels_ = np.where(votes.sum(axis=1) > 0, np.argmax(votes, axis=1), -1)
+
+    def _class_scores(self, X):
+        check_is_fitted(self)
+        X = validate_data(self, X, reset=False, dtype=np.float64)
+        if self.method == "delta":
+            return _unit_rows(X) @ self.coef_.T
+        # Each class scores its most active labelled unit; classes without a unit score lowest.
+        floor = X.min(axis=1, keepdims=True) - 1.0
+        scores = np.repeat(floor, len(self.classes_), axis=1)
+        for c in range(len(self.classes_)):
+            units = self.unit_labels_ == c
+            if units.any():
+                scores[:, c] = X[:, units].max(axis=1)
+        return scores
+
+    def decision_function(self, X):
+        """Class scores: network outputs (delta) or best unit activation per class (vote).
+
+        Parameters
+        ----------
+        X : array-like of shape (n_samples, n_units)
+
+        Returns
+        -------
+        scores : ndarray of shape (n_samples, n_classes), or (n_samples,) for two classes
+            For two classes, the score of ``classes_[1]`` minus that of ``classes_[0]``.
+        """
+        scores = self._class_scores(X)
+        if len(self.classes_) == 2:
+            return scores[:, 1] - scores[:, 0]
+        return scores
+
+    def predict_proba(self, X):
+        """Softmax of the class scores at temperature ``softmax_temperature``.
+
+        Parameters
+        ----------
+        X : array-like of shape (n_samples, n_units)
+
+        Returns
+        -------
+        proba : ndarray of shape (n_samples, n_classes)
+        """
+        return _softmax(self._class_scores(X), self.softmax_temperature)
+
+    def predict(self, X):
+        """Class of every sample.
+
+        Parameters
+        ----------
+        X : array-like of shape (n_samples, n_units)
+
+        Returns
+        -------
+        labels : ndarray of shape (n_samples,)
+        """
+        scores = self._class_scores(X)
+        return self.classes_[np.argmax(scores, axis=1)]
+
+    def __sklearn_tags__(self):
+        tags = super().__sklearn_tags__()
+        tags.classifier_tags.multi_class = True
+        return tags
