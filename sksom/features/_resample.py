@@ -7,6 +7,7 @@ from sklearn.utils._param_validation import Interval
 from sklearn.utils.validation import _check_feature_names_in, check_is_fitted
 
 from ..base import BaseSequenceEncoder
+from ..model_selection import Int
 
 __all__ = ["TemporalResampler", "resample_sequences"]
 
@@ -71,6 +72,9 @@ class TemporalResampler(BaseSequenceEncoder):
 
     def __init__(self, n_frames=20):
         self.n_frames = n_frames
+
+    def _search_space(self):
+        return {"n_frames": Int(5, 40)}
 
     def _encode(self, batch):
         resampled = resample_sequences(batch, self.n_frames)

@@ -11,6 +11,8 @@ from sklearn.utils._param_validation import Interval, StrOptions
 from sklearn.utils.multiclass import check_classification_targets
 from sklearn.utils.validation import check_is_fitted, validate_data
 
+from ..model_selection import Float, Int
+
 __all__ = ["MapLabelClassifier"]
 
 UNLABELLED = -1
@@ -140,6 +142,11 @@ class MapLabelClassifier(ClassifierMixin, BaseEstimator):
         self.max_iter = max_iter
         self.softmax_temperature = softmax_temperature
         self.random_state = random_state
+
+    def _search_space(self):
+        if self.method == "vote":
+            return {}
+        return {"learning_rate": Float(0.01, 0.5, log=True), "max_iter": Int(20, 300, log=True)}
 
     @_fit_context(prefer_skip_nested_validation=True)
     def fit(self, X, y):

@@ -7,6 +7,7 @@ from sklearn.utils._param_validation import Interval, StrOptions
 from sklearn.utils.validation import _check_feature_names_in, check_is_fitted
 
 from ..base import BaseSequenceEncoder
+from ..model_selection import Categorical
 from ..utils import SequenceBatch
 
 __all__ = ["OrderedVectorEncoder", "key_activations"]
@@ -130,6 +131,9 @@ class OrderedVectorEncoder(BaseSequenceEncoder):
 
     def __init__(self, length="max"):
         self.length = length
+
+    def _search_space(self):
+        return {"length": Categorical(("max", "mean", "median", 10, 20, 30))}
 
     def _fit(self, batch, y):
         if isinstance(self.length, str):

@@ -1,0 +1,358 @@
+"""Hyper-parameter tuning of any pipeline with Optuna and group-aware cross-validation."""
+
+import hashlib
+import time
+from numbers import Integral, Real
+
+import numpy as np
+import optuna
+from joblib import Parallel, delayed
+from sklearn.base import BaseEstimator, MetaEstimatorMixin, _fit_context, clone
+from sklearn.metrics import check_scoring
+from sklearn.model_selection import check_cv
+from sklearn.utils._available_if import available_if
+from sklearn.utils._param_validation import HasMethods, Interval, StrOptions
+from sklearn.utils.metaestimators import _safe_split
+from sklearn.utils.validation import check_is_fitted, indexable
+
+from ._search_space import search_space
+
+__all__ = ["OptunaSearchCV"]
+
+DEFAULT_STORAGE = "sqlite:///sksom-studies.db"
+
+
+def _fit_and_score(estimator, X, y, train, test, scorer, fit_params):
+    X_train, y_train = _safe_split(estimator, X, y, train)
+    X_test, y_test = _safe_split(estimator, X, y, test, train)
+    start = time.perf_counter()
+    estimator.fit(X_train, y_train, **fit_params)
+    fit_time = time.perf_counter() - start
+    return scorer(estimator, X_test, y_test), fit_time
+
+
+def _best_estimator_available(search):
+    return search.refit and hasattr(search, "best_estimator_")
+
+
+def _delegate(method):
+    """A method of the search that forwards to the refitted best estimator."""
+
+    def check(search):
+        check_is_fitted(search, "best_estimator_")
+        return hasattr(search.best_estimator_, method)
+
+    def forward(self, X):
+        return getattr(self.best_estimator_, method)(X)
+
+    forward.__name__ = method
+    forward.__doc__ = f"Call ``{method}`` of the best estimator (needs ``refit=True``)."
+    return available_if(check)(forward)
+
+
+class OptunaSearchCV(MetaEstimatorMixin, BaseEstimator):
+    """Tune any estimator or pipeline with Optuna and cross-validation.
+
+    Each trial draws parameters from the search space, scores them by
+    cross-validation (with ``groups`` for subject-aware splitting) and,
+    fold by fold, lets Optuna's pruner stop trials that fall behind. The best
+    parameters are refitted on all the data.
+
+    Studies persist: by default they live in a SQLite file in the working
+    directory, under a name derived from the estimator and the search space,
+    so running the same search again continues the same study. Any database
+    URL that Optuna accepts works the same way — a PostgreSQL URL lets
+    several machines work on one study at once (see ``docs/tuning.md``).
+
+    Parameters
+    ----------
+    estimator : estimator instance
+        The estimator or pipeline to tune.
+    param_distributions : dict, default=None
+        Overrides and extensions of the search space that the estimators
+        describe themselves (see :func:`search_space`): values are
+        :class:`Int`, :class:`Float`, :class:`Categorical`, a list of choices,
+        or ``None`` to leave a parameter untuned.
+    n_trials : int, default=20
+        Trials to run in this call (a resumed study adds them to its old ones).
+    timeout : float, default=None
+        Stop starting new trials after this many seconds.
+    cv : int, cross-validation generator or iterable, default=5
+        As in sklearn; pass e.g. ``CrossSubjectSplit()`` or ``GroupKFold`` and
+        give ``groups`` to ``fit``.
+    scoring : str or callable, default=None
+        Score to maximise; the estimator's ``score`` by default.
+    storage : str or None, default="sqlite:///sksom-studies.db"
+        Optuna storage URL; ``None`` keeps the study in memory only.
+    study_name : str, default=None
+        Name of the study in the storage; by default derived from the
+        estimator's parameters and the search space, so that the same search
+        resumes and a different one starts afresh.
+    pruner : {"median", "none"} or optuna pruner, default="median"
+        Pruning of poor trials fold by fold; ``"median"`` is Optuna's
+        ``MedianPruner`` with 5 start-up trials.
+    n_jobs : int, default=1
+        Trials run in parallel (threads of one process). For many processes or
+        machines, start several searches on the same storage and study name.
+    cv_n_jobs : int, default=1
+        Folds of one trial run in parallel with joblib (use
+        ``joblib.parallel_config(backend="dask")`` for a cluster). Parallel
+        folds are reported together, so pruning then acts per trial.
+    refit : bool, default=True
+        Refit the best parameters on all data (``best_estimator_``).
+    random_state : int, RandomState instance or None, default=None
+        Seeds Optuna's TPE sampler.
+    verbose : int, default=0
+        1 prints one line per finished trial.
+
+    Attributes
+    ----------
+    study_ : optuna.Study
+        The study, with all its trials (including those of earlier runs).
+    best_params_ : dict
+        Best parameters found.
+    best_score_ : float
+        Their mean cross-validated score.
+    best_estimator_ : estimator
+        The estimator refitted with ``best_params_`` (when ``refit=True``).
+    cv_results_ : dict of ndarray
+        One entry per completed trial (``params``, ``mean_test_score``,
+        ``std_test_score``, ``split{k}_test_score``, ``mean_fit_time``,
+        ``number``), ready for ``pandas.DataFrame(search.cv_results_)``.
+    search_space_ : dict
+        The search space used.
+    n_trials_ : int
+        Trials of the study that completed (all runs).
+
+    Examples
+    --------
+    >>> from sklearn.datasets import load_iris
+    >>> from sklearn.svm import SVC
+    >>> from sksom.model_selection import OptunaSearchCV
+    >>> X, y = load_iris(return_X_y=True)
+    >>> search = OptunaSearchCV(SVC(), n_trials=5, cv=3, storage=None, random_state=0)
+    >>> search.fit(X, y).best_score_ > 0.8
+    True
+    >>> sorted(search.best_params_)
+    ['C', 'gamma']
+    """
+
+    _parameter_constraints = {
+        "estimator": [HasMethods(["fit"])],
+        "param_distributions": [dict, None],
+        "n_trials": [Interval(Integral, 1, None, closed="left")],
+        "timeout": [Interval(Real, 0, None, closed="neither"), None],
+        "cv": ["cv_object"],
+        "scoring": [str, callable, None],
+        "storage": [str, None, HasMethods(["create_new_study"])],
+        "study_name": [str, None],
+        "pruner": [StrOptions({"median", "none"}), HasMethods(["prune"])],
+        "n_jobs": [Integral],
+        "cv_n_jobs": [Integral, None],
+        "refit": ["boolean"],
+        "random_state": ["random_state"],
+        "verbose": ["verbose"],
+    }
+
+    def __init__(
+        self,
+        estimator,
+        param_distributions=None,
+        *,
+        n_trials=20,
+        timeout=None,
+        cv=5,
+        scoring=None,
+        storage=DEFAULT_STORAGE,
+        study_name=None,
+        pruner="median",
+        n_jobs=1,
+        cv_n_jobs=1,
+        refit=True,
+        random_state=None,
+        verbose=0,
+    ):
+        self.estimator = estimator
+        self.param_distributions = param_distributions
+        self.n_trials = n_trials
+        self.timeout = timeout
+        self.cv = cv
+        self.scoring = scoring
+        self.storage = storage
+        self.study_name = study_name
+        self.pruner = pruner
+        self.n_jobs = n_jobs
+        self.cv_n_jobs = cv_n_jobs
+        self.refit = refit
+        self.random_state = random_state
+        self.verbose = verbose
+
+    @_fit_context(prefer_skip_nested_validation=False)
+    def fit(self, X, y=None, *, groups=None, **fit_params):
+        """Run the trials, then refit the best parameters on all of ``X``.
+
+        Parameters
+        ----------
+        X : collection of sequences or array-like
+            Training data, in any form the estimator accepts.
+        y : array-like of shape (n_samples,), default=None
+            Targets.
+        groups : array-like of shape (n_samples,), default=None
+            Group of each sample (the subject) for group-aware splitters.
+        **fit_params : dict
+            Passed to the estimator's ``fit``.
+
+        Returns
+        -------
+        self : OptunaSearchCV
+        """
+        X, y, groups = indexable(X, y, groups)
+        self.search_space_ = search_space(self.estimator, self.param_distributions)
+        if not self.search_space_:
+            raise ValueError(
+                f"Nothing to tune: {type(self.estimator).__name__} describes no search "
+                "space; pass param_distributions."
+            )
+        cv = check_cv(self.cv, y, classifier=_is_classifier(self.estimator))
+        splits = list(cv.split(X, y, groups))
+        scorer = check_scoring(self.estimator, scoring=self.scoring)
+        self.study_ = self._create_study()
+        objective = self._objective(X, y, splits, scorer, fit_params)
+        optuna.logging.set_verbosity(optuna.logging.WARNING)
+        self.study_.optimize(
+            objective,
+            n_trials=self.n_trials,
+            timeout=self.timeout,
+            n_jobs=self.n_jobs,
+            callbacks=[self._report] if self.verbose else None,
+        )
+        completed = self.study_.get_trials(states=(optuna.trial.TrialState.COMPLETE,))
+        if not completed:
+            raise RuntimeError("No trial completed; see the study's failed trials.")
+        self.n_trials_ = len(completed)
+        self.cv_results_ = _cv_results(completed, len(splits))
+        best = self.study_.best_trial
+        self.best_params_ = {
+            name: dim.value_of(best.params, name) for name, dim in self.search_space_.items()
+        }
+        self.best_score_ = best.value
+        if self.refit:
+            self.best_estimator_ = clone(self.estimator).set_params(**self.best_params_)
+            self.best_estimator_.fit(X, y, **fit_params)
+        return self
+
+    def _make_pruner(self):
+        if isinstance(self.pruner, str):
+            if self.pruner == "median":
+                return optuna.pruners.MedianPruner(n_startup_trials=5)
+            return optuna.pruners.NopPruner()
+        return self.pruner
+
+    def _create_study(self):
+        seed = self.random_state
+        if seed is not None and not isinstance(seed, Integral):
+            seed = int(np.random.RandomState(seed).randint(2**31))  # RandomState → a seed
+        return optuna.create_study(
+            storage=self.storage,
+            study_name=self.study_name or self._default_study_name(),
+            direction="maximize",
+            sampler=optuna.samplers.TPESampler(seed=seed),
+            pruner=self._make_pruner(),
+            load_if_exists=True,
+        )
+
+    def _default_study_name(self):
+        description = repr(self.estimator) + repr(sorted(self.search_space_.items()))
+        digest = hashlib.sha1(description.encode()).hexdigest()[:10]
+        return f"{type(self.estimator).__name__}-{digest}"
+
+    def _objective(self, X, y, splits, scorer, fit_params):
+        def objective(trial):
+            params = {name: dim.suggest(trial, name) for name, dim in self.search_space_.items()}
+            trial.set_user_attr("params", _jsonable(params))
+            estimator = clone(self.estimator).set_params(**params)
+            if (self.cv_n_jobs or 1) == 1:
+                results = []
+                for fold, (train, test) in enumerate(splits):
+                    results.append(
+                        _fit_and_score(clone(estimator), X, y, train, test, scorer, fit_params)
+                    )
+                    trial.report(float(np.mean([score for score, _ in results])), fold)
+                    if trial.should_prune():
+                        raise optuna.TrialPruned()
+            else:
+                results = Parallel(n_jobs=self.cv_n_jobs)(
+                    delayed(_fit_and_score)(clone(estimator), X, y, train, test, scorer, fit_params)
+                    for train, test in splits
+                )
+            scores = [float(score) for score, _ in results]
+            trial.set_user_attr("split_scores", scores)
+            trial.set_user_attr("fit_times", [float(t) for _, t in results])
+            return float(np.mean(scores))
+
+        return objective
+
+    def _report(self, study, trial):
+        state = trial.state.name.lower()
+        best = study.best_value if study.best_trial is not None else float("nan")
+        value = "" if trial.value is None else f" score {trial.value:.4f}"
+        print(f"trial {trial.number}: {state}{value} (best {best:.4f}) {trial.user_attrs.get('params')}")
+
+    predict = _delegate("predict")
+    predict_proba = _delegate("predict_proba")
+    decision_function = _delegate("decision_function")
+    transform = _delegate("transform")
+
+    @available_if(_best_estimator_available)
+    def score(self, X, y=None):
+        """Score of the best estimator on ``X``, with the search's scoring."""
+        scorer = check_scoring(self.best_estimator_, scoring=self.scoring)
+        return scorer(self.best_estimator_, X, y)
+
+    @property
+    def classes_(self):
+        check_is_fitted(self, "best_estimator_")
+        return self.best_estimator_.classes_
+
+    def __sklearn_tags__(self):
+        tags = super().__sklearn_tags__()
+        tags.estimator_type = _estimator_type(self.estimator)
+        return tags
+
+
+def _is_classifier(estimator):
+    return _estimator_type(estimator) == "classifier"
+
+
+def _estimator_type(estimator):
+    try:
+        return estimator.__sklearn_tags__().estimator_type
+    except AttributeError:
+        return None
+
+
+def _jsonable(params):
+    """Parameters as values Optuna's storage can keep (estimators become their repr)."""
+    return {
+        name: value if value is None or isinstance(value, (bool, int, float, str)) else repr(value)
+        for name, value in params.items()
+    }
+
+
+def _cv_results(trials, n_splits):
+    results = {
+        "number": np.array([t.number for t in trials]),
+        "params": [t.user_attrs["params"] for t in trials],
+        "mean_test_score": np.array([t.value for t in trials]),
+        "std_test_score": np.array([np.std(t.user_attrs["split_scores"]) for t in trials]),
+        "mean_fit_time": np.array([np.mean(t.user_attrs["fit_times"]) for t in trials]),
+    }
+    for k in range(n_splits):
+        results[f"split{k}_test_score"] = np.array(
+            [t.user_attrs["split_scores"][k] for t in trials]
+        )
+    for name in sorted({n for t in trials for n in t.user_attrs["params"]}):
+        results[f"param_{name}"] = np.array(
+            [t.user_attrs["params"].get(name) for t in trials], dtype=object
+        )
+    return results
