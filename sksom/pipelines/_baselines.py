@@ -1,0 +1,75 @@
+"""SVM baselines on the same preprocessing as the hierarchy."""
+
+from sklearn.pipeline import FeatureUnion, Pipeline
+from sklearn.preprocessing import StandardScaler
+from sklearn.svm import SVC, LinearSVC
+
+from ..features import TemporalPyramid, TemporalResampler
+from ._preprocessing import make_preprocessing
+
+__all__ = ["make_svm_baseline"]
+
+
+def make_svm_baseline(
+    *,
+    kernel="rbf",
+    n_frames=20,
+    pyramid=3,
+    C=None,
+    dynamics=(0, 1),
+    random_state=None,
+    **preprocessing,
+):
+    """A fixed-length featuriser and an SVM, after the hierarchy's preprocessing.
+
+    Every sequence is resampled to ``n_frames`` frames (and, with ``pyramid``,
+    summarised by a temporal pyramid of means and velocities); the features
+    are standardised and fed to an SVM. The preprocessing steps are those of
+    :func:`make_preprocessing`, so the baseline sees what the maps see.
+
+    Parameters
+    ----------
+    kernel : {"rbf", "linear"}, default="rbf"
+        ``SVC(kernel="rbf")`` or ``LinearSVC``.
+    n_frames : int, default=20
+        Frames of the temporal resampling.
+    pyramid : int or None, default=3
+        Levels of the temporal pyramid added to the resampled frames; ``None``
+        for resampling alone.
+    C : float, default=None
+        Regularisation; 10 for the RBF kernel and 0.001 for the linear one by
+        default (measured on MSR-Action3D across subjects, with standardised
+        features).
+    dynamics : tuple of int, default=(0, 1)
+        Orders of dynamics of the preprocessing.
+    random_state : int, RandomState instance or None, default=None
+        Seeds ``LinearSVC``'s coordinate descent.
+    **preprocessing
+        Other options of :func:`make_preprocessing`.
+
+    Returns
+    -------
+    pipeline : sklearn.pipeline.Pipeline
+
+    Examples
+    --------
+    >>> from sksom.pipelines import make_svm_baseline
+    >>> [name for name, _ in make_svm_baseline(kernel="linear").steps][-3:]
+    ['features', 'standardize', 'svm']
+    """
+    if kernel not in ("rbf", "linear"):
+        raise ValueError(f"kernel must be 'rbf' or 'linear', got {kernel!r}.")
+    featurisers = [("resample", TemporalResampler(n_frames=n_frames))]
+    if pyramid:
+        featurisers.append(("pyramid", TemporalPyramid(levels=pyramid)))
+    if kernel == "rbf":
+        svm = SVC(C=10.0 if C is None else C, random_state=random_state)
+    else:
+        svm = LinearSVC(C=1e-3 if C is None else C, max_iter=5000, random_state=random_state)
+    steps = make_preprocessing(dynamics=dynamics, **preprocessing)
+    steps += [
+        ("features", FeatureUnion(featurisers)),
+        ("standardize", StandardScaler()),
+        ("svm", svm),
+    ]
+    return Pipeline(steps)

@@ -1,0 +1,93 @@
+"""The preprocessing chain shared by the hierarchy and the baselines."""
+
+from sklearn.preprocessing import StandardScaler
+
+from ..preprocessing import (
+    DynamicsAugmenter,
+    EgoCentricTransformer,
+    FrameFlattener,
+    FrameWise,
+    JointSelector,
+    LinkScaler,
+    LostTrackingInterpolator,
+)
+
+__all__ = ["make_preprocessing"]
+
+
+def make_preprocessing(
+    *,
+    layout="msr_action3d",
+    clean=True,
+    ego="robust",
+    per_sequence=True,
+    link_scaling=True,
+    joints=None,
+    n_joints=None,
+    dynamics=(0, 1, 2),
+    smoothing=None,
+    standardize=True,
+):
+    """The steps from raw skeletons to standardised feature frames.
+
+    Returns ``(name, transformer)`` pairs in the order of the thesis's
+    preprocessing layer — repair lost tracking, ego-centred coordinates,
+    link-length scaling, attention, dynamics — then flattening and
+    frame-wise standardisation. Both :func:`make_action_pipeline` and
+    :func:`make_svm_baseline` start with these steps, so that models
+    compared are given the same features.
+
+    Parameters
+    ----------
+    layout : str or SkeletonLayout, default="msr_action3d"
+        Layout of the raw skeletons.
+    clean : bool, default=True
+        Interpolate lost-tracking (all-zero) frames.
+    ego : {"robust", "thesis"} or None, default="robust"
+        Definition of the ego-centred frame; ``None`` keeps sensor coordinates.
+    per_sequence : bool, default=True
+        Fix the ego frame once per sequence (from averaged reference joints)
+        instead of per frame. A per-frame frame turns with the torso, which
+        hides bending and twisting actions; a per-sequence frame removes the
+        camera's viewpoint but keeps the body's own motion.
+    link_scaling : bool, default=True
+        Rescale every bone to the training subjects' mean length.
+    joints : str, list or None, default=None
+        Attention: joints or groups to keep (e.g. ``"arms"``); ``None`` keeps all
+        unless ``n_joints`` is given.
+    n_joints : int, default=None
+        Attention by motion energy: keep the ``n_joints`` joints that move most
+        in the training data.
+    dynamics : tuple of int, default=(0, 1, 2)
+        Orders to keep: positions (0), velocities (1), accelerations (2).
+    smoothing : int, default=None
+        Savitzky-Golay window (frames) applied before differencing.
+    standardize : bool, default=True
+        Standardise every feature over all training frames.
+
+    Returns
+    -------
+    steps : list of (str, transformer)
+
+    Examples
+    --------
+    >>> from sksom.pipelines import make_preprocessing
+    >>> [name for name, _ in make_preprocessing(joints="arms", dynamics=(0, 1))]
+    ['clean', 'ego', 'links', 'attention', 'dynamics', 'flatten', 'scale']
+    """
+    steps = []
+    if clean:
+        steps.append(("clean", LostTrackingInterpolator(layout=layout)))
+    if ego is not None:
+        steps.append(
+            ("ego", EgoCentricTransformer(layout=layout, method=ego, per_sequence=per_sequence))
+        )
+    if link_scaling:
+        steps.append(("links", LinkScaler(layout=layout)))
+    if joints is not None or n_joints is not None:
+        steps.append(("attention", JointSelector(layout=layout, joints=joints, n_joints=n_joints)))
+    steps.append(("dynamics", DynamicsAugmenter(orders=tuple(dynamics), window_length=smoothing)))
+    steps.append(("flatten", FrameFlattener()))
+    if standardize:
+        steps.append(("scale", FrameWise(StandardScaler())))
+    return steps

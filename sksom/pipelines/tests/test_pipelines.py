@@ -1,0 +1,84 @@
+import pickle
+
+import numpy as np
+import pytest
+from sklearn.base import clone
+from sklearn.model_selection import cross_val_score
+
+from sksom.datasets import make_skeleton_actions
+from sksom.model_selection import CrossSubjectSplit, search_space
+from sksom.pipelines import make_action_pipeline, make_preprocessing, make_svm_baseline
+
+
+@pytest.fixture(scope="module")
+def generated():
+    data = make_skeleton_actions(n_subjects=4, n_repetitions=2, random_state=0)
+    return data.sequences, data.target, data.subject
+
+
+def _chance(y):
+    return 1.0 / len(np.unique(y))
+
+
+def test_preprocessing_steps_follow_the_options():
+    names = [name for name, _ in make_preprocessing()]
+    assert names == ["clean", "ego", "links", "dynamics", "flatten", "scale"]
+    minimal = make_preprocessing(clean=False, ego=None, link_scaling=False, standardize=False)
+    assert [name for name, _ in minimal] == ["dynamics", "flatten"]
+    attention = dict(make_preprocessing(n_joints=5))["attention"]
+    assert attention.n_joints == 5
+
+
+def test_every_stage_parameter_is_reachable_for_tuning():
+    pipe = make_action_pipeline(random_state=0)
+    assert {"encode__length", "label__learning_rate"} <= set(search_space(pipe))
+    pipe.set_params(first__n_rows=7, encode__length="median", label__method="vote")
+    params = pipe.get_params()
+    assert (params["first__n_rows"], params["encode__length"]) == (7, "median")
+    assert params["label__method"] == "vote"
+
+
+def test_hierarchy_recognises_unseen_subjects_well_above_chance(generated):
+    X, y, subjects = generated
+    scores = cross_val_score(
+        make_action_pipeline(random_state=0), X, y, groups=subjects,
+        cv=CrossSubjectSplit(train_subjects=(1, 3)),
+    )  # fmt: skip
+    assert scores.mean() > 3 * _chance(y)
+
+
+def test_svm_baselines_beat_chance_across_subjects(generated):
+    X, y, subjects = generated
+    for kernel in ("rbf", "linear"):
+        scores = cross_val_score(
+            make_svm_baseline(kernel=kernel), X, y, groups=subjects,
+            cv=CrossSubjectSplit(train_subjects=(1, 3)),
+        )  # fmt: skip
+        assert scores.mean() > 3 * _chance(y), kernel
+
+
+def test_semi_supervised_hierarchy_learns_from_a_share_of_labels(generated):
+    X, y, _ = generated
+    y_partly = y.copy()
+    rng = np.random.default_rng(0)
+    y_partly[rng.uniform(size=len(y)) < 0.3] = -1
+    pipe = make_action_pipeline(random_state=0).fit(X, y_partly)
+    assert set(pipe.classes_) == set(np.unique(y))
+    labelled = y_partly != -1
+    assert np.mean(pipe.predict([X[i] for i in np.flatnonzero(~labelled)]) == y[~labelled]) > 3 * _chance(y)
+
+
+def test_fitted_hierarchy_survives_clone_and_pickle(generated):
+    X, y, _ = generated
+    pipe = make_action_pipeline(random_state=0).fit(X, y)
+    restored = pickle.loads(pickle.dumps(pipe))
+    np.testing.assert_array_equal(restored.predict(X[:10]), pipe.predict(X[:10]))
+    fresh = clone(pipe).fit(X, y)
+    np.testing.assert_array_equal(fresh.predict(X[:10]), pipe.predict(X[:10]))
+
+
+def test_unknown_map_kind_is_a_clear_error():
+    with pytest.raises(ValueError, match="Unknown map kind 'kohonen'"):
+        make_action_pipeline(first="kohonen")
+    with pytest.raises(ValueError, match="kernel must be"):
+        make_svm_baseline(kernel="poly")
