@@ -121,6 +121,26 @@ class _BaseSequenceFitTransform(SequenceEstimatorMixin, TransformerMixin, BaseEs
         self._fit(batch, y)
         return self
 
+    @_fit_context(prefer_skip_nested_validation=True)
+    def fit_transform(self, X, y=None):
+        """Fit on a collection of sequences and transform it, validating it once.
+
+        Parameters
+        ----------
+        X : list of array-like of shape (T_i, ...), or ndarray
+            Training sequences (any form of the sequence contract).
+        y : None
+            Ignored.
+
+        Returns
+        -------
+        Xt : list of ndarray, or ndarray
+            The transformed collection (see the subclass).
+        """
+        batch = self._validate_sequences(X, reset=True)
+        self._fit(batch, y)
+        return self._output(batch)
+
     def transform(self, X):
         """Transform a collection of sequences.
 

@@ -6,14 +6,14 @@ from ..hierarchy import MapLabelClassifier, OrderedVectorEncoder
 from ..maps import SOMTransformer
 from ._preprocessing import make_preprocessing
 
-__all__ = ["make_action_pipeline"]
+__all__ = ["MAP_KINDS", "make_action_pipeline"]
 
-_MAP_KINDS = ("som",)
+MAP_KINDS = ("som",)
 
 
 def _make_map(kind, shape, output, n_epochs, random_state):
-    if kind not in _MAP_KINDS:
-        raise ValueError(f"Unknown map kind {kind!r}; choose one of {', '.join(_MAP_KINDS)}.")
+    if kind not in MAP_KINDS:
+        raise ValueError(f"Unknown map kind {kind!r}; choose one of {', '.join(MAP_KINDS)}.")
     n_rows, n_columns = shape
     return SOMTransformer(
         n_rows,

@@ -19,7 +19,7 @@ def make_preprocessing(
     *,
     layout="msr_action3d",
     clean=True,
-    ego="robust",
+    ego="thesis",
     per_sequence=True,
     link_scaling=True,
     joints=None,
@@ -43,8 +43,9 @@ def make_preprocessing(
         Layout of the raw skeletons.
     clean : bool, default=True
         Interpolate lost-tracking (all-zero) frames.
-    ego : {"robust", "thesis"} or None, default="robust"
+    ego : {"thesis", "robust"} or None, default="thesis"
         Definition of the ego-centred frame; ``None`` keeps sensor coordinates.
+        See ``docs/preprocessing.md`` for the measurements behind the default.
     per_sequence : bool, default=True
         Fix the ego frame once per sequence (from averaged reference joints)
         instead of per frame. A per-frame frame turns with the torso, which
@@ -61,7 +62,8 @@ def make_preprocessing(
     dynamics : tuple of int, default=(0, 1, 2)
         Orders to keep: positions (0), velocities (1), accelerations (2).
     smoothing : int, default=None
-        Savitzky-Golay window (frames) applied before differencing.
+        Savitzky-Golay window (frames): positions and derivatives then come from
+        a local polynomial fit instead of plain differences.
     standardize : bool, default=True
         Standardise every feature over all training frames.
 

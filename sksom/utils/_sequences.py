@@ -190,7 +190,7 @@ def _as_float_sequence(seq, i):
     return arr
 
 
-def _check_frames(sequences, frame_shape, min_frames, ensure_finite, ensure_frame_ndim):
+def _check_frames(sequences, frame_shape, min_frames, ensure_frame_ndim):
     expected = sequences[0].shape[1:] if frame_shape is None else tuple(frame_shape)
     for i, seq in enumerate(sequences):
         if seq.shape[1:] != expected:
@@ -208,9 +208,14 @@ def _check_frames(sequences, frame_shape, min_frames, ensure_finite, ensure_fram
             f"Frames have shape {expected}, but this estimator needs frames of shape "
             f"{wanted}."
         )
-    if ensure_finite:
-        for i, seq in enumerate(sequences):
-            _check_finite_sequence(seq, i)
+
+
+def _check_finite_batch(batch):
+    """One pass over all frames; only on failure, find the sequences to name."""
+    if np.isfinite(batch.frames).all():
+        return
+    for i in range(batch.n_sequences):
+        _check_finite_sequence(batch.sequence(i), i)
 
 
 def _check_finite_sequence(seq, i):
@@ -479,9 +484,11 @@ def as_sequence_batch(
                 )
         offsets = np.arange(table.shape[0] + 1, dtype=np.int64)
         return SequenceBatch(table, offsets, "table")
-    _check_frames(collected, frame_shape, min_frames, ensure_finite, ensure_frame_ndim)
-    frames, offsets = pack_sequences(collected)
-    return SequenceBatch(frames, offsets, kind)
+    _check_frames(collected, frame_shape, min_frames, ensure_frame_ndim)
+    batch = SequenceBatch(*pack_sequences(collected), kind)
+    if ensure_finite:
+        _check_finite_batch(batch)
+    return batch
 
 
 def check_sequences(X, **kwargs):

@@ -1,0 +1,97 @@
+"""Figures of docs/preprocessing.md: the ego-centred frame and the dynamics.
+
+Run::
+
+    SKSOM_DATA=/work/shared/data /work/venv/bin/python examples/plot_preprocessing.py
+
+Writes ``docs/images/preprocessing_ego.png`` and
+``docs/images/preprocessing_dynamics.png``. Needs the real MSR-Action3D data.
+"""
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from scipy.spatial.transform import Rotation  # noqa: E402
+
+from sksom.datasets import load_msr_action3d  # noqa: E402
+from sksom.preprocessing import DynamicsAugmenter, EgoCentricTransformer  # noqa: E402
+
+IMAGES = Path(__file__).resolve().parents[1] / "docs" / "images"
+COLOURS = ["tab:blue", "tab:orange", "tab:green"]
+
+
+def draw_skeleton(ax, frame, layout, colour, label):
+    for parent, child in layout.bones:
+        ax.plot(*frame[[parent, child]].T, color=colour, lw=2)
+    ax.scatter(*frame.T, color=colour, s=8, label=label)
+
+
+def plot_ego(data):
+    """Three actors' first frames in the sensor's frame and in the two ego frames."""
+    chosen = [np.flatnonzero(data.subject == s)[0] for s in (1, 5, 8)]
+    frames = [data.sequences[i][:1] for i in chosen]
+    # The third actor as seen by a sensor standing elsewhere (turned 50° about the vertical).
+    turn = Rotation.from_euler("y", 50, degrees=True).as_matrix()
+    frames[2] = frames[2] @ turn.T + np.array([0.8, 0.0, 0.5])
+    labels = [f"subject {data.subject[i]}" for i in chosen]
+    labels[2] += ", sensor moved"
+    robust = EgoCentricTransformer(method="robust").fit_transform(frames)
+    thesis = EgoCentricTransformer(method="thesis").fit_transform(frames)
+    views = [
+        ("sensor frame (x, z depth, y up)", frames, (0, 2, 1)),
+        ("ego frame, robust", robust, (0, 1, 2)),
+        ("ego frame, thesis (default)", thesis, (0, 1, 2)),
+    ]
+    fig = plt.figure(figsize=(13, 4.6))
+    for k, (title, shown, order) in enumerate(views):
+        ax = fig.add_subplot(1, 3, k + 1, projection="3d")
+        for frame, colour, label in zip(shown, COLOURS, labels):
+            draw_skeleton(ax, frame[0][:, order], data.layout, colour, label)
+        ax.set_title(title)
+        names = "xzy" if k == 0 else "XYZ"
+        ax.set_xlabel(names[0]), ax.set_ylabel(names[1]), ax.set_zlabel(names[2])
+        ax.set_box_aspect(np.ptp(np.concatenate([f[0][:, order] for f in shown]), axis=0))
+        ax.view_init(elev=15, azim=-60)
+        ax.tick_params(labelsize=7)
+    fig.axes[0].legend(loc="upper left", fontsize=8)
+    fig.suptitle("MSR-Action3D, action 1 (high arm wave), first frame of three actors")
+    fig.tight_layout()
+    fig.savefig(IMAGES / "preprocessing_ego.png", dpi=110)
+
+
+def plot_dynamics(data):
+    """Height of the left hand in the ego frame, its velocity and acceleration."""
+    sequence = data.sequences[0]
+    hand = data.layout.index("left_hand")
+    ego = EgoCentricTransformer().fit_transform([sequence])
+    options = [
+        ("central differences", {}),
+        ("Savitzky-Golay, window 7", {"window_length": 7, "polyorder": 2}),
+    ]
+    fig, axes = plt.subplots(3, 1, figsize=(8, 6.5), sharex=True)
+    t = np.arange(len(sequence)) / data.frame_rate
+    for name, kwargs in options:
+        out = DynamicsAugmenter(frame_rate=data.frame_rate, **kwargs).fit_transform(ego)[0]
+        for row, (ax, unit) in enumerate(zip(axes, ("m", "m/s", "m/s²"))):
+            ax.plot(t, out[:, hand, 3 * row + 2], label=name)
+            ax.set_ylabel(f"{('z', 'vz', 'az')[row]} ({unit})")
+    axes[0].legend(fontsize=8)
+    axes[-1].set_xlabel("time (s)")
+    fig.suptitle("Left hand height in the ego frame and its dynamics (a01_s01_e01)")
+    fig.tight_layout()
+    fig.savefig(IMAGES / "preprocessing_dynamics.png", dpi=110)
+
+
+def main():
+    data = load_msr_action3d(actions=[1])
+    IMAGES.mkdir(parents=True, exist_ok=True)
+    plot_ego(data)
+    plot_dynamics(data)
+
+
+if __name__ == "__main__":
+    main()

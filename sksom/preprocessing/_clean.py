@@ -1,0 +1,110 @@
+"""Repair of frames where the sensor lost track of the body."""
+
+import numpy as np
+from sklearn.utils._param_validation import StrOptions
+
+from ..base import BaseSequenceTransformer
+from ._common import LAYOUT_CONSTRAINT, SameFeatureNamesMixin, nearest_good_frame
+
+__all__ = ["LostTrackingInterpolator", "lost_frame_mask"]
+
+
+def lost_frame_mask(frames):
+    """Frames whose values are all zero or that hold any NaN / inf.
+
+    Depth sensors write a frame of zeros when they lose the person; NaN and
+    inf come from failed conversions. Either way the whole frame is unusable.
+    """
+    flat = frames.reshape(frames.shape[0], -1)
+    return ~np.isfinite(flat).all(axis=1) | ~flat.any(axis=1)
+
+
+class LostTrackingInterpolator(SameFeatureNamesMixin, BaseSequenceTransformer):
+    """Replace lost-tracking frames by interpolation from the good frames around them.
+
+    A frame is *lost* when all its values are zero (what depth sensors record
+    when they lose the person) or when any value is NaN or inf. Each lost
+    frame is rebuilt from the nearest good frames of its own sequence, never
+    from a neighbouring sequence: linearly between the good frames before and
+    after it, or by copying the nearest good frame (``method="nearest"``, and
+    always at the ends of a sequence, where there is only one side).
+
+    Works on any frames: raw skeletons ``(T, J, 3)`` or feature frames
+    ``(T, F)``. Put it first in a pipeline, before any step that computes
+    with the joint positions.
+
+    Parameters
+    ----------
+    method : {"linear", "nearest"}, default="linear"
+        How lost frames inside a sequence are filled.
+    layout : str or SkeletonLayout, default="msr_action3d"
+        Only names the output features of skeleton frames (``left_hand_x``);
+        feature frames ``(T, F)`` ignore it. As the first step of a pipeline,
+        it names the features for all later steps.
+
+    Attributes
+    ----------
+    n_features_in_ : int
+        Number of values of a frame.
+    frame_shape_in_ : tuple of int
+        Shape of a frame seen in ``fit``.
+
+    Raises
+    ------
+    ValueError
+        In ``transform``, naming every sequence that has no good frame at all.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from sksom.preprocessing import LostTrackingInterpolator
+    >>> seq = np.array([[1.0, 1.0], [0.0, 0.0], [np.nan, 2.0], [4.0, 4.0]])
+    >>> LostTrackingInterpolator().fit_transform([seq])[0]
+    array([[1., 1.],
+           [2., 2.],
+           [3., 3.],
+           [4., 4.]])
+    """
+
+    _ensure_finite = False
+
+    _parameter_constraints = {
+        "method": [StrOptions({"linear", "nearest"})],
+        "layout": LAYOUT_CONSTRAINT,
+    }
+
+    def __init__(self, *, method="linear", layout="msr_action3d"):
+        self.method = method
+        self.layout = layout
+
+    def _transform(self, batch):
+        frames = batch.frames
+        lost = lost_frame_mask(frames)
+        if not lost.any():
+            return batch.with_frames(frames.copy())
+        previous, following, nearest = nearest_good_frame(~lost, batch.offsets)
+        hopeless = np.unique(batch.sequence_index[nearest < 0])
+        if hopeless.size:
+            shown = ", ".join(map(str, hopeless[:10])) + (", ..." if hopeless.size > 10 else "")
+            raise ValueError(
+                f"{type(self).__name__}: sequence(s) {shown} have no good frame (every "
+                "frame is all-zero or non-finite); drop them before cleaning."
+            )
+        repaired = frames.copy()
+        repaired[lost] = frames[nearest[lost]]
+        if self.method == "linear":
+            inside = np.flatnonzero(lost & (previous >= 0) & (following >= 0))
+            repaired[inside] = _interpolate(frames, previous[inside], following[inside], inside)
+        return batch.with_frames(repaired)
+
+    def __sklearn_tags__(self):
+        tags = super().__sklearn_tags__()
+        tags.input_tags.allow_nan = True
+        return tags
+
+
+def _interpolate(frames, before, after, at):
+    """Frames at positions ``at``, linear between the frames ``before`` and ``after``."""
+    weight = ((at - before) / (after - before)).astype(frames.dtype)
+    weight = weight.reshape((-1,) + (1,) * (frames.ndim - 1))
+    return (1 - weight) * frames[before] + weight * frames[after]

@@ -1,0 +1,49 @@
+"""Flattening of multi-dimensional frames into feature vectors."""
+
+import numpy as np
+
+from ..base import BaseSequenceTransformer
+from ._common import LAYOUT_CONSTRAINT, SameFeatureNamesMixin
+
+__all__ = ["FrameFlattener"]
+
+
+class FrameFlattener(SameFeatureNamesMixin, BaseSequenceTransformer):
+    """Flatten every frame ``(J, C)`` into a feature vector ``(J * C,)``, joint by joint.
+
+    sksom's maps flatten trailing frame dimensions themselves; this step is
+    for scikit-learn's 2D transformers inside :class:`FrameWise` and for
+    readable feature names (``left_hand_x``, ``left_hand_vx``, ...).
+
+    Parameters
+    ----------
+    layout : str or SkeletonLayout, default=None
+        Names the joints when the step is used on its own; in a pipeline the
+        names come from the previous step.
+
+    Attributes
+    ----------
+    n_features_in_ : int
+        Number of values of a frame.
+    frame_shape_in_ : tuple of int
+        Shape of an input frame.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from sksom.preprocessing import FrameFlattener
+    >>> flat = FrameFlattener(layout="msr_action3d").fit([np.zeros((4, 20, 3))])
+    >>> flat.transform([np.zeros((4, 20, 3))])[0].shape
+    (4, 60)
+    >>> flat.get_feature_names_out()[:4].tolist()
+    ['right_shoulder_x', 'right_shoulder_y', 'right_shoulder_z', 'left_shoulder_x']
+    """
+
+    _parameter_constraints = {"layout": [*LAYOUT_CONSTRAINT, None]}
+
+    def __init__(self, *, layout=None):
+        self.layout = layout
+
+    def _transform(self, batch):
+        # A copy: the frames may be the caller's own array.
+        return batch.with_frames(np.array(batch.flat_frames))

@@ -1,0 +1,91 @@
+"""Frame-wise application of a scikit-learn transformer to sequences."""
+
+import numpy as np
+from sklearn.base import clone
+from sklearn.utils import get_tags
+from sklearn.utils._param_validation import HasMethods
+from sklearn.utils.validation import check_is_fitted
+
+from ..base import BaseSequenceTransformer
+from ._common import frame_feature_names
+
+__all__ = ["FrameWise"]
+
+
+class FrameWise(BaseSequenceTransformer):
+    """Lift a 2D scikit-learn transformer to collections of sequences.
+
+    ``fit`` fits a clone of ``estimator`` on all training frames at once (each
+    frame flattened to one row); ``transform`` applies it to every frame of
+    every sequence. Use it to standardise (``StandardScaler``) or reduce
+    (``PCA``) features before a map, so that the statistics come from the
+    training frames only.
+
+    The inner estimator is fitted without labels: sksom's targets belong to
+    whole sequences, not to frames, so supervised transformers do not apply.
+
+    Parameters
+    ----------
+    estimator : estimator object
+        A transformer with ``fit`` and ``transform`` on 2D arrays; it is cloned.
+
+    Attributes
+    ----------
+    estimator_ : estimator object
+        The fitted clone of ``estimator``.
+    n_features_in_ : int
+        Number of values of an input frame.
+    frame_shape_in_ : tuple of int
+        Shape of an input frame; the output frames are always flat
+        ``(n_features_out,)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from sklearn.preprocessing import StandardScaler
+    >>> from sksom.preprocessing import FrameWise
+    >>> X = [np.array([[0.0], [2.0]]), np.array([[4.0]])]
+    >>> scaled = FrameWise(StandardScaler()).fit_transform(X)
+    >>> [s.ravel().round(3).tolist() for s in scaled]
+    [[-1.225, 0.0], [1.225]]
+    """
+
+    _parameter_constraints = {"estimator": [HasMethods(["fit", "transform"])]}
+
+    def __init__(self, estimator):
+        self.estimator = estimator
+
+    @property
+    def _ensure_finite(self):
+        return not get_tags(self.estimator).input_tags.allow_nan
+
+    def _fit(self, batch, y):
+        self.estimator_ = clone(self.estimator).fit(batch.flat_frames)
+
+    def _transform(self, batch):
+        transformed = self.estimator_.transform(batch.flat_frames)
+        return batch.with_frames(np.asarray(transformed))
+
+    def get_feature_names_out(self, input_features=None):
+        """Names of the output features, as the inner estimator gives them.
+
+        Parameters
+        ----------
+        input_features : array-like of str, default=None
+            Names of the flattened input features; by default those seen in
+            ``fit`` or ``x0, x1, ...``.
+
+        Returns
+        -------
+        feature_names_out : ndarray of str
+        """
+        check_is_fitted(self)
+        names = frame_feature_names(self, input_features).ravel()
+        return self.estimator_.get_feature_names_out(names)
+
+    def __sklearn_tags__(self):
+        tags = super().__sklearn_tags__()
+        inner = get_tags(self.estimator)
+        tags.input_tags.allow_nan = inner.input_tags.allow_nan
+        tags.transformer_tags.preserves_dtype = inner.transformer_tags.preserves_dtype
+        return tags

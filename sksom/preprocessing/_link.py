@@ -1,0 +1,116 @@
+"""Rescaling of the skeleton's links (bones) to standard lengths."""
+
+import numpy as np
+
+from ..base import BaseSequenceTransformer, SkeletonMixin
+from ._common import LAYOUT_CONSTRAINT, SameFeatureNamesMixin, row_norms
+
+__all__ = ["LinkScaler"]
+
+
+def bone_paths(layout):
+    """Matrix ``(n_joints, n_bones)``: 1 where the bone lies on the path root -> joint."""
+    bones = layout.bones
+    bone_of_child = {int(child): b for b, (_, child) in enumerate(bones)}
+    paths = np.zeros((layout.n_joints, len(bones)))
+    for joint in range(layout.n_joints):
+        node = joint
+        while node in bone_of_child:
+            paths[joint, bone_of_child[node]] = 1.0
+            node = layout.parents[node]
+    return paths
+
+
+class LinkScaler(SameFeatureNamesMixin, SkeletonMixin, BaseSequenceTransformer):
+    """Give every bone a standard length while keeping its direction.
+
+    Walking the kinematic tree from the root to the leaves, each joint is
+    placed at its (already placed) parent plus the bone's unit direction
+    times the bone's standard length; the root joint stays where it is. This
+    is the thesis's link scaling: it removes the differences between tall and
+    short actors (and the frame-to-frame jitter of the measured bone
+    lengths) and keeps the posture. A bone of length zero (child on its
+    parent, e.g. in an all-zero frame) has no direction; it stays of length
+    zero, so the output never holds NaN.
+
+    Parameters
+    ----------
+    layout : str or SkeletonLayout, default="msr_action3d"
+        Skeleton layout of the frames; its ``bones`` are walked root to leaves.
+    lengths : array-like of shape (n_bones,), default=None
+        Standard bone lengths in the order of ``layout.bones``. By default
+        they are learned in ``fit``: the mean length of every bone over the
+        training frames (frames where the bone has length zero do not count).
+
+    Attributes
+    ----------
+    lengths_ : ndarray of shape (n_bones,)
+        Standard length of each bone of ``layout.bones``.
+    bone_names_ : list of str
+        ``"parent-child"`` name of each bone.
+    n_features_in_ : int
+        Number of values of a frame.
+    frame_shape_in_ : tuple of int
+        ``(n_joints, n_coords)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from sksom.preprocessing import LinkScaler
+    >>> from sksom.skeleton import SkeletonLayout
+    >>> arm = SkeletonLayout("arm", ["shoulder", "elbow", "hand"], [None, 0, 1],
+    ...                      roles={"origin": "shoulder"})
+    >>> long_arm = np.array([[[0.0, 0, 0], [3, 0, 0], [3, 4, 0]]])
+    >>> LinkScaler(layout=arm, lengths=[1.0, 1.0]).fit_transform([long_arm])[0][0]
+    array([[0., 0., 0.],
+           [1., 0., 0.],
+           [1., 1., 0.]])
+    """
+
+    _parameter_constraints = {
+        "layout": LAYOUT_CONSTRAINT,
+        "lengths": ["array-like", None],
+    }
+
+    def __init__(self, *, layout="msr_action3d", lengths=None):
+        self.layout = layout
+        self.lengths = lengths
+
+    def _fit(self, batch, y):
+        layout = self._resolve_layout(batch)
+        n_bones = len(layout.bones)
+        if self.lengths is None:
+            measured = row_norms(_bone_vectors(batch.frames, layout.bones))
+            counted = (measured > 0).sum(axis=0)
+            total = measured.sum(axis=0, dtype=np.float64)
+            self.lengths_ = np.divide(total, counted, out=np.zeros(n_bones), where=counted > 0)
+        else:
+            lengths = np.asarray(self.lengths, dtype=np.float64)
+            if lengths.shape != (n_bones,) or not np.all(np.isfinite(lengths) & (lengths >= 0)):
+                raise ValueError(
+                    f"lengths must be {n_bones} finite non-negative bone lengths in the "
+                    f"order of layout {layout.name!r}'s bones; got shape {lengths.shape}."
+                )
+            self.lengths_ = lengths
+        self.bone_names_ = layout.bone_names
+
+    def _transform(self, batch):
+        layout = self._resolve_layout(batch)
+        frames = batch.frames
+        # In-place steps: fresh arrays of all frames cost more than the arithmetic.
+        vectors = _bone_vectors(frames, layout.bones)
+        norms = row_norms(vectors)
+        lengths = np.broadcast_to(self.lengths_.astype(frames.dtype), norms.shape)
+        stretch = np.divide(lengths, norms, out=np.zeros_like(norms), where=norms > 0)
+        vectors *= stretch[..., None]
+        placed = np.matmul(bone_paths(layout).astype(frames.dtype), vectors)
+        placed += frames[:, [layout.root]]
+        return batch.with_frames(placed)
+
+
+
+def _bone_vectors(frames, bones):
+    # np.take is several times faster than fancy indexing along axis 1.
+    vectors = np.take(frames, bones[:, 1], axis=1)
+    vectors -= np.take(frames, bones[:, 0], axis=1)
+    return vectors

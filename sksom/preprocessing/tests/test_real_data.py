@@ -1,0 +1,67 @@
+"""Properties of the preprocessing layer on the real MSR-Action3D skeletons."""
+
+import os
+
+import numpy as np
+import pytest
+
+from sksom.preprocessing import EgoCentricTransformer, LinkScaler, LostTrackingInterpolator
+from sksom.preprocessing._clean import lost_frame_mask
+
+from ._bodies import MSR, moved, random_rigid_motion
+from .test_common import full_chain
+
+pytestmark = pytest.mark.skipif(
+    not os.environ.get("SKSOM_DATA"),
+    reason="real-data test: set SKSOM_DATA to the folder that contains msr_action3d/",
+)
+
+
+@pytest.fixture(scope="module")
+def bend_with_lost_frames():
+    from sksom.datasets import load_msr_action3d
+
+    return load_msr_action3d(actions=[13], lost_tracking="keep")
+
+
+@pytest.fixture(scope="module")
+def clean_sequences(bend_with_lost_frames):
+    return LostTrackingInterpolator().fit_transform(bend_with_lost_frames.sequences)
+
+
+def test_cleaner_repairs_every_lost_frame_and_keeps_the_good_ones(
+    bend_with_lost_frames, clean_sequences
+):
+    assert bend_with_lost_frames.lost_frames.sum() > 0
+    for raw, clean in zip(bend_with_lost_frames.sequences, clean_sequences):
+        lost = lost_frame_mask(raw)
+        assert not lost_frame_mask(clean).any()
+        np.testing.assert_array_equal(clean[~lost], raw[~lost])
+
+
+@pytest.mark.parametrize("method", ["robust", "thesis"])
+def test_ego_frame_is_invariant_to_sensor_placement(clean_sequences, method):
+    rng = np.random.default_rng(0)
+    ego = EgoCentricTransformer(method=method).fit(clean_sequences)
+    expected = ego.transform(clean_sequences)
+    result = ego.transform(moved(clean_sequences, *random_rigid_motion(rng)))
+    for a, b in zip(result, expected):
+        np.testing.assert_allclose(a, b, atol=1e-9)
+    frames = np.concatenate(expected)
+    hips = frames[:, MSR.index("left_hip")] - frames[:, MSR.index("right_hip")]
+    np.testing.assert_allclose(hips[:, [0, 2]], 0, atol=1e-9)
+
+
+def test_link_scaler_maps_scaled_real_bodies_to_the_same_output(clean_sequences):
+    scaler = LinkScaler().fit(clean_sequences)
+    root = MSR.root
+    for seq, out in zip(clean_sequences[:5], scaler.transform(clean_sequences[:5])):
+        bigger = seq[:, [root]] + 1.3 * (seq - seq[:, [root]])
+        np.testing.assert_allclose(scaler.transform([bigger])[0], out, atol=1e-9)
+
+
+def test_whole_chain_gives_finite_standardised_features(bend_with_lost_frames):
+    out = full_chain().fit_transform(bend_with_lost_frames.sequences)
+    flat = np.concatenate(out)
+    assert np.isfinite(flat).all()
+    np.testing.assert_allclose(flat.mean(axis=0), 0, atol=1e-9)
