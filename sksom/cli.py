@@ -5,43 +5,75 @@ import sys
 import time
 
 from . import __version__
-from .datasets import load_msr_action3d, make_skeleton_actions, summarize_dataset
-from .datasets._msr import ACTION_SUBSETS
+from .datasets import ACTION_SUBSETS, summarize_dataset
 from .skeleton import available_layouts, get_layout
 
 DESCRIPTION = """\
 sksom recognises human actions in 3D skeleton sequences with hierarchical
 self-organizing maps (after Gharaee, "Action in Mind", Lund 2018).
 
-Start with `sksom demo`: it runs the main job on the built-in generated data.
+Start with `sksom demo`: it trains the SOM hierarchy on the built-in generated
+data, tests it on subjects it has never seen, and writes figures of its maps.
 Real MSR-Action3D data is found through the SKSOM_DATA environment variable
-(the folder that contains msr_action3d/)."""
+(the folder that contains msr_action3d/): `sksom evaluate --data msr_action3d`."""
 
 
-def _generated(args):
-    bunch = make_skeleton_actions(n_subjects=args.n_subjects, random_state=args.seed)
-    return bunch, f"Built-in generated data (random_state={args.seed})"
+def _data_args(args):
+    from ._jobs import load_data
+
+    return load_data(
+        args.data, subset=args.subset, path=args.path, n_subjects=args.n_subjects, seed=args.seed
+    )
 
 
-def _load(args):
-    if args.data == "generated":
-        return _generated(args)
-    bunch = load_msr_action3d(args.path, subset=args.subset)
-    return bunch, f"MSR-Action3D ({args.subset or 'all'} actions)"
+def _cv(args):
+    from ._jobs import make_cv
+
+    return make_cv(args.protocol, n_splits=args.splits, seed=args.seed)
 
 
 def _cmd_demo(args):
+    from ._jobs import evaluate, load_data, make_cv
+
     start = time.perf_counter()
-    bunch, title = _generated(args)
-    print(summarize_dataset(bunch, title=title))
-    print(f"generated in {time.perf_counter() - start:.2f} s")
+    data, title = load_data("generated", n_subjects=args.n_subjects, seed=args.seed)
+    print(summarize_dataset(data, title=f"Built-in {title}"))
+    evaluate(data, title, make_cv("cross-subject"), out=args.out, seed=args.seed)
+    print(f"done in {time.perf_counter() - start:.1f} s")
+    return 0
+
+
+def _cmd_evaluate(args):
+    from ._jobs import evaluate
+
+    data, title = _data_args(args)
+    evaluate(data, title, _cv(args), out=args.out, seed=args.seed)
+    return 0
+
+
+def _cmd_compare(args):
+    from ._jobs import compare
+
+    data, title = _data_args(args)
+    compare(data, title, _cv(args), out=args.out, seed=args.seed)
+    return 0
+
+
+def _cmd_tune(args):
+    from ._jobs import tune
+
+    data, title = _data_args(args)
+    tune(
+        data, title, _cv(args), model=args.model, n_trials=args.trials, timeout=args.timeout,
+        storage=args.storage, study_name=args.study_name, seed=args.seed,
+    )  # fmt: skip
     return 0
 
 
 def _cmd_data(args):
     start = time.perf_counter()
-    bunch, title = _load(args)
-    print(summarize_dataset(bunch, title=title))
+    data, title = _data_args(args)
+    print(summarize_dataset(data, title=title))
     print(f"loaded in {time.perf_counter() - start:.2f} s")
     return 0
 
@@ -49,77 +81,100 @@ def _cmd_data(args):
 def _cmd_layouts(args):
     if args.name is None:
         for name in available_layouts():
-            layout = get_layout(name)
-            print(f"{name:<14s} {layout.n_joints:2d} joints")
+            print(f"{name:<14s} {get_layout(name).n_joints:2d} joints")
         return 0
     layout = get_layout(args.name)
-    parent_names = [layout.joints[p] if p >= 0 else "-" for p in layout.parents]
     print(f"{layout.name}: {layout.n_joints} joints (index, name, parent)")
-    for index, (joint, parent) in enumerate(zip(layout.joints, parent_names, strict=True)):
-        print(f"  {index:2d} {joint:<18s} {parent}")
+    for index, (joint, parent) in enumerate(zip(layout.joints, layout.parents, strict=True)):
+        print(f"  {index:2d} {joint:<18s} {layout.joints[parent] if parent >= 0 else '-'}")
     print("roles:  " + ", ".join(f"{role}={joint}" for role, joint in layout.roles.items()))
     print("groups: " + ", ".join(layout.groups))
     return 0
 
 
-def _add_generated_options(parser):
-    parser.add_argument(
-        "--n-subjects", type=int, default=10, help="subjects to generate (default: 10)"
-    )
-    parser.add_argument(
-        "--seed", type=int, default=0, help="random_state of the generator (default: 0)"
-    )
+def _add_data_options(parser, *, protocol=True):
+    parser.add_argument("--data", choices=["generated", "msr_action3d"], default="generated",
+                        help="data set (default: generated; msr_action3d reads $SKSOM_DATA)")  # fmt: skip
+    parser.add_argument("--path", default=None,
+                        help="folder of the MSR *_skeleton3D.txt files (default: $SKSOM_DATA/msr_action3d)")  # fmt: skip
+    parser.add_argument("--subset", choices=sorted(ACTION_SUBSETS), default=None,
+                        help="action subset: AS1-AS3 (cross-subject literature), set1/set2 (thesis)")  # fmt: skip
+    parser.add_argument("--n-subjects", type=int, default=10, help="subjects of generated data")
+    parser.add_argument("--seed", type=int, default=0, help="random_state of data, splits and models")
+    if protocol:
+        parser.add_argument("--protocol", choices=["cross-subject", "thesis"], default="cross-subject",
+                            help="cross-subject: train on subjects 1,3,5,7,9, test on the others; "
+                                 "thesis: random 25%% of every class held out, repeated")  # fmt: skip
+        parser.add_argument("--splits", type=int, default=10, help="splits of the thesis protocol")
+
+
+def _add_output_option(parser, default):
+    parser.add_argument("--out", default=default, help=f"folder for figures (default: {default})")
 
 
 def build_parser():
     """The argument parser of the ``sksom`` command."""
     parser = argparse.ArgumentParser(
-        prog="sksom",
-        description=DESCRIPTION,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
+        prog="sksom", description=DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter
     )
     parser.add_argument("--version", action="version", version=f"sksom {__version__}")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND")
 
     demo = commands.add_parser(
-        "demo",
-        help="the main job on the built-in generated data",
-        description="Generate the built-in skeleton-action data set and summarise it.",
-    )
-    _add_generated_options(demo)
+        "demo", help="the main job: train and test the hierarchy on built-in data",
+        description="Generate the built-in data, train the default SOM hierarchy on subjects "
+        "1, 3, 5, 7, 9, test it on the others, print accuracy and a confusion matrix, and write "
+        "figures of the maps and the confusion matrix.",
+    )  # fmt: skip
+    demo.add_argument("--n-subjects", type=int, default=10, help="subjects to generate")
+    demo.add_argument("--seed", type=int, default=0, help="random_state of data and models")
+    _add_output_option(demo, "sksom-output")
     demo.set_defaults(handler=_cmd_demo)
 
+    evaluate = commands.add_parser(
+        "evaluate", help="train and test the hierarchy under a protocol",
+        description="Train and test the default SOM hierarchy under an evaluation protocol; "
+        "print accuracy and a confusion matrix and write figures.",
+    )  # fmt: skip
+    _add_data_options(evaluate)
+    _add_output_option(evaluate, "sksom-output")
+    evaluate.set_defaults(handler=_cmd_evaluate)
+
+    compare = commands.add_parser(
+        "compare", help="hierarchies and SVM baselines side by side",
+        description="Run the SOM hierarchies and the SVM baselines on the same splits and print "
+        "accuracy, macro-F1, fit time and predict time; write a per-class accuracy figure.",
+    )  # fmt: skip
+    _add_data_options(compare)
+    _add_output_option(compare, "sksom-output")
+    compare.set_defaults(handler=_cmd_compare)
+
+    tune = commands.add_parser(
+        "tune", help="tune a model with Optuna",
+        description="Search the model's parameters with Optuna under the protocol; the study "
+        "persists in --storage and resumes when run again with the same settings.",
+    )  # fmt: skip
+    _add_data_options(tune)
+    tune.add_argument("--model", choices=["hierarchy", "svm"], default="hierarchy")
+    tune.add_argument("--trials", type=int, default=20, help="trials to run (default: 20)")
+    tune.add_argument("--timeout", type=float, default=None, help="stop after this many seconds")
+    tune.add_argument("--storage", default="sqlite:///sksom-studies.db",
+                      help="Optuna storage URL (default: sqlite:///sksom-studies.db)")  # fmt: skip
+    tune.add_argument("--study-name", default=None, help="study name (default: from the settings)")
+    tune.set_defaults(handler=_cmd_tune)
+
     data = commands.add_parser(
-        "data",
-        help="summarise a data set (generated or real MSR-Action3D)",
+        "data", help="summarise a data set",
         description="Load a data set and print its summary: sequences, frames, subjects, "
         "actions, lost-tracking frames and skipped files.",
-    )
-    data.add_argument(
-        "--data",
-        choices=["generated", "msr_action3d"],
-        default="generated",
-        help="which data set (default: generated)",
-    )
-    data.add_argument(
-        "--path",
-        default=None,
-        help="folder of the *_skeleton3D.txt files (default: $SKSOM_DATA/msr_action3d)",
-    )
-    data.add_argument(
-        "--subset",
-        choices=sorted(ACTION_SUBSETS),
-        default=None,
-        help="MSR-Action3D action subset (default: all 20 actions)",
-    )
-    _add_generated_options(data)
+    )  # fmt: skip
+    _add_data_options(data, protocol=False)
     data.set_defaults(handler=_cmd_data)
 
     layouts = commands.add_parser(
-        "layouts",
-        help="list the built-in skeleton layouts, or show one",
+        "layouts", help="list the skeleton layouts, or show one",
         description="List the skeleton layouts, or show one's joints, roles and groups.",
-    )
+    )  # fmt: skip
     layouts.add_argument("name", nargs="?", help="a layout name, e.g. msr_action3d")
     layouts.set_defaults(handler=_cmd_layouts)
     return parser

@@ -1,17 +1,22 @@
 """The thesis's hierarchy as one sklearn Pipeline."""
 
+from sklearn.decomposition import PCA
 from sklearn.pipeline import Pipeline
 
 from ..hierarchy import MapLabelClassifier, OrderedVectorEncoder
 from ..maps import SOMTransformer
+from ..preprocessing import FrameWise
 from ._preprocessing import make_preprocessing
 
-__all__ = ["MAP_KINDS", "make_action_pipeline"]
+__all__ = ["ENCODINGS", "MAP_KINDS", "make_action_pipeline"]
 
 MAP_KINDS = ("som",)
 
 
-def _make_map(kind, shape, output, n_epochs, random_state):
+ENCODINGS = ("prototype", "coordinates")
+
+
+def _make_map(kind, shape, output, n_epochs, random_state, **activation):
     if kind not in MAP_KINDS:
         raise ValueError(f"Unknown map kind {kind!r}; choose one of {', '.join(MAP_KINDS)}.")
     n_rows, n_columns = shape
@@ -23,47 +28,87 @@ def _make_map(kind, shape, output, n_epochs, random_state):
         init="pca",
         output=output,
         random_state=random_state,
+        **activation,
     )
+
+
+def _first_layer(kind, shape, n_epochs, encoding, n_components, random_state):
+    """The first map, and for prototypes the projection of their postures."""
+    if encoding not in ENCODINGS:
+        raise ValueError(f"Unknown encoding {encoding!r}; choose one of {', '.join(ENCODINGS)}.")
+    if encoding == "coordinates":
+        return [("first", _make_map(kind, shape, "coordinates", n_epochs, random_state))]
+    steps = [("first", _make_map(kind, shape, "prototype", n_epochs, random_state))]
+    if n_components is not None:
+        pca = PCA(n_components=n_components, random_state=random_state)
+        steps.append(("project", FrameWise(pca)))
+    return steps
 
 
 def make_action_pipeline(
     first="som",
     second="som",
     *,
-    first_shape=(15, 15),
-    second_shape=(12, 12),
+    encoding="prototype",
+    first_shape=(25, 25),
+    second_shape=(30, 30),
     first_epochs=10,
     second_epochs=20,
-    length="max",
+    n_components=20,
+    length=20,
     labelling="delta",
+    dynamics=(0, 1, 2),
+    standardize=False,
     random_state=None,
     **preprocessing,
 ):
     """The hierarchical SOM architecture for action recognition as a Pipeline.
 
     The stages of Gharaee (2018): preprocessing (see
-    :func:`make_preprocessing`) → a first map of postures, whose winner
-    coordinates make each sequence a trajectory → ordered vectors of the
-    trajectory's key activations → a second map of whole actions → the
-    labelling layer. Every parameter of every stage stays reachable with
-    ``set_params`` (``"first__n_rows"``, ``"encode__length"``, ...), for tuning.
+    :func:`make_preprocessing`) → a first map of postures, which turns each
+    sequence into a trajectory of winners → ordered vectors of the
+    trajectory's key activations → a second map of whole actions, whose
+    activity → the labelling layer turns into a class. Every parameter of
+    every stage stays reachable with ``set_params`` (``"first__n_rows"``,
+    ``"encode__length"``, ...), for tuning.
+
+    The thesis encodes a trajectory by the winners' grid coordinates
+    (``encoding="coordinates"``). Two points on the grid say little about the
+    posture they stand for, so by default sksom encodes it by the winners'
+    *prototypes* — their weight vectors, projected on their first
+    ``n_components`` principal components — which keeps the key activations
+    and the map's quantisation but loses far less of the posture. Measured
+    across subjects on MSR-Action3D (all 20 actions), this lifts the
+    hierarchy from about 55% to about 70% (``docs/hierarchy.md``).
 
     Parameters
     ----------
     first, second : {"som"}, default="som"
         Kind of the first and second map.
-    first_shape, second_shape : tuple of int, default=(15, 15) and (12, 12)
+    encoding : {"prototype", "coordinates"}, default="prototype"
+        What the ordered vectors are made of: the winners' prototypes, or
+        their grid coordinates (the thesis).
+    first_shape, second_shape : tuple of int, default=(25, 25) and (30, 30)
         Grid shape of each map.
     first_epochs, second_epochs : int, default=10 and 20
         Training epochs of each map (batch training).
-    length : int or {"max", "mean", "median"}, default="max"
+    n_components : int or None, default=20
+        Principal components of the prototypes (``encoding="prototype"``);
+        ``None`` keeps the full weight vectors.
+    length : int or {"max", "mean", "median"}, default=20
         Points of the ordered vectors (:class:`OrderedVectorEncoder`).
     labelling : {"delta", "vote"}, default="delta"
         Rule of the labelling layer (:class:`MapLabelClassifier`).
+    dynamics : tuple of int, default=(0, 1, 2)
+        Orders of dynamics of the preprocessing: positions, velocities and
+        accelerations, as in the thesis.
+    standardize : bool, default=False
+        Standardise the features of the preprocessing.
     random_state : int, RandomState instance or None, default=None
-        Seeds the maps and the labelling layer.
+        Seeds the maps, the projection and the labelling layer.
     **preprocessing
-        Options of :func:`make_preprocessing` (``joints``, ``dynamics``, ...).
+        Other options of :func:`make_preprocessing` (``joints``, ``n_joints``,
+        ``ego``, ...).
 
     Returns
     -------
@@ -72,15 +117,20 @@ def make_action_pipeline(
     Examples
     --------
     >>> from sksom.pipelines import make_action_pipeline
-    >>> pipe = make_action_pipeline(dynamics=(0, 1), random_state=0)
-    >>> [name for name, _ in pipe.steps][-4:]
+    >>> pipe = make_action_pipeline(random_state=0)
+    >>> [name for name, _ in pipe.steps][-5:]
+    ['first', 'project', 'encode', 'second', 'label']
+    >>> [name for name, _ in make_action_pipeline(encoding="coordinates").steps][-4:]
     ['first', 'encode', 'second', 'label']
     """
-    steps = make_preprocessing(**preprocessing)
+    steps = make_preprocessing(dynamics=dynamics, standardize=standardize, **preprocessing)
+    steps += _first_layer(first, first_shape, first_epochs, encoding, n_components, random_state)
+    # A Gaussian activity of the squared distance, three map resolutions wide, gives the
+    # labelling layer graded evidence from the units around the winner (an RBF network).
+    activation = {"activation_distance": "squared", "activation_contrast": 1 / 3}
     steps += [
-        ("first", _make_map(first, first_shape, "coordinates", first_epochs, random_state)),
         ("encode", OrderedVectorEncoder(length=length)),
-        ("second", _make_map(second, second_shape, "activation", second_epochs, random_state)),
-        ("label", MapLabelClassifier(labelling, random_state=random_state)),
-    ]
+        ("second", _make_map(second, second_shape, "activation", second_epochs, random_state, **activation)),
+        ("label", MapLabelClassifier(labelling, learning_rate=0.02, max_iter=300, random_state=random_state)),
+    ]  # fmt: skip
     return Pipeline(steps)

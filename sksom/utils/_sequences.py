@@ -210,9 +210,16 @@ def _check_frames(sequences, frame_shape, min_frames, ensure_frame_ndim):
         )
 
 
+_FINITE_CHECK_CHUNK = 65536  # frames per block: bounds the boolean temporary
+
+
 def _check_finite_batch(batch):
-    """One pass over all frames; only on failure, find the sequences to name."""
-    if np.isfinite(batch.frames).all():
+    """One pass over all frames in blocks; only on failure, find the sequences to name."""
+    flat = batch.flat_frames
+    for start in range(0, flat.shape[0], _FINITE_CHECK_CHUNK):
+        if not np.isfinite(flat[start : start + _FINITE_CHECK_CHUNK]).all():
+            break
+    else:
         return
     for i in range(batch.n_sequences):
         _check_finite_sequence(batch.sequence(i), i)

@@ -20,6 +20,11 @@ def _chance(y):
     return 1.0 / len(np.unique(y))
 
 
+def _small_hierarchy(**options):
+    """The default hierarchy on smaller maps: the behaviour under test, at test speed."""
+    return make_action_pipeline(first_shape=(12, 12), second_shape=(10, 10), random_state=0, **options)
+
+
 def test_preprocessing_steps_follow_the_options():
     names = [name for name, _ in make_preprocessing()]
     assert names == ["clean", "ego", "links", "dynamics", "flatten", "scale"]
@@ -41,7 +46,7 @@ def test_every_stage_parameter_is_reachable_for_tuning():
 def test_hierarchy_recognises_unseen_subjects_well_above_chance(generated):
     X, y, subjects = generated
     scores = cross_val_score(
-        make_action_pipeline(random_state=0), X, y, groups=subjects,
+        _small_hierarchy(), X, y, groups=subjects,
         cv=CrossSubjectSplit(train_subjects=(1, 3)),
     )  # fmt: skip
     assert scores.mean() > 3 * _chance(y)
@@ -62,7 +67,7 @@ def test_semi_supervised_hierarchy_learns_from_a_share_of_labels(generated):
     y_partly = y.copy()
     rng = np.random.default_rng(0)
     y_partly[rng.uniform(size=len(y)) < 0.3] = -1
-    pipe = make_action_pipeline(random_state=0).fit(X, y_partly)
+    pipe = _small_hierarchy().fit(X, y_partly)
     assert set(pipe.classes_) == set(np.unique(y))
     labelled = y_partly != -1
     assert np.mean(pipe.predict([X[i] for i in np.flatnonzero(~labelled)]) == y[~labelled]) > 3 * _chance(y)
@@ -70,7 +75,7 @@ def test_semi_supervised_hierarchy_learns_from_a_share_of_labels(generated):
 
 def test_fitted_hierarchy_survives_clone_and_pickle(generated):
     X, y, _ = generated
-    pipe = make_action_pipeline(random_state=0).fit(X, y)
+    pipe = _small_hierarchy().fit(X, y)
     restored = pickle.loads(pickle.dumps(pipe))
     np.testing.assert_array_equal(restored.predict(X[:10]), pipe.predict(X[:10]))
     fresh = clone(pipe).fit(X, y)
@@ -82,3 +87,13 @@ def test_unknown_map_kind_is_a_clear_error():
         make_action_pipeline(first="kohonen")
     with pytest.raises(ValueError, match="kernel must be"):
         make_svm_baseline(kernel="poly")
+
+
+def test_the_thesis_encoding_by_grid_coordinates_also_learns(generated):
+    X, y, subjects = generated
+    pipe = _small_hierarchy(encoding="coordinates")
+    assert pipe.named_steps["first"].output == "coordinates" and "project" not in pipe.named_steps
+    scores = cross_val_score(pipe, X, y, groups=subjects, cv=CrossSubjectSplit(train_subjects=(1, 3)))
+    assert scores.mean() > 2 * _chance(y)
+    with pytest.raises(ValueError, match="Unknown encoding 'winners'"):
+        make_action_pipeline(encoding="winners")

@@ -1,0 +1,137 @@
+"""The jobs behind the ``sksom`` command: train, evaluate, compare, tune."""
+
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .datasets import load_msr_action3d, make_skeleton_actions
+from .evaluation import compare_models, format_results
+from .model_selection import CrossSubjectSplit, OptunaSearchCV, ThesisSplit
+from .pipelines import MAP_KINDS, make_action_pipeline, make_svm_baseline
+
+__all__ = ["compare", "evaluate", "load_data", "make_cv", "tune"]
+
+
+def load_data(name, *, subset=None, path=None, n_subjects=10, seed=0):
+    """A dataset Bunch and its title: ``"generated"`` or ``"msr_action3d"``."""
+    if name == "generated":
+        bunch = make_skeleton_actions(n_subjects=n_subjects, actions=subset, random_state=seed)
+        return bunch, f"generated data (random_state={seed}, {subset or 'all'} actions)"
+    bunch = load_msr_action3d(path, subset=subset)
+    return bunch, f"MSR-Action3D ({subset or 'all'} actions)"
+
+
+def make_cv(protocol, *, n_splits=10, seed=0):
+    """The splitter of a protocol name: ``"cross-subject"`` or ``"thesis"``."""
+    if protocol == "cross-subject":
+        return CrossSubjectSplit()
+    return ThesisSplit(n_splits=n_splits, random_state=seed)
+
+
+def _models(kinds, seed):
+    models = {f"{k}-{k}": make_action_pipeline(first=k, second=k, random_state=seed) for k in kinds}
+    models["SVM (RBF)"] = make_svm_baseline(kernel="rbf")
+    models["SVM (linear)"] = make_svm_baseline(kernel="linear", random_state=seed)
+    return models
+
+
+def _confusion_text(result, names):
+    labels = result.labels
+    header = "true \\ predicted " + " ".join(f"{label:>3d}" for label in labels)
+    lines = [header]
+    for label, row in zip(labels, result.confusion, strict=True):
+        name = names.get(int(label), "")[:13]
+        lines.append(f"{label:>2d} {name:<13s} " + " ".join(f"{v:>3d}" for v in row))
+    return "\n".join(lines)
+
+
+def evaluate(data, title, cv, *, out, seed=0, first="som", echo=print):
+    """Train the default hierarchy under a protocol; print accuracy and write figures."""
+    echo(f"Evaluating the SOM hierarchy on {title}, {type(cv).__name__}")
+    pipeline = make_action_pipeline(first=first, second=first, random_state=seed)
+    (result,) = compare_models({f"{first}-{first}": pipeline}, data.sequences, data.target,
+                               groups=data.subject, cv=cv, verbose=True)  # fmt: skip
+    echo(format_results([result]))
+    echo(_confusion_text(result, data.action_names))
+    figures = _write_figures(pipeline, data, cv, result, Path(out), echo)
+    return result, figures
+
+
+def _write_figures(pipeline, data, cv, result, out, echo):
+    """Refit on the first split's training part and draw the maps and the confusion matrix."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        echo("matplotlib is not installed (pip install 'sksom[plot]'): no figures written")
+        return []
+    from .evaluation import plot_class_hits, plot_confusion_matrix, plot_trajectory
+
+    out.mkdir(parents=True, exist_ok=True)
+    train, _ = next(iter(cv.split(data.sequences, data.target, data.subject)))
+    sequences = [data.sequences[i] for i in train]
+    target = np.asarray(data.target)[train]
+    echo("Refitting on the first training split for the figures:")
+    fitted = pipeline.set_params(verbose=True).fit(sequences, target)
+    paths = []
+    for name, draw in (
+        ("first_layer_trajectory.png", lambda ax: plot_trajectory(fitted, sequences[0], ax=ax,
+                                                                  title=data.action_names.get(int(target[0]), ""))),
+        ("second_layer_classes.png", lambda ax: plot_class_hits(fitted, sequences, target, ax=ax,
+                                                                action_names=data.action_names)),
+        ("confusion_matrix.png", lambda ax: plot_confusion_matrix(result, action_names=data.action_names, ax=ax)),
+    ):  # fmt: skip
+        fig, ax = plt.subplots(figsize=(8, 7), layout="constrained")
+        draw(ax)
+        fig.savefig(out / name, dpi=110)
+        plt.close(fig)
+        paths.append(out / name)
+    echo("figures written to " + ", ".join(str(p) for p in paths))
+    return paths
+
+
+def compare(data, title, cv, *, out=None, seed=0, echo=print):
+    """Hierarchies and SVM baselines under the same splits: a table and a per-class figure."""
+    echo(f"Comparing models on {title}, {type(cv).__name__}")
+    results = compare_models(_models(MAP_KINDS, seed), data.sequences, data.target,
+                             groups=data.subject, cv=cv, verbose=True)  # fmt: skip
+    echo(format_results(results))
+    if out is not None:
+        _write_per_class(results, data, Path(out), echo)
+    return results
+
+
+def _write_per_class(results, data, out, echo):
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+    except ImportError:
+        echo("matplotlib is not installed (pip install 'sksom[plot]'): no figure written")
+        return
+    from .evaluation import plot_per_class_accuracy
+
+    out.mkdir(parents=True, exist_ok=True)
+    ax = plot_per_class_accuracy(results, action_names=data.action_names)
+    path = out / "per_class_accuracy.png"
+    ax.figure.savefig(path, dpi=110)
+    echo(f"figure written to {path}")
+
+
+def tune(data, title, cv, *, model, n_trials, timeout, storage, study_name, seed, echo=print):
+    """Optuna search over the chosen model's search space; prints the best parameters."""
+    estimator = make_action_pipeline(random_state=seed) if model == "hierarchy" else make_svm_baseline()
+    echo(f"Tuning the {model} on {title}, {type(cv).__name__}, {n_trials} trials, storage {storage}")
+    start = time.perf_counter()
+    search = OptunaSearchCV(
+        estimator, n_trials=n_trials, timeout=timeout, cv=cv, storage=storage,
+        study_name=study_name, random_state=seed, verbose=1, refit=False,
+    ).fit(data.sequences, data.target, groups=data.subject)  # fmt: skip
+    echo(f"best score {search.best_score_:.4f} after {search.n_trials_} completed trials "
+         f"({time.perf_counter() - start:.0f} s); study {search.study_.study_name!r}")  # fmt: skip
+    for name, value in sorted(search.best_params_.items()):
+        echo(f"  {name} = {value!r}")
+    return search

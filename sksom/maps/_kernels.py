@@ -1,0 +1,183 @@
+"""Numba kernels of the self-organizing maps.
+
+Every kernel that runs in parallel (``prange``) computes each output element
+from its own inputs in a fixed order, so the results do not depend on the
+number of threads; training kernels that update weights sample after sample
+are sequential.
+"""
+
+import numpy as np
+from numba import njit, prange
+
+# Reassociation lets LLVM vectorise the feature sums; the order is fixed at
+# compile time, so results stay reproducible run to run.
+_FASTMATH = {"reassoc", "contract"}
+
+
+@njit(cache=True, fastmath=_FASTMATH)
+def _squared_distance(x, weights, unit):
+    total = 0.0
+    for f in range(x.shape[0]):
+        diff = x[f] - weights[unit, f]
+        total += diff * diff
+    return total
+
+
+@njit(cache=True)
+def _best_unit(x, weights):
+    best, best_d2 = 0, np.inf
+    for unit in range(weights.shape[0]):
+        d2 = _squared_distance(x, weights, unit)
+        if d2 < best_d2:
+            best, best_d2 = unit, d2
+    return best, best_d2
+
+
+@njit(cache=True)
+def _squared_distances_to(x, weights_t, out):
+    """``out[u] = ||x - w_u||²`` for weights stored feature-major ``(F, U)``.
+
+    Feature-major weights make the inner loop run over contiguous units, which
+    vectorises without reordering any sum.
+    """
+    out[:] = 0.0
+    for f in range(weights_t.shape[0]):
+        xf = x[f]
+        for unit in range(weights_t.shape[1]):
+            diff = xf - weights_t[f, unit]
+            out[unit] += diff * diff
+
+
+@njit(cache=True, parallel=True)
+def nearest_units(X, weights, first, first_d2, second):
+    """Best and second-best matching unit of every row of ``X``.
+
+    Writes the winners into ``first``, their squared distances into
+    ``first_d2`` and the runners-up into ``second`` (all of length ``len(X)``).
+    """
+    weights_t = np.ascontiguousarray(weights.T)
+    n_units = weights.shape[0]
+    for i in prange(X.shape[0]):
+        d2 = np.empty(n_units)
+        _squared_distances_to(X[i], weights_t, d2)
+        best, runner = 0, 0
+        best_d2, runner_d2 = np.inf, np.inf
+        for unit in range(n_units):
+            if d2[unit] < runner_d2:
+                if d2[unit] < best_d2:
+                    runner, runner_d2 = best, best_d2
+                    best, best_d2 = unit, d2[unit]
+                else:
+                    runner, runner_d2 = unit, d2[unit]
+        first[i] = best
+        first_d2[i] = best_d2
+        second[i] = runner if n_units > 1 else best
+
+
+@njit(cache=True, parallel=True)
+def squared_distances(X, weights, out):
+    """Squared Euclidean distances ``out[i, u] = ||X[i] - weights[u]||²``."""
+    weights_t = np.ascontiguousarray(weights.T)
+    for i in prange(X.shape[0]):
+        _squared_distances_to(X[i], weights_t, out[i])
+
+
+@njit(cache=True)
+def train_online_epoch(
+    weights, coords, n_columns, row_step, X, order, alphas, sigmas, truncate, wins
+):
+    """Online Kohonen updates, one per entry of ``order``, in place.
+
+    Sample ``X[order[t]]`` pulls every unit within ``truncate * sigmas[t]`` of
+    its winner on the grid towards it by ``alphas[t] * G``, with
+    ``G = exp(-d² / (2 sigma²))`` on grid distance ``d``. Units are stored
+    row-major on a grid with ``n_columns`` columns whose rows are ``row_step``
+    apart in ``coords`` and whose rows of equal parity share their column
+    coordinates (rectangular and hexagonal grids). Adds one to ``wins[u]``
+    for every win of unit ``u`` (a growing grid's counters) and returns the
+    sum of the winners' distances at the moment they won (the running
+    quantization error, times ``len(order)``).
+    """
+    n_units, n_features = weights.shape
+    n_rows = n_units // n_columns
+    # G factorises into a row and a column term: 2 (rows + columns) exps per
+    # update instead of one per unit.
+    row_gauss, row_d2 = np.empty(n_rows), np.empty(n_rows)
+    column_gauss, column_d2 = np.empty((2, n_columns)), np.empty((2, n_columns))
+    n_parities = min(2, n_rows)
+    error_sum = 0.0
+    for t in range(order.shape[0]):
+        x = X[order[t]]
+        winner, winner_d2 = _best_unit(x, weights)
+        wins[winner] += 1
+        error_sum += np.sqrt(winner_d2)
+        alpha, sigma = alphas[t], sigmas[t]
+        radius2 = (truncate * sigma) ** 2
+        scale = -1.0 / (2.0 * sigma * sigma)
+        row0, col0 = winner // n_columns, winner % n_columns
+        reach_rows = int(truncate * sigma / row_step) + 1
+        reach_cols = int(truncate * sigma) + 1
+        row_lo, row_hi = max(0, row0 - reach_rows), min(n_rows, row0 + reach_rows + 1)
+        col_lo, col_hi = max(0, col0 - reach_cols), min(n_columns, col0 + reach_cols + 1)
+        for row in range(row_lo, row_hi):
+            dy = coords[row * n_columns, 0] - coords[winner, 0]
+            row_d2[row] = dy * dy
+            row_gauss[row] = np.exp(dy * dy * scale)
+        for parity in range(n_parities):
+            for col in range(col_lo, col_hi):
+                dx = coords[parity * n_columns + col, 1] - coords[winner, 1]
+                column_d2[parity, col] = dx * dx
+                column_gauss[parity, col] = np.exp(dx * dx * scale)
+        for row in range(row_lo, row_hi):
+            parity = row % 2
+            for col in range(col_lo, col_hi):
+                if row_d2[row] + column_d2[parity, col] > radius2:
+                    continue
+                rate = alpha * row_gauss[row] * column_gauss[parity, col]
+                unit = row * n_columns + col
+                for f in range(n_features):
+                    weights[unit, f] += rate * (x[f] - weights[unit, f])
+    return error_sum
+
+
+@njit(cache=True)
+def sum_by_unit(X, units, n_units):
+    """Per-unit sums of the rows of ``X`` and their counts (sequential, so exact order)."""
+    sums = np.zeros((n_units, X.shape[1]))
+    counts = np.zeros(n_units)
+    for i in range(X.shape[0]):
+        unit = units[i]
+        counts[unit] += 1.0
+        for f in range(X.shape[1]):
+            sums[unit, f] += X[i, f]
+    return sums, counts
+
+
+@njit(cache=True, parallel=True)
+def neighborhood_means(coords, sums, counts, sigma, truncate, weights):
+    """Kohonen's batch step: each unit becomes the neighbourhood-weighted mean.
+
+    ``weights[u] = Σ_v G(u, v) sums[v] / Σ_v G(u, v) counts[v]``; a unit whose
+    neighbourhood holds no sample keeps its weights.
+    """
+    n_units, n_features = sums.shape
+    radius2 = (truncate * sigma) ** 2
+    inv_two_sigma2 = 1.0 / (2.0 * sigma * sigma)
+    for u in prange(n_units):
+        numerator = np.zeros(n_features)
+        denominator = 0.0
+        for v in range(n_units):
+            if counts[v] == 0.0:
+                continue
+            dy = coords[u, 0] - coords[v, 0]
+            dx = coords[u, 1] - coords[v, 1]
+            d2 = dy * dy + dx * dx
+            if d2 > radius2:
+                continue
+            g = np.exp(-d2 * inv_two_sigma2)
+            denominator += g * counts[v]
+            for f in range(n_features):
+                numerator[f] += g * sums[v, f]
+        if denominator > 0.0:
+            for f in range(n_features):
+                weights[u, f] = numerator[f] / denominator

@@ -1,0 +1,312 @@
+"""The Kohonen self-organizing map (the thesis's SOM)."""
+
+from numbers import Integral, Real
+
+import numpy as np
+from sklearn.base import _fit_context
+from sklearn.utils import check_random_state
+from sklearn.utils._param_validation import Interval, StrOptions
+
+from ._base import BaseMap, _as_float64, decay_schedule
+from ._kernels import neighborhood_means, sum_by_unit
+
+__all__ = ["SOMTransformer"]
+
+
+class SOMTransformer(BaseMap):
+    """Kohonen self-organizing map over the frames of sequences.
+
+    An ``n_rows × n_columns`` grid of units with weights ``w`` in frame space.
+    A frame ``x`` excites every unit by its distance ``s = ||x - w||``
+    (activity ``y = exp(-s / sigma_a)``); the most active unit wins. Training
+    moves every unit towards the frame, ``w += alpha(t) G(t) (x - w)``, with a
+    Gaussian neighbourhood ``G = exp(-d² / (2 sigma(t)²))`` on the grid
+    distance ``d`` to the winner; the radius ``sigma`` starts by covering the
+    map and decays to ``sigma_final``, the learning rate ``alpha`` to
+    ``learning_rate_final``. Raw skeleton frames are flattened.
+
+    Read more in ``docs/maps.md``.
+
+    Parameters
+    ----------
+    n_rows, n_columns : int, default=10
+        Grid size.
+    topology : {"rectangular", "hexagonal"}, default="rectangular"
+        Grid of 4 or 6 direct neighbours per unit.
+    algorithm : {"online", "batch"}, default="online"
+        ``"online"``: one update per frame, frames in a new random order each
+        epoch (the thesis). ``"batch"``: Kohonen's batch map; each epoch finds
+        the winners of all frames, then sets every unit to the
+        neighbourhood-weighted mean of the frames (no learning rate).
+    n_epochs : int, default=10
+        Passes over the training frames.
+    learning_rate, learning_rate_final : float, default=0.5, 0.01
+        Start and floor of ``alpha`` (online training only).
+    sigma : float, default=None
+        Start of the neighbourhood radius, in grid steps; by default half the
+        longer side of the grid, so that it covers the map.
+    sigma_final : float, default=1.0
+        Floor of the radius.
+    decay : {"exponential", "linear", "inverse"}, default="exponential"
+        Shape of both schedules, see :func:`~sksom.maps.decay_schedule`.
+    decay_rate : float, default=None
+        Per-step factor of the exponential schedule, floored at the final
+        values (the thesis: ``0.9999`` per update). By default the factor that
+        reaches the final values at the end of training.
+    decay_step : {"update", "epoch"}, default="update"
+        Whether the schedules advance after every update or every epoch
+        (then the last epoch uses the final values). Batch training always
+        advances per epoch.
+    neighborhood_truncate : float, default=4.0
+        The neighbourhood is cut at this many radii (``G < 3.4e-4`` by
+        default), so that a late update touches only the winner's vicinity.
+    init : {"random", "sample", "pca"} or array-like, default="random"
+        Initial weights: uniform in the bounding box of the training frames
+        (the thesis), randomly chosen training frames, a regular grid on
+        the plane of the two first principal components (± one standard
+        deviation, the longer side of the grid along the first component),
+        or given weights of shape ``(n_rows * n_columns, n_features)`` or
+        ``(n_rows, n_columns, n_features)``.
+    output : {"activation", "coordinates", "index", "distance"}, default="activation"
+        What ``transform`` returns per frame: the activities of all units,
+        the winner's grid coordinates ``(row, column)``, the winner's index
+        (as a float; :meth:`predict` gives integers), or the distances to all
+        units.
+    activation_scale : "auto" or float, default="auto"
+        ``sigma_a`` of the activity. ``"auto"``: the mean distance between
+        the weights of adjacent units.
+    activation_distance : {"euclidean", "squared"}, default="euclidean"
+        Net input ``s``: the distance (the thesis) or the squared distance.
+    activation_contrast : float, default=1.0
+        Exponent applied to the activities (after normalisation).
+    activation_normalize : bool, default=False
+        Divide each frame's activities by their maximum.
+    random_state : int, RandomState instance or None, default=None
+        Seeds the initialisation and the order of the frames. The same seed
+        gives the same weights whatever the number of threads.
+
+    Attributes
+    ----------
+    weights_ : ndarray of shape (n_units, n_features_in_)
+        Unit weights, row-major on the grid (:meth:`weights_grid` gives them
+        as ``(n_rows, n_columns, n_features)``).
+    grid_shape_ : tuple of int
+        ``(n_rows, n_columns)``.
+    unit_coordinates_ : ndarray of shape (n_units, 2)
+        Grid position ``(row, column)`` of every unit (odd rows of a hexagonal
+        grid are shifted by 1/2 and rows are ``sqrt(3)/2`` apart).
+    n_iter_ : int
+        Epochs trained (``fit`` plus ``partial_fit`` calls).
+    quantization_error_ : ndarray of shape (n_iter_,)
+        Per epoch, the mean distance of the frames to their winners at the
+        moment they were matched (during the online pass, or before the batch
+        step): a learning curve at no extra cost.
+    n_features_in_ : int
+        Number of features of a (flattened) frame.
+    frame_shape_in_ : tuple of int
+        Shape of a training frame.
+    feature_names_in_ : ndarray of shape (n_features_in_,)
+        Names of the features, when ``X`` is a DataFrame.
+
+    See Also
+    --------
+    sksom.maps.decay_schedule : The schedules of ``alpha`` and ``sigma``.
+
+    Notes
+    -----
+    ``fit(X)`` equals ``n_epochs`` calls of ``partial_fit(X)`` on an unfitted
+    map with the same ``random_state``: both draw the initial weights from the
+    first data, then one random order per epoch, and follow a schedule
+    planned for ``n_epochs`` passes over as many frames as the first call
+    has. ``partial_fit`` always trains online; after the planned updates it
+    continues at the final learning rate and radius.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from sksom.maps import SOMTransformer
+    >>> X = np.random.default_rng(0).uniform(size=(500, 2))
+    >>> som = SOMTransformer(n_rows=5, n_columns=5, output="coordinates", random_state=0)
+    >>> som.fit_transform(X).shape
+    (500, 2)
+    >>> bool(som.quantization_error(X) < 0.15)
+    True
+    >>> [t.shape for t in som.set_params(output="index").transform([X[:7], X[7:10]])]
+    [(7, 1), (3, 1)]
+    """
+
+    _parameter_constraints: dict = {
+        **BaseMap._parameter_constraints,
+        "n_rows": [Interval(Integral, 1, None, closed="left")],
+        "n_columns": [Interval(Integral, 1, None, closed="left")],
+        "topology": [StrOptions({"rectangular", "hexagonal"})],
+        "algorithm": [StrOptions({"online", "batch"})],
+        "n_epochs": [Interval(Integral, 1, None, closed="left")],
+        "learning_rate": [Interval(Real, 0, 1, closed="right")],
+        "learning_rate_final": [Interval(Real, 0, 1, closed="left")],
+        "sigma": [Interval(Real, 0, None, closed="neither"), None],
+        "sigma_final": [Interval(Real, 0, None, closed="neither")],
+        "decay": [StrOptions({"exponential", "linear", "inverse"})],
+        "decay_rate": [Interval(Real, 0, 1, closed="neither"), None],
+        "decay_step": [StrOptions({"update", "epoch"})],
+        "neighborhood_truncate": [Interval(Real, 0, None, closed="neither")],
+    }
+
+    def __init__(
+        self,
+        n_rows=10,
+        n_columns=10,
+        *,
+        topology="rectangular",
+        algorithm="online",
+        n_epochs=10,
+        learning_rate=0.5,
+        learning_rate_final=0.01,
+        sigma=None,
+        sigma_final=1.0,
+        decay="exponential",
+        decay_rate=None,
+        decay_step="update",
+        neighborhood_truncate=4.0,
+        init="random",
+        output="activation",
+        activation_scale="auto",
+        activation_distance="euclidean",
+        activation_contrast=1.0,
+        activation_normalize=False,
+        random_state=None,
+    ):
+        self.n_rows = n_rows
+        self.n_columns = n_columns
+        self.topology = topology
+        self.algorithm = algorithm
+        self.n_epochs = n_epochs
+        self.learning_rate = learning_rate
+        self.learning_rate_final = learning_rate_final
+        self.sigma = sigma
+        self.sigma_final = sigma_final
+        self.decay = decay
+        self.decay_rate = decay_rate
+        self.decay_step = decay_step
+        self.neighborhood_truncate = neighborhood_truncate
+        self.init = init
+        self.output = output
+        self.activation_scale = activation_scale
+        self.activation_distance = activation_distance
+        self.activation_contrast = activation_contrast
+        self.activation_normalize = activation_normalize
+        self.random_state = random_state
+
+    def _fit(self, batch, y):
+        X = _as_float64(batch.flat_frames)
+        self._start(X)
+        if self.algorithm == "batch":
+            self._fit_batch(X)
+        else:
+            for _ in range(self.n_epochs):
+                self._online_epoch(X)
+
+    @_fit_context(prefer_skip_nested_validation=True)
+    def partial_fit(self, X, y=None):
+        """Continue online training with one pass over ``X``.
+
+        On an unfitted map the first call initialises it from ``X`` and plans
+        the schedules for ``n_epochs`` passes over ``len(X)`` frames.
+
+        Parameters
+        ----------
+        X : list of array-like of shape (T_i, ...), or ndarray
+            Training sequences (any form of the sequence contract).
+        y : None
+            Ignored.
+
+        Returns
+        -------
+        self : object
+            The updated map.
+        """
+        first_call = not hasattr(self, "weights_")
+        batch = self._validate_sequences(X, reset=first_call)
+        X = _as_float64(batch.flat_frames)
+        if first_call:
+            self._start(X)
+        self._online_epoch(X)
+        return self
+
+    # -- training ------------------------------------------------------------
+
+    def _start(self, X):
+        self._check_schedules()
+        self._rng = check_random_state(self.random_state)
+        self._set_grid(self.n_rows, self.n_columns, self.topology)
+        self.weights_ = self._initial_weights(X, self.n_rows, self.n_columns)
+        self.n_iter_ = 0
+        self.quantization_error_ = np.empty(0)
+        # The schedules run over n_epochs passes over the first data; the
+        # position counts online updates made so far.
+        self._planned_updates = self.n_epochs * X.shape[0]
+        self._updates_done = 0
+
+    def _check_schedules(self):
+        for name, start, final in (
+            ("learning_rate", self.learning_rate, self.learning_rate_final),
+            ("sigma", self._sigma_start(), self.sigma_final),
+        ):
+            if final > start:
+                raise ValueError(
+                    f"{name}_final={final} is larger than the start value {start}; "
+                    "the schedules decay."
+                )
+            reaches_zero = self.decay == "linear" or (
+                self.decay == "exponential" and self.decay_rate is not None
+            )
+            if final == 0 and not reaches_zero:
+                raise ValueError(
+                    f"{name}_final=0 needs decay='linear' or a decay_rate; this "
+                    f"{self.decay} schedule never reaches 0."
+                )
+
+    def _sigma_start(self):
+        if self.sigma is not None:
+            return float(self.sigma)
+        return max(max(self.n_rows, self.n_columns) / 2.0, self.sigma_final)
+
+    def _schedule(self, start, final, steps, n_steps):
+        return decay_schedule(self.decay, start, final, steps, n_steps, self.decay_rate)
+
+    def _n_epoch_steps(self):
+        # Per-epoch schedules reach the final values in the last epoch.
+        return max(self.n_epochs - 1, 1)
+
+    def _online_epoch(self, X):
+        n = X.shape[0]
+        if self.decay_step == "update":
+            steps = np.arange(self._updates_done, self._updates_done + n)
+            n_steps = self._planned_updates
+        else:
+            steps = np.full(n, self.n_iter_)
+            n_steps = self._n_epoch_steps()
+        alphas = self._schedule(self.learning_rate, self.learning_rate_final, steps, n_steps)
+        sigmas = self._schedule(self._sigma_start(), self.sigma_final, steps, n_steps)
+        order = self._rng.permutation(n)
+        error = self._train_online_epoch(X, order, alphas, sigmas, self.neighborhood_truncate)
+        self._finish_epoch(error, n)
+
+    def _fit_batch(self, X):
+        sigmas = self._schedule(
+            self._sigma_start(), self.sigma_final, np.arange(self.n_epochs), self._n_epoch_steps()
+        )
+        for sigma in sigmas:
+            winners, winner_d2, _ = self._nearest(X)
+            sums, counts = sum_by_unit(X, winners, self.n_units_)
+            neighborhood_means(
+                self.unit_coordinates_, sums, counts, sigma, self.neighborhood_truncate,
+                self.weights_,
+            )
+            self._finish_epoch(np.mean(np.sqrt(winner_d2)), X.shape[0])
+
+    def _finish_epoch(self, error, n_frames):
+        self.quantization_error_ = np.append(self.quantization_error_, error)
+        self.n_iter_ += 1
+        self._updates_done += n_frames
+

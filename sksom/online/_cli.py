@@ -1,0 +1,152 @@
+"""The ``sksom stream`` command: replay a stream and recognise it as it plays."""
+
+import pickle
+import time
+
+import numpy as np
+
+from ..datasets import MSR_ACTION_NAMES, make_skeleton_actions, read_skeleton_file
+from ..pipelines import make_action_pipeline
+from ._metrics import frame_accuracy, segment_f1
+from ._recognizer import OnlineActionRecognizer
+from ._streams import make_action_stream
+from ._windows import fit_on_windows
+
+__all__ = ["add_stream_command"]
+
+_TRAIN_SUBJECTS = 8  # generated subjects 1-8 train the default model; subject 5 performs
+
+
+def _generated(args):
+    data = make_skeleton_actions(
+        n_subjects=_TRAIN_SUBJECTS + 1, n_repetitions=3, actions=args.actions, random_state=args.seed
+    )
+    train = data.subject <= _TRAIN_SUBJECTS
+    X = [s for s, keep in zip(data.sequences, train) if keep]
+    shown = [s for s, keep in zip(data.sequences, train) if not keep]
+    return data, X, data.target[train], shown, data.target[~train]
+
+
+def _model(args, data, X, y):
+    if args.model is not None:
+        with open(args.model, "rb") as file:
+            return pickle.load(file), f"model {args.model}"
+    pipe = make_action_pipeline(random_state=args.seed)
+    pipe.fit(X, y)
+    windowed = fit_on_windows(pipe, X, y, window=args.window, context=args.context)
+    return windowed, f"trained on generated subjects 1-{_TRAIN_SUBJECTS} ({len(X)} sequences)"
+
+
+def _source(args, shown, target):
+    if args.file is not None:
+        return read_skeleton_file(args.file), None, f"file {args.file}"
+    stream = make_action_stream(shown, target, idle=tuple(args.idle), random_state=args.seed)
+    return stream.frames, stream, f"generated stream of {len(stream.segments)} actions"
+
+
+def _name(label, names):
+    return f"{label} ({names[label]})" if label in names else str(label)
+
+
+def _replay(recognizer, frames, frame_rate, speed, names):
+    """Feed the frames at ``speed`` times real time, printing changes and segments."""
+    shown = np.empty(len(frames), dtype=object)
+    start, label, closed = time.perf_counter(), recognizer.unknown_label, 0
+    for i, frame in enumerate(frames):
+        if speed > 0:
+            time.sleep(max(0.0, start + i / (frame_rate * speed) - time.perf_counter()))
+        shown[i] = recognizer.update(frame)
+        if shown[i] != label:
+            label = shown[i]
+            print(f"[{i / frame_rate:7.2f} s] frame {i:5d}  now: {_name(label, names):<28s} "
+                  f"confidence {recognizer.confidence_:.2f}")
+        for segment in recognizer.segments_[closed:]:
+            _print_segment(segment, names)
+        closed = len(recognizer.segments_)
+    last = recognizer.all_segments()[closed:]
+    for segment in last:
+        _print_segment(segment, names)
+    return shown
+
+
+def _print_segment(segment, names):
+    print(f"  segment frames {segment.start_frame}-{segment.end_frame}: "
+          f"{_name(segment.label, names)}, confidence {segment.confidence:.2f}")
+
+
+def _cmd_stream(args):
+    data, X, y, shown, target = _generated(args)
+    pipeline, about_model = _model(args, data, X, y)
+    frames, truth, about_source = _source(args, shown, target)
+    recognizer = OnlineActionRecognizer(
+        pipeline,
+        window=args.window,
+        context=args.context,
+        min_segment_length=args.min_segment_length,
+        min_confidence=args.min_confidence,
+    )
+    names = {**MSR_ACTION_NAMES, **data.action_names}
+    print(f"{about_source}, {len(frames)} frames at {args.frame_rate:g} fps "
+          f"x{args.speed:g}; {about_model}")
+    labels = _replay(recognizer, frames, args.frame_rate, args.speed, names)
+    if truth is not None:
+        print(f"frame accuracy {frame_accuracy(truth.labels, labels):.1%}, segment F1@0.5 "
+              f"{segment_f1(truth.segments, recognizer.all_segments()):.1%} "
+              f"({len(recognizer.all_segments())} segments found, {len(truth.segments)} true)")
+    return 0
+
+
+def add_stream_command(subparsers):
+    """Add ``sksom stream`` to an argparse subparsers object.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        What ``ArgumentParser.add_subparsers`` returned; the command's
+        handler is set as ``args.handler(args) -> int``.
+
+    Returns
+    -------
+    parser : argparse.ArgumentParser
+        The ``stream`` subcommand's parser.
+
+    Examples
+    --------
+    >>> import argparse
+    >>> from sksom.online._cli import add_stream_command
+    >>> parser = argparse.ArgumentParser(prog="sksom")
+    >>> _ = add_stream_command(parser.add_subparsers(dest="command"))
+    >>> args = parser.parse_args(["stream", "--speed", "0", "--actions", "1", "16"])
+    >>> args.speed, args.actions, callable(args.handler)
+    (0.0, [1, 16], True)
+    """
+    stream = subparsers.add_parser(
+        "stream",
+        help="replay a recorded or generated stream and recognise actions online",
+        description="Replay a skeleton stream frame by frame at real speed, print the "
+        "running label when it changes and every segment as it closes. Without --model, "
+        "a small hierarchy is first trained on generated data (a few seconds); without "
+        "--file, the stream is generated from an unseen subject's actions.",
+    )
+    stream.add_argument("--model", default=None,
+                        help="pickle file of a fitted action pipeline (default: train one)")
+    stream.add_argument("--file", default=None,
+                        help="skeleton text file to replay (MSR-Action3D format: one joint "
+                        "'x y z c' per line, 20 lines a frame)")
+    stream.add_argument("--actions", type=int, nargs="+", default=[1, 10, 13, 14, 16],
+                        help="generated actions (default: 1 10 13 14 16)")
+    stream.add_argument("--idle", type=int, nargs=2, default=(5, 15), metavar=("LOW", "HIGH"),
+                        help="idle frames between generated actions (default: 5 15)")
+    stream.add_argument("--frame-rate", type=float, default=15.0,
+                        help="frames per second of the recording (default: 15)")
+    stream.add_argument("--speed", type=float, default=1.0,
+                        help="replay speed, 1 = real time, 0 = as fast as possible")
+    stream.add_argument("--window", type=int, default=10, help="key activations per window")
+    stream.add_argument("--context", type=int, default=40, help="preprocessing context (frames)")
+    stream.add_argument("--min-segment-length", type=int, default=5,
+                        help="frames a new label must last (default: 5)")
+    stream.add_argument("--min-confidence", type=float, default=0.0,
+                        help="confidence below which no label is shown (default: 0)")
+    stream.add_argument("--seed", type=int, default=0, help="random_state (default: 0)")
+    stream.set_defaults(handler=_cmd_stream)
+    return stream

@@ -1,0 +1,363 @@
+"""Online recognition of actions in an unsegmented stream of skeleton frames."""
+
+from numbers import Integral, Real
+
+import numpy as np
+
+from ._frontend import CausalFrontEnd, forward_fill_lost, key_mask, single_threaded
+from ._segmenter import LabelSegmenter
+
+__all__ = ["OnlineActionRecognizer", "checked_frames"]
+
+# Calls with at most this many frames run numba kernels single-threaded.
+_FEW_FRAMES = 32
+
+
+def checked_frames(frames, frame_shape, first_index, where, min_frames=0):
+    """``frames`` as a float array ``(n, *frame_shape)``, or a ValueError naming the bad frame.
+
+    ``where`` completes the message (``"of the stream"``); frames are counted
+    from ``first_index``.
+    """
+    frames = np.asarray(frames, dtype=np.float64)
+    if frames.ndim != len(frame_shape) + 1 or frames.shape[1:] != frame_shape:
+        raise ValueError(
+            f"Frames {where} must have shape (n_frames, {', '.join(map(str, frame_shape))}); "
+            f"got {frames.shape} at frame {first_index}."
+        )
+    if len(frames) < min_frames:
+        raise ValueError(f"No frame {where}; at least {min_frames} needed.")
+    bad = ~np.isfinite(frames.reshape(len(frames), -1)).all(axis=1)
+    if bad.any():
+        raise ValueError(
+            f"Frame {first_index + int(np.argmax(bad))} {where} contains NaN or inf; mark "
+            "lost tracking with an all-zero frame instead."
+        )
+    return frames
+
+
+def _check_int(name, value, low):
+    if not isinstance(value, Integral) or isinstance(value, bool) or value < low:
+        raise ValueError(f"{name} must be an integer >= {low}, got {value!r}.")
+    return int(value)
+
+
+class OnlineActionRecognizer:
+    """Recognise and segment actions frame by frame with a fitted action pipeline.
+
+    Every frame goes through the pipeline's steps causally (see
+    ``docs/online.md``):
+
+    1. **Lost tracking.** An all-zero frame is replaced by the last good
+       frame since the last :meth:`reset`; before the first good frame
+       nothing is observed (no label).
+    2. **Preprocessing** (every step before the per-frame map ``first``) runs
+       on the trailing ``context`` frames and keeps the last output frame:
+       a per-sequence ego frame becomes the ego frame of the last
+       ``context`` frames, central differences at a sequence's end become
+       backward differences, so the features never look ahead.
+    3. The **first map** turns the frame into its output (e.g. the winner's
+       grid coordinates); a frame whose output differs from the previous
+       frame's is a new **key activation**.
+    4. At each new key activation the last ``window`` keys are encoded by
+       the pipeline's encoder (same resampling to its fitted length) and
+       classified by the steps after it (second map, labelling layer); the
+       prediction holds until the next key. Its ``predict_proba`` maximum is
+       the confidence.
+    5. **Change rule.** A segment of a label opens once that label has been
+       predicted for ``min_segment_length`` consecutive frames; it is dated
+       back to the first of them and the previous segment closes on the
+       frame before. Frames with confidence below ``min_confidence`` count as
+       "no label": ``min_segment_length`` of them close the open segment.
+
+    :func:`segment` runs the same code over a whole recorded stream at once
+    and gives the same labels and segments.
+
+    This is not a scikit-learn estimator: it wraps a fitted pipeline (train
+    the pipeline, and the second layer on windows with
+    :func:`fit_on_windows`, first) and holds the state of one stream.
+
+    Parameters
+    ----------
+    pipeline : sklearn.pipeline.Pipeline
+        A fitted action pipeline, e.g. from
+        :func:`~sksom.pipelines.make_action_pipeline`; its last step needs
+        ``predict_proba``. It is never modified.
+    window : int, default=10
+        Key activations in the sliding window that is classified.
+    context : int, default=40
+        Frames of the trailing window the preprocessing sees (at least 3 for
+        accelerations).
+    min_segment_length : int, default=5
+        Frames a new label must persist before it opens a segment (the
+        shortest segment emitted).
+    smoothing : int, default=1
+        Key activations over which the class probabilities are averaged
+        before the prediction (1: none).
+    min_confidence : float, default=0.0
+        Predictions less confident than this count as "no label".
+    unknown_label : object, default=-1
+        Label shown where no action is recognised.
+
+    Attributes
+    ----------
+    classes_ : ndarray
+        Classes of the pipeline.
+    segments_ : list of Segment
+        Segments closed since the last reset, in order.
+    n_frames_ : int
+        Frames consumed since the last reset.
+
+    Examples
+    --------
+    >>> from sksom.datasets import make_skeleton_actions
+    >>> from sksom.online import OnlineActionRecognizer, make_action_stream
+    >>> from sksom.pipelines import make_action_pipeline
+    >>> data = make_skeleton_actions(n_subjects=2, n_repetitions=1, actions=[1, 14],
+    ...                              random_state=0)
+    >>> pipe = make_action_pipeline(first_shape=(6, 6), second_shape=(4, 4), random_state=0)
+    >>> pipe = pipe.fit(data.sequences, data.target)
+    >>> recognizer = OnlineActionRecognizer(pipe, window=10)
+    >>> stream = make_action_stream(data.sequences, data.target, random_state=0)
+    >>> labels = [recognizer.update(frame) for frame in stream.frames]
+    >>> len(labels) == len(stream.frames) == recognizer.n_frames_
+    True
+    """
+
+    def __init__(
+        self,
+        pipeline,
+        *,
+        window=10,
+        context=40,
+        min_segment_length=5,
+        smoothing=1,
+        min_confidence=0.0,
+        unknown_label=-1,
+    ):
+        self.pipeline = pipeline
+        self.window = _check_int("window", window, 1)
+        self.context = _check_int("context", context, 1)
+        self.min_segment_length = _check_int("min_segment_length", min_segment_length, 1)
+        self.smoothing = _check_int("smoothing", smoothing, 1)
+        if not isinstance(min_confidence, Real) or not 0.0 <= min_confidence <= 1.0:
+            raise ValueError(f"min_confidence must be in [0, 1], got {min_confidence!r}.")
+        self.min_confidence = float(min_confidence)
+        self.unknown_label = unknown_label
+        self._front = CausalFrontEnd(pipeline, self.context)
+        self.classes_ = self._front.classes
+        self._labels = np.array([*self.classes_.tolist(), unknown_label], dtype=object)
+        self._segmenter = LabelSegmenter(self._labels, self.min_segment_length)
+        self.reset()
+
+    def get_params(self):
+        """Parameters of this recognizer, to build another with the same settings."""
+        return {
+            "pipeline": self.pipeline,
+            "window": self.window,
+            "context": self.context,
+            "min_segment_length": self.min_segment_length,
+            "smoothing": self.smoothing,
+            "min_confidence": self.min_confidence,
+            "unknown_label": self.unknown_label,
+        }
+
+    def reset(self):
+        """Start a new stream: forget every frame, key activation and segment.
+
+        Returns
+        -------
+        self : OnlineActionRecognizer
+        """
+        frame_shape = self._front.frame_shape
+        self._history = np.empty((0, *frame_shape))  # observed frames, at most context - 1
+        self._held = None  # last good frame, held over lost tracking
+        self._last_output = None
+        self._keys = None  # last window - 1 key activations
+        self._proba = np.empty((0, len(self.classes_)))  # last smoothing - 1 predictions
+        self._unknown = len(self._labels) - 1
+        self._code, self._confidence = self._unknown, 0.0
+        self._segmenter.reset()
+        return self
+
+    # -- state ---------------------------------------------------------------
+
+    @property
+    def n_frames_(self):
+        return self._segmenter.n_frames
+
+    @property
+    def segments_(self):
+        return list(self._segmenter.closed)
+
+    @property
+    def label_(self):
+        """Label of the open segment (``unknown_label`` if none)."""
+        return self._labels[self._segmenter.code]
+
+    @property
+    def raw_label_(self):
+        """Label predicted from the current window, before the change rule."""
+        return self._labels[self._code]
+
+    @property
+    def confidence_(self):
+        """Confidence of the current window's prediction (0 before any)."""
+        return self._confidence
+
+    def all_segments(self):
+        """Closed segments plus the one still open, ending at the last frame.
+
+        Returns
+        -------
+        segments : list of Segment
+        """
+        open_segment = self._segmenter.open_segment()
+        return self.segments_ + ([open_segment] if open_segment is not None else [])
+
+    # -- consuming frames ----------------------------------------------------
+
+    def update(self, frame):
+        """Consume one frame; return the label shown at it.
+
+        Parameters
+        ----------
+        frame : array-like of shape (n_joints, 3)
+            Raw skeleton frame; all zeros for lost tracking.
+
+        Returns
+        -------
+        label : object
+            The open segment's label, or ``unknown_label``.
+
+        Raises
+        ------
+        ValueError
+            If the frame has the wrong shape or holds NaN / inf; the state is
+            left as it was.
+        """
+        frame = np.asarray(frame, dtype=np.float64)
+        if frame.shape != self._front.frame_shape:
+            raise ValueError(
+                f"Frame {self.n_frames_} of the stream has shape {frame.shape}, but the "
+                f"pipeline expects frames of shape {self._front.frame_shape}."
+            )
+        return self.update_many(frame[np.newaxis])[0]
+
+    def update_many(self, frames):
+        """Consume consecutive frames at once; return the label shown at each.
+
+        The result, and the state after it, are those of :meth:`update`
+        called on every frame in turn.
+
+        Parameters
+        ----------
+        frames : array-like of shape (n_frames, n_joints, 3)
+
+        Returns
+        -------
+        labels : ndarray of object, shape (n_frames,)
+
+        Raises
+        ------
+        ValueError
+            Naming the first bad frame; the state is left as it was.
+        """
+        frames = self._checked(frames)
+        n = len(frames)
+        repaired, observed = forward_fill_lost(frames, np.zeros(n, dtype=np.int64), self._held)
+        codes = np.full(n, self._code)
+        confidences = np.full(n, self._confidence)
+        state = {}
+        if observed.any():
+            with single_threaded(n <= _FEW_FRAMES):
+                state = self._predict(
+                    repaired[observed], np.flatnonzero(observed), codes, confidences
+                )
+            state["_held"] = repaired[-1]
+        shown = self._segmenter_codes(codes, confidences)
+        for name, value in state.items():
+            setattr(self, name, value)
+        if n:
+            self._code, self._confidence = int(codes[-1]), float(confidences[-1])
+        return self._labels[shown]
+
+    def _checked(self, frames):
+        return checked_frames(frames, self._front.frame_shape, self.n_frames_, "of the stream")
+
+    def _predict(self, observed_frames, positions, codes, confidences):
+        """Predictions at the new key activations, spread over ``codes``.
+
+        Writes into ``codes`` and ``confidences`` and returns the new state
+        (assigned by the caller once everything has succeeded).
+        """
+        extended = np.concatenate([self._history, observed_frames])
+        at = np.arange(len(self._history), len(extended))
+        outputs = self._front.map_outputs(extended, self._front.window_starts(0, at), at)
+        is_key = key_mask(outputs, np.zeros(len(outputs), dtype=np.int64), self._last_output)
+        state = {
+            "_history": extended[max(0, len(extended) - self.context + 1) :],
+            "_last_output": outputs[-1],
+        }
+        if not is_key.any():
+            return state
+        keys = outputs[is_key] if self._keys is None else np.concatenate([self._keys, outputs[is_key]])
+        ends = np.arange(len(keys) - is_key.sum(), len(keys)) + 1
+        proba = self._front.predict_proba(
+            [keys[max(0, end - self.window) : end] for end in ends]
+        )
+        proba, state["_proba"] = self._smoothed(proba)
+        key_frames = positions[is_key]
+        latest = np.searchsorted(key_frames, np.arange(len(codes)), side="right") - 1
+        since_key = latest >= 0
+        codes[since_key] = np.argmax(proba, axis=1)[latest[since_key]]
+        confidences[since_key] = proba.max(axis=1)[latest[since_key]]
+        state["_keys"] = keys[max(0, len(keys) - self.window + 1) :]
+        return state
+
+    def _smoothed(self, proba):
+        """Mean probabilities over the last ``smoothing`` keys, and the rows to keep.
+
+        The padding with NaN rows makes every key's mean the same computation
+        whichever call of :meth:`update_many` it falls in.
+        """
+        if self.smoothing == 1:
+            return proba, self._proba
+        extended = np.concatenate([self._proba, proba])
+        padded = np.concatenate([np.full((self.smoothing - 1, proba.shape[1]), np.nan), extended])
+        windows = np.lib.stride_tricks.sliding_window_view(padded, self.smoothing, axis=0)
+        means = np.nanmean(windows[len(self._proba) :], axis=-1)
+        return means, extended[max(0, len(extended) - self.smoothing + 1) :]
+
+    def _segmenter_codes(self, codes, confidences):
+        doubtful = confidences < self.min_confidence
+        return self._segmenter.feed(np.where(doubtful, self._unknown, codes), confidences)
+
+    # -- whole sequences -----------------------------------------------------
+
+    def predict_sequences(self, sequences):
+        """Classify whole sequences, each from a reset, with this causal front end.
+
+        Every key activation of a sequence is encoded (not only the last
+        ``window``): the label given a known segmentation, the upper bound
+        of online recognition. The recognizer's stream state is not touched.
+
+        Parameters
+        ----------
+        sequences : list of array-like of shape (T_i, n_joints, 3)
+
+        Returns
+        -------
+        labels : ndarray of shape (n_sequences,)
+        confidences : ndarray of shape (n_sequences,)
+        """
+        checked = [
+            checked_frames(s, self._front.frame_shape, 0, f"of sequence {i}", min_frames=1)
+            for i, s in enumerate(sequences)
+        ]
+        keys = self._front.trajectories(checked)
+        empty = [i for i, k in enumerate(keys) if len(k) == 0]
+        if empty:
+            raise ValueError(f"Sequence(s) {empty} have no good frame (all frames are all-zero).")
+        proba = self._front.predict_proba(keys)
+        return self.classes_[np.argmax(proba, axis=1)], proba.max(axis=1)

@@ -1,0 +1,97 @@
+"""Unsegmented streams built by concatenating labelled action sequences."""
+
+import numpy as np
+from sklearn.utils import Bunch, check_random_state
+
+from ._frontend import lost_frames
+
+__all__ = ["make_action_stream"]
+
+
+def _idle_lengths(idle, n_gaps, rng):
+    low, high = (idle, idle) if np.isscalar(idle) else tuple(idle)
+    if not 0 <= low <= high:
+        raise ValueError(f"idle must be frames >= 0 or a range (low, high) with low <= high; got {idle!r}.")
+    return rng.randint(int(low), int(high) + 1, size=n_gaps)
+
+
+def _good_end(sequence, last):
+    """The last (or first) frame of a sequence that is not lost; zeros if none."""
+    good = np.flatnonzero(~lost_frames(sequence))
+    if not len(good):
+        return np.zeros(sequence.shape[1:])
+    return sequence[good[-1] if last else good[0]]
+
+
+def _transition(before, after, n_frames):
+    """Frames moving linearly from pose ``before`` to pose ``after`` (both excluded)."""
+    weight = (np.arange(1, n_frames + 1) / (n_frames + 1)).reshape(-1, *([1] * before.ndim))
+    return (1 - weight) * before + weight * after
+
+
+def make_action_stream(sequences, target, *, idle=0, shuffle=True, background=-1, random_state=None):
+    """Concatenate labelled sequences into one unsegmented stream of frames.
+
+    Parameters
+    ----------
+    sequences : list of array-like of shape (T_i, n_joints, 3)
+        Action sequences, e.g. all test-subject sequences of a data set.
+    target : array-like of shape (n_sequences,)
+        Their labels.
+    idle : int or (int, int), default=0
+        Idle frames between consecutive actions: a fixed number, or a range
+        ``(low, high)`` drawn from uniformly for every gap. Idle frames move
+        the body linearly from the last good pose of one action to the first
+        good pose of the next, and are labelled ``background``.
+    shuffle : bool, default=True
+        Concatenate in a random order rather than the given one.
+    background : int, default=-1
+        Label of idle frames.
+    random_state : int, RandomState instance or None, default=None
+        Seeds the order and the idle lengths.
+
+    Returns
+    -------
+    stream : :class:`~sklearn.utils.Bunch`
+        ``frames`` ``(n_frames, n_joints, 3)``; ``labels`` ``(n_frames,)``, the
+        true label of every frame; ``segments``, a list of
+        ``(start_frame, end_frame, label)`` (both frames included) of every
+        action; ``order``, the index of each action's sequence.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from sksom.online import make_action_stream
+    >>> stream = make_action_stream([np.ones((3, 2, 3)), np.ones((2, 2, 3))], [7, 8],
+    ...                             idle=1, shuffle=False)
+    >>> stream.labels.tolist(), stream.segments
+    ([7, 7, 7, -1, 8, 8], [(0, 2, 7), (4, 5, 8)])
+    """
+    sequences = [np.asarray(s, dtype=np.float64) for s in sequences]
+    target = np.asarray(target)
+    if not sequences or len(sequences) != len(target):
+        raise ValueError(
+            f"Need one label per sequence and at least one sequence; got {len(sequences)} "
+            f"sequences and {len(target)} labels."
+        )
+    rng = check_random_state(random_state)
+    order = rng.permutation(len(sequences)) if shuffle else np.arange(len(sequences))
+    gaps = _idle_lengths(idle, len(order) - 1, rng).tolist()
+    pieces, labels, segments, start = [], [], [], 0
+    for position, index in enumerate(order):
+        if position:
+            before, after = _good_end(sequences[order[position - 1]], True), _good_end(sequences[index], False)
+            pieces.append(_transition(before, after, gaps[position - 1]))
+            labels.append(np.full(gaps[position - 1], background))
+            start += gaps[position - 1]
+        sequence = sequences[index]
+        pieces.append(sequence)
+        labels.append(np.full(len(sequence), target[index]))
+        segments.append((start, start + len(sequence) - 1, target[index].item()))
+        start += len(sequence)
+    return Bunch(
+        frames=np.concatenate(pieces),
+        labels=np.concatenate(labels),
+        segments=segments,
+        order=order,
+    )

@@ -1,0 +1,124 @@
+"""Training of the layers after the encoder on windows of key activations."""
+
+import copy
+from numbers import Integral
+
+import numpy as np
+from sklearn.base import clone
+from sklearn.pipeline import Pipeline
+from sklearn.utils.validation import column_or_1d
+
+from ._frontend import CausalFrontEnd
+from ._recognizer import checked_frames
+
+__all__ = ["fit_on_windows", "key_windows"]
+
+
+def key_windows(trajectories, window, *, min_keys=1, stride=1):
+    """Windows of key activations ending at every ``stride``-th key of each trajectory.
+
+    A window holds the ``window`` keys up to and including its last one
+    (fewer at the start of a trajectory: a partial action). Windows end at
+    keys ``min_keys - 1, min_keys - 1 + stride, ...`` and always at the last
+    key; a trajectory shorter than ``min_keys`` gives its whole self.
+
+    Parameters
+    ----------
+    trajectories : list of ndarray of shape (K_i, d)
+        Key activations of each sequence.
+    window, min_keys, stride : int
+        Window length, first window end and step between window ends, in keys.
+
+    Returns
+    -------
+    windows : list of ndarray
+        Views into ``trajectories``.
+    source : ndarray of int
+        Index of the trajectory each window comes from.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from sksom.online import key_windows
+    >>> keys = np.arange(5.0)[:, None]
+    >>> windows, source = key_windows([keys], 3, min_keys=2, stride=2)
+    >>> [w.ravel().tolist() for w in windows]
+    [[0.0, 1.0], [1.0, 2.0, 3.0], [2.0, 3.0, 4.0]]
+    """
+    windows, source = [], []
+    for i, keys in enumerate(trajectories):
+        last = len(keys) - 1
+        ends = np.unique(np.append(np.arange(min(min_keys - 1, last), last + 1, stride), last))
+        windows += [keys[max(0, end - window + 1) : end + 1] for end in ends]
+        source += [i] * len(ends)
+    return windows, np.array(source, dtype=np.int64)
+
+
+def fit_on_windows(pipeline, X, y, *, window=10, context=40, min_keys=5, stride=1):
+    """Refit the steps after a pipeline's encoder on windows of key activations.
+
+    Online, the second map sees the last ``window`` key activations, which
+    often hold only part of an action. This function shows it such windows
+    in training: every training sequence goes through the same causal front
+    end as :class:`OnlineActionRecognizer` (lost frames held, preprocessing
+    on ``context`` trailing frames, first map), its key activations are cut
+    into windows by :func:`key_windows` (each labelled with its sequence's
+    label), the fitted encoder encodes them, and fresh clones of the steps
+    after the encoder (second map, labelling layer) are fitted on them.
+
+    Parameters
+    ----------
+    pipeline : sklearn.pipeline.Pipeline
+        A fitted action pipeline. It is not modified.
+    X : list of array-like of shape (T_i, n_joints, 3)
+        Training sequences (those the pipeline was fitted on, or others from
+        training subjects only).
+    y : array-like of shape (n_sequences,)
+        Their labels.
+    window, context : int, default=10, 40
+        As in :class:`OnlineActionRecognizer`; use the same values there.
+    min_keys : int, default=5
+        Keys of the shortest window, so that the second layer is not asked
+        to name an action from one or two postures.
+    stride : int, default=1
+        Keys between consecutive window ends.
+
+    Returns
+    -------
+    windowed : sklearn.pipeline.Pipeline
+        A copy of ``pipeline`` up to the encoder, followed by the refitted
+        steps (same names and parameters).
+
+    Examples
+    --------
+    >>> from sksom.datasets import make_skeleton_actions
+    >>> from sksom.online import fit_on_windows
+    >>> from sksom.pipelines import make_action_pipeline
+    >>> data = make_skeleton_actions(n_subjects=2, n_repetitions=1, actions=[1, 14],
+    ...                              random_state=0)
+    >>> pipe = make_action_pipeline(first_shape=(6, 6), second_shape=(4, 4), random_state=0)
+    >>> pipe = pipe.fit(data.sequences, data.target)
+    >>> windowed = fit_on_windows(pipe, data.sequences, data.target, window=10)
+    >>> [name for name, _ in windowed.steps] == [name for name, _ in pipe.steps]
+    True
+    """
+    for name, value in (("window", window), ("context", context), ("min_keys", min_keys), ("stride", stride)):
+        if not isinstance(value, Integral) or isinstance(value, bool) or value < 1:
+            raise ValueError(f"{name} must be an integer >= 1, got {value!r}.")
+    front = CausalFrontEnd(pipeline, context)
+    sequences = [
+        checked_frames(s, front.frame_shape, 0, f"of sequence {i}", min_frames=1)
+        for i, s in enumerate(X)
+    ]
+    y = column_or_1d(y, warn=True)
+    if len(y) != len(sequences):
+        raise ValueError(f"X has {len(sequences)} sequences but y has {len(y)} labels.")
+    trajectories = front.trajectories(sequences)
+    windows, source = key_windows(
+        [t for t in trajectories if len(t)], window, min_keys=min_keys, stride=stride
+    )
+    labels = y[[i for i, t in enumerate(trajectories) if len(t)]][source]
+    k = front.encoder_index
+    head = Pipeline([(name, clone(step)) for name, step in pipeline.steps[k + 1 :]])
+    head.fit(front.encoder.transform(windows), labels)
+    return Pipeline(copy.deepcopy(pipeline.steps[: k + 1]) + head.steps)

@@ -1,0 +1,196 @@
+import copy
+
+import numpy as np
+import pytest
+from sklearn.exceptions import NotFittedError
+from sklearn.pipeline import Pipeline
+from sklearn.preprocessing import StandardScaler
+
+from sksom.datasets import make_skeleton_actions
+from sksom.online import (
+    OnlineActionRecognizer,
+    detection_delay,
+    fit_on_windows,
+    frame_accuracy,
+    make_action_stream,
+    segment,
+    segment_f1,
+)
+from sksom.pipelines import make_action_pipeline
+
+WINDOW = 10
+
+
+@pytest.fixture(scope="module")
+def data():
+    """Three clearly different actions, little variation; subjects 1-3 train, 4 tests."""
+    bunch = make_skeleton_actions(
+        n_subjects=4,
+        n_repetitions=2,
+        actions=[1, 13, 16],
+        variation=0.3,
+        noise=0.005,
+        lost_tracking=0.0,
+        camera=False,
+        random_state=0,
+    )
+    train = bunch.subject <= 3
+    X = [s for s, keep in zip(bunch.sequences, train) if keep]
+    X_test = [s for s, keep in zip(bunch.sequences, train) if not keep]
+    return X, bunch.target[train], X_test, bunch.target[~train]
+
+
+@pytest.fixture(scope="module")
+def pipeline(data):
+    X, y, _, _ = data
+    pipe = make_action_pipeline(random_state=0).set_params(
+        first__n_rows=8, first__n_columns=8, second__n_rows=8, second__n_columns=8
+    )
+    return pipe.fit(X, y)
+
+
+@pytest.fixture(scope="module")
+def windowed(pipeline, data):
+    X, y, _, _ = data
+    return fit_on_windows(pipeline, X, y, window=WINDOW)
+
+
+@pytest.fixture(scope="module")
+def stream(data):
+    _, _, X_test, y_test = data
+    return make_action_stream(X_test, y_test, idle=(10, 15), random_state=2)
+
+
+def test_segments_match_clearly_separated_actions(windowed, stream):
+    recognizer = OnlineActionRecognizer(windowed, window=WINDOW)
+    labels, segments = segment(recognizer, stream.frames)
+    assert frame_accuracy(stream.labels, labels) >= 0.7
+    assert segment_f1(stream.segments, segments, iou=0.5) >= 0.6
+    delay, detected = detection_delay(stream.segments, labels)
+    assert detected == 1.0
+    assert delay < 20
+    # A model with shuffled labels must not find them: the score comes from recognition.
+    assert segment_f1(stream.segments, [s._replace(label=-2) for s in segments]) == 0.0
+
+
+def _frame_by_frame(recognizer, frames):
+    return np.array([recognizer.update(frame) for frame in frames], dtype=object)
+
+
+def test_update_frame_by_frame_equals_segment(windowed, stream):
+    recognizer = OnlineActionRecognizer(windowed, window=WINDOW, min_confidence=0.5)
+    labels, segments = segment(recognizer, stream.frames)
+    assert recognizer.n_frames_ == 0  # segment() leaves the given recognizer alone
+    online = _frame_by_frame(recognizer, stream.frames)
+    np.testing.assert_array_equal(online, labels)
+    found = recognizer.all_segments()
+    assert [s[:3] for s in found] == [s[:3] for s in segments]
+    np.testing.assert_allclose([s.confidence for s in found], [s.confidence for s in segments])
+    assert found[:-1] == recognizer.segments_[: len(found) - 1]
+
+
+def test_update_many_in_any_chunks_equals_frame_by_frame(windowed, stream):
+    recognizer = OnlineActionRecognizer(windowed, window=WINDOW)
+    whole = recognizer.update_many(stream.frames)
+    recognizer.reset()
+    cuts = np.sort(np.random.default_rng(0).choice(len(stream.frames), 12, replace=False))
+    pieces = [recognizer.update_many(part) for part in np.split(stream.frames, cuts)]
+    np.testing.assert_array_equal(np.concatenate(pieces), whole)
+
+
+def test_labels_are_causal(windowed, stream):
+    recognizer = OnlineActionRecognizer(windowed, window=WINDOW)
+    labels, _ = segment(recognizer, stream.frames)
+    cut = len(stream.frames) // 2
+    prefix, _ = segment(recognizer, stream.frames[:cut])
+    np.testing.assert_array_equal(prefix, labels[:cut])
+
+
+def test_reset_isolates_streams(windowed, stream, data):
+    _, _, X_test, y_test = data
+    other = make_action_stream(X_test, y_test, random_state=5).frames
+    recognizer = OnlineActionRecognizer(windowed, window=WINDOW)
+    recognizer.update_many(stream.frames)
+    recognizer.reset()
+    assert recognizer.n_frames_ == 0 and recognizer.segments_ == []
+    after_reset = recognizer.update_many(other)
+    fresh = OnlineActionRecognizer(windowed, window=WINDOW).update_many(other)
+    np.testing.assert_array_equal(after_reset, fresh)
+
+
+def test_lost_tracking_holds_the_last_good_frame(windowed, stream):
+    frames = stream.frames[:120]
+    held, lost = frames.copy(), frames.copy()
+    held[40:46] = frames[39]
+    lost[40:46] = 0.0
+    recognizer = OnlineActionRecognizer(windowed, window=WINDOW)
+    np.testing.assert_array_equal(segment(recognizer, lost)[0], segment(recognizer, held)[0])
+    # Before the first good frame nothing is observed and nothing is said.
+    leading = np.concatenate([np.zeros((7, *frames.shape[1:])), frames])
+    labels, segments = segment(recognizer, leading)
+    assert np.all(labels[:7] == -1)
+    assert segments[0].start_frame >= 7
+    np.testing.assert_array_equal(labels[7:], segment(recognizer, frames)[0])
+
+
+@pytest.mark.parametrize(
+    "bad, message",
+    [
+        (lambda f: f[:19], "shape"),
+        (lambda f: np.where(np.arange(20)[:, None] == 3, np.nan, f), "NaN"),
+        (lambda f: np.full_like(f, np.inf), "NaN or inf"),
+    ],
+)
+def test_bad_frames_raise_and_leave_the_state_untouched(windowed, stream, bad, message):
+    frames = stream.frames[:60]
+    recognizer = OnlineActionRecognizer(windowed, window=WINDOW)
+    before = recognizer.update_many(frames[:30])
+    state = (recognizer.n_frames_, recognizer.label_, recognizer.confidence_)
+    with pytest.raises(ValueError, match=message) as error:
+        recognizer.update(bad(frames[30]))
+    assert "Frame 30" in str(error.value) or "frame 30" in str(error.value)
+    assert (recognizer.n_frames_, recognizer.label_, recognizer.confidence_) == state
+    rest = recognizer.update_many(frames[30:])
+    np.testing.assert_array_equal(np.concatenate([before, rest]), segment(recognizer, frames)[0])
+
+
+def test_bad_frame_inside_a_batch_is_named(windowed, stream):
+    frames = stream.frames[:20].copy()
+    frames[13, 2, 1] = np.nan
+    recognizer = OnlineActionRecognizer(windowed, window=WINDOW)
+    with pytest.raises(ValueError, match="Frame 13 of the stream contains NaN"):
+        recognizer.update_many(frames)
+    assert recognizer.n_frames_ == 0
+
+
+def test_parameters_and_pipeline_are_checked(pipeline):
+    with pytest.raises(ValueError, match="window must be an integer >= 1"):
+        OnlineActionRecognizer(pipeline, window=0)
+    with pytest.raises(ValueError, match="min_confidence"):
+        OnlineActionRecognizer(pipeline, min_confidence=1.5)
+    with pytest.raises(ValueError, match="no step that encodes a sequence"):
+        OnlineActionRecognizer(Pipeline([("scale", StandardScaler().fit([[0.0], [1.0]]))]))
+    with pytest.raises(NotFittedError):
+        OnlineActionRecognizer(make_action_pipeline())
+
+
+def test_fit_on_windows_leaves_the_pipeline_alone(pipeline, data):
+    X, y, _, _ = data
+    weights = pipeline.named_steps["second"].weights_.copy()
+    first = copy.deepcopy(pipeline.named_steps["first"].weights_)
+    windowed = fit_on_windows(pipeline, X, y, window=WINDOW, stride=2)
+    np.testing.assert_array_equal(pipeline.named_steps["second"].weights_, weights)
+    np.testing.assert_array_equal(windowed.named_steps["first"].weights_, first)
+    assert windowed.named_steps["second"] is not pipeline.named_steps["second"]
+    assert windowed.named_steps["second"].get_params() == pipeline.named_steps["second"].get_params()
+    np.testing.assert_array_equal(windowed.classes_, pipeline.classes_)
+
+
+def test_windows_help_on_partial_actions(pipeline, windowed, data):
+    """Trained on windows, the head names the first part of an action more often."""
+    _, _, X_test, y_test = data
+    halves = [s[: len(s) // 2] for s in X_test]
+    whole = OnlineActionRecognizer(pipeline, window=WINDOW).predict_sequences(halves)[0]
+    parts = OnlineActionRecognizer(windowed, window=WINDOW).predict_sequences(halves)[0]
+    assert np.mean(parts == y_test) >= np.mean(whole == y_test)
+    assert np.mean(parts == y_test) > 1 / 3
