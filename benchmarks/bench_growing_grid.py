@@ -26,9 +26,9 @@ training run that reaches it. The script therefore trains
 
 and reports for each its updates (frames presented), wall time (fastest of
 ``--runs``, numba compiled beforehand), and the final quantization and
-topographic errors measured on all frames. The summary answers, for the
-quantization error of each growing-grid run, what the cheapest online SOM
-that reaches it costs.
+topographic errors measured on all frames. Two summaries answer, for the
+quantization error of each growing-grid run, what the fastest SOM run that
+reaches it costs, and the other way round.
 """
 
 import argparse
@@ -147,19 +147,25 @@ def print_runs(rows):
               f"| {r['qe']:.4f} | {r['te']:.3f} |")
 
 
-def print_summary(grids, soms):
-    print("| growing grid | QE | TE | time (s) | cheapest SOM with QE ≤ it | its QE | its TE "
+def print_cost(targets, candidates, names):
+    """For every run in ``targets``, the fastest of ``candidates`` with a QE at most as high.
+
+    The ratios are SOM / grid either way round: above 1, the grid is cheaper.
+    """
+    target, candidate = names
+    print(f"| {target} | QE | TE | time (s) | fastest {candidate} with QE ≤ it | its QE | its TE "
           "| its time (s) | time SOM / grid | updates SOM / grid |")
     print("|---|---:|---:|---:|---|---:|---:|---:|---:|---:|")
-    for grid in grids:
-        mine = f"| {grid['label']} | {grid['qe']:.4f} | {grid['te']:.3f} | {grid['seconds']:.3f} "
-        reaching = [s for s in soms if s["qe"] <= grid["qe"]]
+    for run in targets:
+        mine = f"| {run['label']} | {run['qe']:.4f} | {run['te']:.3f} | {run['seconds']:.3f} "
+        reaching = [c for c in candidates if c["qe"] <= run["qe"]]
         if not reaching:
-            print(mine + "| none of the SOM runs | | | | | |")
+            print(mine + "| none | | | | | |")
             continue
-        som = min(reaching, key=lambda s: s["seconds"])
-        print(mine + f"| {som['label']} | {som['qe']:.4f} | {som['te']:.3f} "
-              f"| {som['seconds']:.3f} | {som['seconds'] / grid['seconds']:.1f} "
+        best = min(reaching, key=lambda c: c["seconds"])
+        som, grid = (best, run) if target == "grid" else (run, best)
+        print(mine + f"| {best['label']} | {best['qe']:.4f} | {best['te']:.3f} "
+              f"| {best['seconds']:.3f} | {som['seconds'] / grid['seconds']:.1f} "
               f"| {som['updates'] / grid['updates']:.1f} |")
 
 
@@ -185,9 +191,10 @@ def main():
     grids, soms, batches = run(X, args.max_units, args.runs)
     print("All maps' final errors, measured on all frames:\n")
     print_runs(grids + soms + batches)
-    print("\nThe cost of each growing grid's quantization error for the SOM "
-          "(online or batch, any of the runs above):\n")
-    print_summary(grids, soms + batches)
+    print("\nWhat each growing grid's quantization error costs the SOM (online or batch):\n")
+    print_cost(grids, soms + batches, ("grid", "SOM"))
+    print("\nWhat each SOM's quantization error costs the growing grid:\n")
+    print_cost(soms + batches, grids, ("SOM", "grid"))
     print("\nLearning curves: running QE of every epoch (frames matched as they come)")
     print_curve(grids[0])
     print_curve(soms[len(SOM_EPOCHS) - 1])

@@ -30,7 +30,7 @@ by frame on one core (numba, BLAS and the process pinned to one thread).
 
 import os
 
-for _variable in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+for _variable in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
     os.environ.setdefault(_variable, "1")
 
 import argparse  # noqa: E402
@@ -112,6 +112,10 @@ def scores(streams, results):
     }
 
 
+def segment_all(recognizer, streams):
+    return [segment(recognizer, stream.frames) for stream in streams]
+
+
 def given_true_segmentation(recognizer, streams):
     """Each true segment classified whole: true boundaries, the model's labels."""
     results = []
@@ -128,15 +132,20 @@ def given_true_segmentation(recognizer, streams):
 
 
 def latency(recognizer, frames):
+    """Wall-clock and CPU time of every ``update`` (ms), and sustained frames/s.
+
+    CPU time counts only this thread's own work, so it stays meaningful on
+    a machine busy with other processes; wall time is what a caller waits.
+    """
     recognizer.reset()
-    times = np.empty(len(frames))
+    wall, cpu = np.empty(len(frames)), np.empty(len(frames))
     start = time.perf_counter()
     for i, frame in enumerate(frames):
-        t = time.perf_counter()
+        w, c = time.perf_counter(), time.thread_time()
         recognizer.update(frame)
-        times[i] = time.perf_counter() - t
-    total = time.perf_counter() - start
-    return np.percentile(times, [50, 99]) * 1e3, times.max() * 1e3, len(frames) / total
+        cpu[i], wall[i] = time.thread_time() - c, time.perf_counter() - w
+    rate = len(frames) / (time.perf_counter() - start)
+    return 1e3 * wall, 1e3 * cpu, rate
 
 
 def print_table(rows):
@@ -200,11 +209,15 @@ def main(argv=None):
 
     rows = {}
     start = time.perf_counter()
-    rows["online, head trained on windows"] = scores(streams, [segment(online, s.frames) for s in streams])
+    rows["online, head trained on windows"] = scores(streams, segment_all(online, streams))
     segmented = time.perf_counter() - start
-    rows["online, head trained on sequences"] = scores(streams, [segment(whole, s.frames) for s in streams])
-    rows["true segmentation, windows head"] = scores(streams, given_true_segmentation(online, streams))
-    rows["true segmentation, sequences head"] = scores(streams, given_true_segmentation(whole, streams))
+    rows["online, head trained on sequences"] = scores(streams, segment_all(whole, streams))
+    rows["true segmentation, windows head"] = scores(
+        streams, given_true_segmentation(online, streams)
+    )
+    rows["true segmentation, sequences head"] = scores(
+        streams, given_true_segmentation(whole, streams)
+    )
     X_test = [s for s, keep in zip(data.sequences, test) if keep]
     offline = float(np.mean(pipeline.predict(X_test) == data.target[test]))
     rows["offline pipeline.predict (non-causal)"] = {"frame acc": offline}
@@ -212,12 +225,15 @@ def main(argv=None):
     print_table(rows)
 
     frames = np.concatenate([s.frames for s in streams])[: args.latency_frames]
-    (p50, p99), worst, rate = latency(online, frames)
+    wall, cpu, rate = latency(online, frames)
     print()
-    print(f"update latency on one core over {len(frames)} frames: p50 {p50:.2f} ms, "
-          f"p99 {p99:.2f} ms, max {worst:.1f} ms; {rate:.0f} frames/s sustained "
-          f"(segment(): {n_frames / segmented:.0f} frames/s); "
-          f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
+    print(f"update() over {len(frames)} frames on one core (load average "
+          f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores):")
+    for name, times in (("wall", wall), ("CPU", cpu)):
+        p50, p99 = np.percentile(times, [50, 99])
+        print(f"  {name:>4} time  p50 {p50:.2f} ms  p99 {p99:.2f} ms  max {times.max():.1f} ms")
+    print(f"  {rate:.0f} frames/s sustained by update(); {n_frames / segmented:.0f} frames/s "
+          "by segment()")
     print("offline row: sequence accuracy of the full-sequence pipeline on the test sequences.")
     return 0
 

@@ -4,6 +4,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from sklearn.model_selection import GroupKFold
 
 from .datasets import load_msr_action3d, make_skeleton_actions
 from .evaluation import compare_models, format_results
@@ -121,17 +122,40 @@ def _write_per_class(results, data, out, echo):
     echo(f"figure written to {path}")
 
 
+def _inner_cv(cv, training_subjects):
+    """Cross-validation inside a protocol's training part, for tuning without its test part."""
+    if isinstance(cv, CrossSubjectSplit):
+        n_subjects = len(np.unique(training_subjects))
+        if n_subjects < 2:
+            raise ValueError("Tuning across subjects needs at least two training subjects.")
+        return GroupKFold(n_splits=n_subjects)  # leave one training subject out
+    return ThesisSplit(n_splits=3, test_size=cv.test_size, random_state=cv.random_state)
+
+
 def tune(data, title, cv, *, model, n_trials, timeout, storage, study_name, seed, echo=print):
-    """Optuna search over the chosen model's search space; prints the best parameters."""
+    """Tune on the protocol's training part only, then score the best model on its test part.
+
+    The search cross-validates inside the first split's training sequences
+    (leaving one training subject out for the cross-subject protocol), so the
+    held-out test sequences play no part in choosing the parameters; the
+    refitted best model is then scored on them once.
+    """
     estimator = make_action_pipeline(random_state=seed) if model == "hierarchy" else make_svm_baseline()
-    echo(f"Tuning the {model} on {title}, {type(cv).__name__}, {n_trials} trials, storage {storage}")
+    train, test = next(iter(cv.split(data.sequences, data.target, data.subject)))
+    sequences = [data.sequences[i] for i in train]
+    target, subject = np.asarray(data.target)[train], np.asarray(data.subject)[train]
+    inner = _inner_cv(cv, subject)
+    echo(f"Tuning the {model} on {title}: {len(train)} training sequences, inner CV "
+         f"{type(inner).__name__}, {n_trials} trials, storage {storage}")  # fmt: skip
     start = time.perf_counter()
     search = OptunaSearchCV(
-        estimator, n_trials=n_trials, timeout=timeout, cv=cv, storage=storage,
-        study_name=study_name, random_state=seed, verbose=1, refit=False,
-    ).fit(data.sequences, data.target, groups=data.subject)  # fmt: skip
-    echo(f"best score {search.best_score_:.4f} after {search.n_trials_} completed trials "
+        estimator, n_trials=n_trials, timeout=timeout, cv=inner, storage=storage,
+        study_name=study_name, random_state=seed, verbose=1,
+    ).fit(sequences, target, groups=subject)  # fmt: skip
+    test_score = search.score([data.sequences[i] for i in test], np.asarray(data.target)[test])
+    echo(f"best inner-CV score {search.best_score_:.4f} after {search.n_trials_} completed trials "
          f"({time.perf_counter() - start:.0f} s); study {search.study_.study_name!r}")  # fmt: skip
+    echo(f"held-out test score of the refitted best model: {test_score:.4f}")
     for name, value in sorted(search.best_params_.items()):
         echo(f"  {name} = {value!r}")
-    return search
+    return search, test_score

@@ -117,8 +117,7 @@ class _BaseSequenceFitTransform(SequenceEstimatorMixin, TransformerMixin, BaseEs
         self : object
             Fitted transformer.
         """
-        batch = self._validate_sequences(X, reset=True)
-        self._fit(batch, y)
+        self._fit_validated(X, y)
         return self
 
     @_fit_context(prefer_skip_nested_validation=True)
@@ -137,9 +136,7 @@ class _BaseSequenceFitTransform(SequenceEstimatorMixin, TransformerMixin, BaseEs
         Xt : list of ndarray, or ndarray
             The transformed collection (see the subclass).
         """
-        batch = self._validate_sequences(X, reset=True)
-        self._fit(batch, y)
-        return self._output(batch)
+        return self._output(self._fit_validated(X, y))
 
     def transform(self, X):
         """Transform a collection of sequences.
@@ -157,6 +154,11 @@ class _BaseSequenceFitTransform(SequenceEstimatorMixin, TransformerMixin, BaseEs
         check_is_fitted(self)
         batch = self._validate_sequences(X, reset=False)
         return self._output(batch)
+
+    def _fit_validated(self, X, y):
+        batch = self._validate_sequences(X, reset=True)
+        self._fit(batch, y)
+        return batch
 
     def _fit(self, batch, y):
         """Learn from the validated training batch; stateless by default."""

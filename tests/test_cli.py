@@ -63,7 +63,8 @@ def test_tune_resumes_its_study(tmp_path, capsys):
     args = ["tune", "--model", "svm", "--n-subjects", "4", "--subset", "AS1", "--trials", "2",
             "--storage", storage]  # fmt: skip
     assert main(args) == 0
-    assert "after 2 completed trials" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "after 2 completed trials" in out and "held-out test score" in out
     assert main(args) == 0
     assert "after 4 completed trials" in capsys.readouterr().out
 

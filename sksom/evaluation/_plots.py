@@ -44,7 +44,7 @@ def plot_per_class_accuracy(results, *, action_names=None, ax=None):
     ax.set_xticks(positions, _label_names(labels, action_names), rotation=60, ha="right")
     ax.set_ylabel("accuracy (recall)")
     ax.set_ylim(0, 1.05)
-    ax.legend(loc="lower right", fontsize="small")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize="small")
     return ax
 
 

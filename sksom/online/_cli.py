@@ -19,7 +19,10 @@ _TRAIN_SUBJECTS = 8  # generated subjects 1-8 train the default model; subject 5
 
 def _generated(args):
     data = make_skeleton_actions(
-        n_subjects=_TRAIN_SUBJECTS + 1, n_repetitions=3, actions=args.actions, random_state=args.seed
+        n_subjects=_TRAIN_SUBJECTS + 1,
+        n_repetitions=3,
+        actions=args.actions,
+        random_state=args.seed,
     )
     train = data.subject <= _TRAIN_SUBJECTS
     X = [s for s, keep in zip(data.sequences, train) if keep]

@@ -22,6 +22,7 @@ Lost-tracking frames (all zeros) are replaced by the last good frame since
 the stream started; before the first good frame nothing is observed.
 """
 
+import copy
 from contextlib import contextmanager
 
 import numba
@@ -114,7 +115,7 @@ class CausalFrontEnd:
             )
         check_is_fitted(steps[-1][1])
         names = [name for name, _ in steps]
-        encoders = [i for i, (_, step) in enumerate(steps) if isinstance(step, BaseSequenceEncoder)]
+        encoders = [i for i, (_, s) in enumerate(steps) if isinstance(s, BaseSequenceEncoder)]
         if not encoders:
             raise ValueError(
                 f"pipeline has no step that encodes a sequence into one vector (steps: "
@@ -130,10 +131,10 @@ class CausalFrontEnd:
                 "online recognizer needs it for the confidence."
             )
         self.frame_steps = [step for _, step in steps[:first]]
-        self.map_steps = [step for _, step in steps[first:k]]
+        self.map_steps = [_with_fixed_activation_scale(step) for _, step in steps[first:k]]
         self.encoder = steps[k][1]
         self.encoder_index = k
-        self.head = [step for _, step in steps[k + 1 :]]
+        self.head = [_with_fixed_activation_scale(step) for _, step in steps[k + 1 :]]
         self.classes = steps[-1][1].classes_
         entry = steps[0][1]
         self.frame_shape = tuple(
@@ -223,6 +224,19 @@ class CausalFrontEnd:
         is_key = key_mask(outputs, stream)
         counts = np.bincount(stream[is_key], minlength=len(sequences))
         return np.split(outputs[is_key], np.cumsum(counts)[:-1])
+
+
+def _with_fixed_activation_scale(step):
+    """The step, or a copy whose automatic activation scale is fixed to its value.
+
+    A map with ``activation_scale="auto"`` recomputes the scale from its
+    weights (all adjacent unit pairs) at every ``transform``: for one frame
+    that dwarfs the frame's own work. The copy gives the same output.
+    """
+    scale = getattr(step, "_activation_scale", None)
+    if getattr(step, "activation_scale", None) != "auto" or scale is None:
+        return step
+    return copy.deepcopy(step).set_params(activation_scale=scale())
 
 
 def key_mask(outputs, stream, previous=None):

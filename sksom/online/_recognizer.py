@@ -7,7 +7,7 @@ import numpy as np
 from ._frontend import CausalFrontEnd, forward_fill_lost, key_mask, single_threaded
 from ._segmenter import LabelSegmenter
 
-__all__ = ["OnlineActionRecognizer", "checked_frames"]
+__all__ = ["OnlineActionRecognizer", "check_int", "checked_frames"]
 
 # Calls with at most this many frames run numba kernels single-threaded.
 _FEW_FRAMES = 32
@@ -36,7 +36,7 @@ def checked_frames(frames, frame_shape, first_index, where, min_frames=0):
     return frames
 
 
-def _check_int(name, value, low):
+def check_int(name, value, low):
     if not isinstance(value, Integral) or isinstance(value, bool) or value < low:
         raise ValueError(f"{name} must be an integer >= {low}, got {value!r}.")
     return int(value)
@@ -136,10 +136,10 @@ class OnlineActionRecognizer:
         unknown_label=-1,
     ):
         self.pipeline = pipeline
-        self.window = _check_int("window", window, 1)
-        self.context = _check_int("context", context, 1)
-        self.min_segment_length = _check_int("min_segment_length", min_segment_length, 1)
-        self.smoothing = _check_int("smoothing", smoothing, 1)
+        self.window = check_int("window", window, 1)
+        self.context = check_int("context", context, 1)
+        self.min_segment_length = check_int("min_segment_length", min_segment_length, 1)
+        self.smoothing = check_int("smoothing", smoothing, 1)
         if not isinstance(min_confidence, Real) or not 0.0 <= min_confidence <= 1.0:
             raise ValueError(f"min_confidence must be in [0, 1], got {min_confidence!r}.")
         self.min_confidence = float(min_confidence)
@@ -301,7 +301,9 @@ class OnlineActionRecognizer:
         }
         if not is_key.any():
             return state
-        keys = outputs[is_key] if self._keys is None else np.concatenate([self._keys, outputs[is_key]])
+        keys = outputs[is_key]
+        if self._keys is not None:
+            keys = np.concatenate([self._keys, keys])
         ends = np.arange(len(keys) - is_key.sum(), len(keys)) + 1
         proba = self._front.predict_proba(
             [keys[max(0, end - self.window) : end] for end in ends]

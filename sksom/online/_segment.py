@@ -53,6 +53,7 @@ def segment(recognizer, stream):
         )
     fresh = OnlineActionRecognizer(**recognizer.get_params())
     stream = checked_frames(stream, fresh._front.frame_shape, 0, "of the stream")
-    labels = [fresh.update_many(stream[start : start + _CHUNK]) for start in range(0, len(stream), _CHUNK)]
+    starts = range(0, len(stream), _CHUNK)
+    labels = [fresh.update_many(stream[start : start + _CHUNK]) for start in starts]
     labels = np.concatenate(labels) if labels else np.empty(0, dtype=object)
     return labels, fresh.all_segments()

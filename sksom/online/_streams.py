@@ -11,7 +11,9 @@ __all__ = ["make_action_stream"]
 def _idle_lengths(idle, n_gaps, rng):
     low, high = (idle, idle) if np.isscalar(idle) else tuple(idle)
     if not 0 <= low <= high:
-        raise ValueError(f"idle must be frames >= 0 or a range (low, high) with low <= high; got {idle!r}.")
+        raise ValueError(
+            f"idle must be frames >= 0 or a range (low, high) with low <= high; got {idle!r}."
+        )
     return rng.randint(int(low), int(high) + 1, size=n_gaps)
 
 
@@ -29,7 +31,9 @@ def _transition(before, after, n_frames):
     return (1 - weight) * before + weight * after
 
 
-def make_action_stream(sequences, target, *, idle=0, shuffle=True, background=-1, random_state=None):
+def make_action_stream(
+    sequences, target, *, idle=0, shuffle=True, background=-1, random_state=None
+):
     """Concatenate labelled sequences into one unsegmented stream of frames.
 
     Parameters
@@ -80,7 +84,8 @@ def make_action_stream(sequences, target, *, idle=0, shuffle=True, background=-1
     pieces, labels, segments, start = [], [], [], 0
     for position, index in enumerate(order):
         if position:
-            before, after = _good_end(sequences[order[position - 1]], True), _good_end(sequences[index], False)
+            before = _good_end(sequences[order[position - 1]], last=True)
+            after = _good_end(sequences[index], last=False)
             pieces.append(_transition(before, after, gaps[position - 1]))
             labels.append(np.full(gaps[position - 1], background))
             start += gaps[position - 1]

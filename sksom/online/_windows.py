@@ -1,15 +1,13 @@
 """Training of the layers after the encoder on windows of key activations."""
 
 import copy
-from numbers import Integral
-
 import numpy as np
 from sklearn.base import clone
 from sklearn.pipeline import Pipeline
 from sklearn.utils.validation import column_or_1d
 
 from ._frontend import CausalFrontEnd
-from ._recognizer import checked_frames
+from ._recognizer import check_int, checked_frames
 
 __all__ = ["fit_on_windows", "key_windows"]
 
@@ -102,9 +100,8 @@ def fit_on_windows(pipeline, X, y, *, window=10, context=40, min_keys=5, stride=
     >>> [name for name, _ in windowed.steps] == [name for name, _ in pipe.steps]
     True
     """
-    for name, value in (("window", window), ("context", context), ("min_keys", min_keys), ("stride", stride)):
-        if not isinstance(value, Integral) or isinstance(value, bool) or value < 1:
-            raise ValueError(f"{name} must be an integer >= 1, got {value!r}.")
+    window, context = check_int("window", window, 1), check_int("context", context, 1)
+    min_keys, stride = check_int("min_keys", min_keys, 1), check_int("stride", stride, 1)
     front = CausalFrontEnd(pipeline, context)
     sequences = [
         checked_frames(s, front.frame_shape, 0, f"of sequence {i}", min_frames=1)

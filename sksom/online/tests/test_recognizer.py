@@ -182,7 +182,8 @@ def test_fit_on_windows_leaves_the_pipeline_alone(pipeline, data):
     np.testing.assert_array_equal(pipeline.named_steps["second"].weights_, weights)
     np.testing.assert_array_equal(windowed.named_steps["first"].weights_, first)
     assert windowed.named_steps["second"] is not pipeline.named_steps["second"]
-    assert windowed.named_steps["second"].get_params() == pipeline.named_steps["second"].get_params()
+    second = windowed.named_steps["second"]
+    assert second.get_params() == pipeline.named_steps["second"].get_params()
     np.testing.assert_array_equal(windowed.classes_, pipeline.classes_)
 
 

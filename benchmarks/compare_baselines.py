@@ -1,0 +1,22 @@
+"""The SOM hierarchies and the SVM baselines under one protocol, on the same splits.
+
+Prints accuracy (mean ± std over splits), macro-F1, fit time and predict time
+per sequence for every model, and writes a figure of per-class accuracy side
+by side. The same job as ``sksom compare``.
+
+Usage::
+
+    SKSOM_DATA=/path/to/data python benchmarks/compare_baselines.py                      # MSR, cross-subject
+    SKSOM_DATA=/path/to/data python benchmarks/compare_baselines.py --protocol thesis --splits 10
+    python benchmarks/compare_baselines.py --data generated
+"""
+
+import sys
+
+from sksom.cli import main
+
+if __name__ == "__main__":
+    args = sys.argv[1:]
+    if "--data" not in args:
+        args = ["--data", "msr_action3d", *args]
+    sys.exit(main(["compare", *args]))
