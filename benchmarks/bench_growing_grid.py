@@ -41,7 +41,7 @@ from sklearn.pipeline import Pipeline
 
 from sksom.datasets import load_msr_action3d, make_skeleton_actions
 from sksom.maps import SOMTransformer
-from sksom.maps._growing_grid import GrowingGridTransformer
+from sksom.maps import GrowingGridTransformer
 from sksom.pipelines import make_preprocessing
 
 # (growth_steps, fine_tuning_steps) per unit: Fritzke's (30, 100), then shorter.

@@ -33,7 +33,7 @@ import time
 
 import numpy as np
 
-from sksom.datasets._object_actions import make_object_actions
+from sksom.datasets import make_object_actions
 from sksom.model_selection import CrossSubjectSplit
 from sksom.objects import ActorObjectClassifier, hand_object_relations
 from sksom.pipelines import make_action_pipeline, make_svm_baseline

@@ -10,7 +10,8 @@ Sub-packages: :mod:`~sksom.datasets` (real and generated data),
 :mod:`~sksom.maps` (self-organizing maps), :mod:`~sksom.hierarchy` (ordered
 vectors, labelling layer), :mod:`~sksom.features` (fixed-length featurisers),
 :mod:`~sksom.pipelines` (ready-made models), :mod:`~sksom.model_selection`
-(protocols, tuning), :mod:`~sksom.evaluation` (comparisons, figures).
+(protocols, tuning), :mod:`~sksom.evaluation` (comparisons, figures),
+:mod:`~sksom.online` (streams) and :mod:`~sksom.objects` (actions on objects).
 """
 
 from . import (
@@ -20,6 +21,8 @@ from . import (
     hierarchy,
     maps,
     model_selection,
+    objects,
+    online,
     pipelines,
     preprocessing,
     skeleton,
@@ -67,6 +70,8 @@ __all__ = [
     "make_svm_baseline",
     "maps",
     "model_selection",
+    "objects",
+    "online",
     "pipelines",
     "preprocessing",
     "skeleton",

@@ -361,7 +361,7 @@ def make_object_actions(
 
     Examples
     --------
-    >>> from sksom.datasets._object_actions import make_object_actions
+    >>> from sksom.datasets import make_object_actions
     >>> data = make_object_actions(n_subjects=2, n_repetitions=1, random_state=0)
     >>> len(data.scenes), data.action_names
     (12, {1: 'reach', 2: 'push', 3: 'pull', 4: 'lift', 5: 'put down', 6: 'high arm wave'})

@@ -6,6 +6,7 @@ winner coordinates, indices, distances), quality measures and plots.
 """
 
 from ._base import decay_schedule, grid_coordinates
+from ._growing_grid import GrowingGridTransformer
 from ._som import SOMTransformer
 
-__all__ = ["SOMTransformer", "decay_schedule", "grid_coordinates"]
+__all__ = ["GrowingGridTransformer", "SOMTransformer", "decay_schedule", "grid_coordinates"]

@@ -122,8 +122,9 @@ class GrowingGridTransformer(BaseMap):
         (Fritzke: exponential).
     neighborhood : {"gaussian", "direct"}, default="gaussian"
         ``"gaussian"``: every unit within ``4 sigma`` grid steps (city-block)
-        of the winner learns at ``alpha G``. ``"direct"``: only the winner (at ``alpha``) and its four
-        direct grid neighbours (at ``alpha exp(-1 / (2 sigma²))``).
+        of the winner learns at ``alpha G``. ``"direct"``: only the winner
+        (at ``alpha``) and its four direct grid neighbours (at
+        ``alpha exp(-1 / (2 sigma²))``).
     sigma : float, default=0.7
         Constant neighbourhood radius in grid steps.
     init : {"sample", "random", "pca"} or array-like, default="sample"
@@ -185,7 +186,7 @@ class GrowingGridTransformer(BaseMap):
     Examples
     --------
     >>> import numpy as np
-    >>> from sksom.maps._growing_grid import GrowingGridTransformer
+    >>> from sksom.maps import GrowingGridTransformer
     >>> X = np.random.default_rng(0).uniform(size=(2000, 2)) * [3.0, 1.0]
     >>> grid = GrowingGridTransformer(max_units=30, output="coordinates", random_state=0)
     >>> grid.fit_transform(X).shape
@@ -351,10 +352,10 @@ class GrowingGridTransformer(BaseMap):
         return np.full(n, float(self.learning_rate))
 
     def _fine_tuning_rates(self, n):
-        done = self.n_updates_ - self.n_growth_updates_
-        steps = np.arange(done, done + n)
         if self._fine_tuning_length == 0:
             return np.full(n, float(self.learning_rate_final))
+        done = self.n_updates_ - self.n_growth_updates_
+        steps = np.arange(done, done + n)
         return decay_schedule(
             self.decay, self.learning_rate, self.learning_rate_final, steps,
             self._fine_tuning_length,

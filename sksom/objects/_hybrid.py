@@ -178,7 +178,7 @@ class ActorObjectClassifier(ClassifierMixin, BaseEstimator):
 
     Examples
     --------
-    >>> from sksom.datasets._object_actions import make_object_actions
+    >>> from sksom.datasets import make_object_actions
     >>> from sksom.objects import ActorObjectClassifier
     >>> from sksom.pipelines import make_svm_baseline
     >>> X, Y = make_object_actions(n_subjects=3, n_repetitions=2, random_state=0,

@@ -26,7 +26,7 @@ class ActorObjectStream:
 
     Examples
     --------
-    >>> from sksom.datasets._object_actions import make_object_actions
+    >>> from sksom.datasets import make_object_actions
     >>> from sksom.objects import ActorObjectClassifier, ActorObjectStream
     >>> from sksom.pipelines import make_svm_baseline
     >>> X, Y = make_object_actions(n_subjects=2, n_repetitions=2, random_state=0,

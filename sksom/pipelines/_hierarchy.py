@@ -4,13 +4,13 @@ from sklearn.decomposition import PCA
 from sklearn.pipeline import Pipeline
 
 from ..hierarchy import MapLabelClassifier, OrderedVectorEncoder
-from ..maps import SOMTransformer
+from ..maps import GrowingGridTransformer, SOMTransformer
 from ..preprocessing import FrameWise
 from ._preprocessing import make_preprocessing
 
 __all__ = ["ENCODINGS", "MAP_KINDS", "make_action_pipeline"]
 
-MAP_KINDS = ("som",)
+MAP_KINDS = ("som", "growing_grid")
 
 
 ENCODINGS = ("prototype", "coordinates")
@@ -20,6 +20,14 @@ def _make_map(kind, shape, output, n_epochs, random_state, **activation):
     if kind not in MAP_KINDS:
         raise ValueError(f"Unknown map kind {kind!r}; choose one of {', '.join(MAP_KINDS)}.")
     n_rows, n_columns = shape
+    if kind == "growing_grid":
+        # The grid grows to its own shape; the given one only bounds its number of units.
+        # A tenth of Fritzke's steps per unit reaches nearly the same quantisation error
+        # (docs/growing_grid.md) in a tenth of the time.
+        return GrowingGridTransformer(
+            max_units=n_rows * n_columns, growth_steps=3, fine_tuning_steps=10,
+            output=output, random_state=random_state, **activation,
+        )  # fmt: skip
     return SOMTransformer(
         n_rows,
         n_columns,
@@ -83,15 +91,17 @@ def make_action_pipeline(
 
     Parameters
     ----------
-    first, second : {"som"}, default="som"
-        Kind of the first and second map.
+    first, second : {"som", "growing_grid"}, default="som"
+        Kind of the first and second map: Kohonen's SOM, or Fritzke's growing
+        grid (which grows up to the units of the given shape).
     encoding : {"prototype", "coordinates"}, default="prototype"
         What the ordered vectors are made of: the winners' prototypes, or
         their grid coordinates (the thesis).
     first_shape, second_shape : tuple of int, default=(25, 25) and (30, 30)
         Grid shape of each map.
     first_epochs, second_epochs : int, default=10 and 20
-        Training epochs of each map (batch training).
+        Training epochs of each SOM (batch training); growing grids follow
+        their own growth and fine-tuning schedule.
     n_components : int or None, default=20
         Principal components of the prototypes (``encoding="prototype"``);
         ``None`` keeps the full weight vectors.

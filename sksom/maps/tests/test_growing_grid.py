@@ -247,7 +247,8 @@ def test_quality_measures_and_plot(square):
     assert hits.shape == grid.grid_shape_ and hits.sum() == len(square)
     assert grid.umatrix().shape == grid.grid_shape_
     assert grid.plot_map().collections
-    assert_array_equal(grid.predict(square), grid.set_params(output="index").transform(square)[:, 0])
+    indices = grid.set_params(output="index").transform(square)[:, 0]
+    assert_array_equal(grid.predict(square), indices)
 
 
 def test_search_space_names_real_parameters():

@@ -8,7 +8,7 @@ from sklearn.model_selection import cross_val_score
 from sklearn.utils import estimator_checks
 from sklearn.utils.estimator_checks import parametrize_with_checks
 
-from sksom.datasets._object_actions import make_object_actions
+from sksom.datasets import make_object_actions
 from sksom.model_selection import CrossSubjectSplit, OptunaSearchCV, search_space
 from sksom.objects import ActorObjectClassifier, ActorObjectStream, hand_object_relations
 from sksom.pipelines import make_action_pipeline, make_svm_baseline

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_array_equal
 
-from sksom.datasets._object_actions import OBJECT_ACTIONS, make_object_actions
+from sksom.datasets import OBJECT_ACTIONS, make_object_actions
 from sksom.objects import hand_object_relations
 
 CLEAN = {"noise": 0.0, "object_noise": 0.0, "lost_tracking": 0.0, "missing_objects": 0.0}

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose, assert_array_equal
 
-from sksom.datasets._object_actions import make_object_actions
+from sksom.datasets import make_object_actions
 from sksom.objects import RELATION_FEATURES, Scene, check_scenes, hand_object_relations, make_scenes
 
 

@@ -89,9 +89,12 @@ def test_update_frame_by_frame_equals_segment(windowed, stream):
     assert found[:-1] == recognizer.segments_[: len(found) - 1]
 
 
-def test_update_many_in_any_chunks_equals_frame_by_frame(windowed, stream):
-    recognizer = OnlineActionRecognizer(windowed, window=WINDOW)
+@pytest.mark.parametrize("smoothing", [1, 4])
+def test_update_many_in_any_chunks_equals_frame_by_frame(windowed, stream, smoothing):
+    recognizer = OnlineActionRecognizer(windowed, window=WINDOW, smoothing=smoothing)
     whole = recognizer.update_many(stream.frames)
+    one_by_one = _frame_by_frame(recognizer.reset(), stream.frames[:80])
+    np.testing.assert_array_equal(one_by_one, whole[:80])
     recognizer.reset()
     cuts = np.sort(np.random.default_rng(0).choice(len(stream.frames), 12, replace=False))
     pieces = [recognizer.update_many(part) for part in np.split(stream.frames, cuts)]

@@ -39,17 +39,24 @@ def test_cleaner_repairs_every_lost_frame_and_keeps_the_good_ones(
         np.testing.assert_array_equal(clean[~lost], raw[~lost])
 
 
+@pytest.mark.parametrize("per_sequence", [False, True])
 @pytest.mark.parametrize("method", ["robust", "thesis"])
-def test_ego_frame_is_invariant_to_sensor_placement(clean_sequences, method):
+def test_ego_frame_is_invariant_to_sensor_placement(clean_sequences, method, per_sequence):
     rng = np.random.default_rng(0)
-    ego = EgoCentricTransformer(method=method).fit(clean_sequences)
+    ego = EgoCentricTransformer(method=method, per_sequence=per_sequence).fit(clean_sequences)
     expected = ego.transform(clean_sequences)
     result = ego.transform(moved(clean_sequences, *random_rigid_motion(rng)))
     for a, b in zip(result, expected):
         np.testing.assert_allclose(a, b, atol=1e-9)
     frames = np.concatenate(expected)
     hips = frames[:, MSR.index("left_hip")] - frames[:, MSR.index("right_hip")]
-    np.testing.assert_allclose(hips[:, [0, 2]], 0, atol=1e-9)
+    if per_sequence:
+        # One frame per sequence: the hips lie along Y on average over each sequence.
+        starts = np.cumsum([len(e) for e in expected])[:-1]
+        mean_hips = np.stack([h.mean(axis=0) for h in np.split(hips, starts)])
+        np.testing.assert_allclose(mean_hips[:, [0, 2]], 0, atol=1e-9)
+    else:
+        np.testing.assert_allclose(hips[:, [0, 2]], 0, atol=1e-9)
 
 
 def test_link_scaler_maps_scaled_real_bodies_to_the_same_output(clean_sequences):
