@@ -50,6 +50,7 @@ from sksom.online import (  # noqa: E402
     segment,
     segment_f1,
 )
+from sksom.online._frontend import CausalFrontEnd  # noqa: E402
 from sksom.pipelines import make_action_pipeline  # noqa: E402
 
 TRAIN_SUBJECTS = (1, 3, 5, 7, 9)
@@ -148,6 +149,27 @@ def latency(recognizer, frames):
     return 1e3 * wall, 1e3 * cpu, rate
 
 
+def cpu_ms(function, repeats=300):
+    function()
+    times = np.empty(repeats)
+    for i in range(repeats):
+        start = time.thread_time()
+        function()
+        times[i] = time.thread_time() - start
+    return 1e3 * np.percentile(times, [50, 99])
+
+
+def part_costs(pipeline, frames, context, window):
+    """CPU time of the two parts of an update: frame to map output, window to probabilities."""
+    front = CausalFrontEnd(pipeline, context)
+    recent = frames[:context]
+    last = np.array([context - 1])
+    to_output = cpu_ms(lambda: front.map_outputs(recent, np.array([0]), last))
+    keys = front.trajectories([frames[: 4 * context]])[0][:window]
+    to_proba = cpu_ms(lambda: front.predict_proba([keys]))
+    return to_output, to_proba
+
+
 def print_table(rows):
     columns = ["frame acc", "F1@0.5", "edit", "delay", "detected", "segments"]
     width = max(len(name) for name in rows) + 2
@@ -234,6 +256,10 @@ def main(argv=None):
         print(f"  {name:>4} time  p50 {p50:.2f} ms  p99 {p99:.2f} ms  max {times.max():.1f} ms")
     print(f"  {rate:.0f} frames/s sustained by update(); {n_frames / segmented:.0f} frames/s "
           "by segment()")
+    to_output, to_proba = part_costs(windowed, frames, args.context, args.window)
+    print(f"  CPU time p50 / p99 of the parts: frame -> first-map output {to_output[0]:.2f} / "
+          f"{to_output[1]:.2f} ms (every frame); window -> class probabilities "
+          f"{to_proba[0]:.2f} / {to_proba[1]:.2f} ms (at each new key activation)")
     print("offline row: sequence accuracy of the full-sequence pipeline on the test sequences.")
     return 0
 

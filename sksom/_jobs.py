@@ -50,7 +50,8 @@ def _confusion_text(result, names):
 def evaluate(data, title, cv, *, out, seed=0, first="som", echo=print):
     """Train the default hierarchy under a protocol; print accuracy and write figures."""
     echo(f"Evaluating the SOM hierarchy on {title}, {type(cv).__name__}")
-    pipeline = make_action_pipeline(first=first, second=first, random_state=seed)
+    # Pipeline's own verbose output shows each stage as it trains.
+    pipeline = make_action_pipeline(first=first, second=first, random_state=seed).set_params(verbose=True)
     (result,) = compare_models({f"{first}-{first}": pipeline}, data.sequences, data.target,
                                groups=data.subject, cv=cv, verbose=True)  # fmt: skip
     echo(format_results([result]))
@@ -76,7 +77,7 @@ def _write_figures(pipeline, data, cv, result, out, echo):
     sequences = [data.sequences[i] for i in train]
     target = np.asarray(data.target)[train]
     echo("Refitting on the first training split for the figures:")
-    fitted = pipeline.set_params(verbose=True).fit(sequences, target)
+    fitted = pipeline.fit(sequences, target)
     paths = []
     for name, draw in (
         ("first_layer_trajectory.png", lambda ax: plot_trajectory(fitted, sequences[0], ax=ax,

@@ -6,6 +6,7 @@ import time
 
 from . import __version__
 from .datasets import ACTION_SUBSETS, summarize_dataset
+from .online._cli import add_stream_command
 from .skeleton import available_layouts, get_layout
 
 DESCRIPTION = """\
@@ -177,6 +178,8 @@ def build_parser():
     )  # fmt: skip
     layouts.add_argument("name", nargs="?", help="a layout name, e.g. msr_action3d")
     layouts.set_defaults(handler=_cmd_layouts)
+
+    add_stream_command(commands)
     return parser
 
 

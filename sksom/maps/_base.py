@@ -166,6 +166,10 @@ class BaseMap(ClassNamePrefixFeaturesOutMixin, BaseSequenceTransformer):
         self.grid_shape_ = (int(n_rows), int(n_columns))
         self.unit_coordinates_ = grid_coordinates(n_rows, n_columns, topology)
         self._row_step = _HEX_ROW_STEP if topology == "hexagonal" else 1.0
+        # Fixed for a grid; transform needs them for the activation scale on every call.
+        self._unit_pairs = cKDTree(self.unit_coordinates_).query_pairs(
+            _ADJACENT, output_type="ndarray"
+        )
 
     @property
     def n_units_(self):
@@ -179,7 +183,7 @@ class BaseMap(ClassNamePrefixFeaturesOutMixin, BaseSequenceTransformer):
 
     def _adjacent_pairs(self):
         """Index pairs ``(u, v)``, ``u < v``, of units at grid distance 1."""
-        return cKDTree(self.unit_coordinates_).query_pairs(_ADJACENT, output_type="ndarray")
+        return self._unit_pairs
 
     def _adjacent_distances(self):
         """The adjacent pairs and the distances between their weights."""

@@ -97,3 +97,12 @@ def test_the_thesis_encoding_by_grid_coordinates_also_learns(generated):
     assert scores.mean() > 2 * _chance(y)
     with pytest.raises(ValueError, match="Unknown encoding 'winners'"):
         make_action_pipeline(encoding="winners")
+
+
+def test_growing_grids_stand_in_for_both_maps(generated):
+    X, y, subjects = generated
+    pipe = _small_hierarchy(first="growing_grid", second="growing_grid")
+    assert type(pipe.named_steps["first"]).__name__ == "GrowingGridTransformer"
+    assert pipe.named_steps["second"].max_units == 100
+    scores = cross_val_score(pipe, X, y, groups=subjects, cv=CrossSubjectSplit(train_subjects=(1, 3)))
+    assert scores.mean() > 3 * _chance(y)
