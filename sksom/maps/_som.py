@@ -7,6 +7,7 @@ from sklearn.base import _fit_context
 from sklearn.utils import check_random_state
 from sklearn.utils._param_validation import Interval, StrOptions
 
+from ..model_selection import Float, Int
 from ._base import BaseMap, _as_float64, decay_schedule
 from ._kernels import neighborhood_means, sum_by_unit
 
@@ -196,6 +197,14 @@ class SOMTransformer(BaseMap):
         self.activation_contrast = activation_contrast
         self.activation_normalize = activation_normalize
         self.random_state = random_state
+
+    def _search_space(self):
+        return {
+            "n_rows": Int(8, 40),
+            "n_columns": Int(8, 40),
+            "n_epochs": Int(5, 30),
+            "activation_contrast": Float(0.1, 1.0, log=True),
+        }
 
     def _fit(self, batch, y):
         X = _as_float64(batch.flat_frames)

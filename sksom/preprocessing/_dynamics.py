@@ -8,6 +8,7 @@ from sklearn.utils._param_validation import Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted
 
 from ..base import BaseSequenceTransformer
+from ..model_selection import Categorical
 from ._common import LAYOUT_CONSTRAINT, frame_feature_names
 
 __all__ = ["DynamicsAugmenter", "sequence_derivative"]
@@ -215,6 +216,9 @@ class DynamicsAugmenter(BaseSequenceTransformer):
         self.polyorder = polyorder
         self.frame_rate = frame_rate
         self.layout = layout
+
+    def _search_space(self):
+        return {"orders": Categorical(((0,), (0, 1), (0, 1, 2)))}
 
     def _fit(self, batch, y):
         highest = max(self._checked_orders())

@@ -4,6 +4,7 @@ import numpy as np
 from sklearn.utils._param_validation import StrOptions
 
 from ..base import BaseSequenceTransformer, SkeletonMixin
+from ..model_selection import Categorical
 from ._common import (
     LAYOUT_CONSTRAINT,
     SameFeatureNamesMixin,
@@ -161,6 +162,9 @@ class EgoCentricTransformer(SameFeatureNamesMixin, SkeletonMixin, BaseSequenceTr
         self.method = method
         self.up = up
         self.per_sequence = per_sequence
+
+    def _search_space(self):
+        return {"method": Categorical(("thesis", "robust"))}
 
     def _fit(self, batch, y):
         self.reference_joints_ = self._reference_joints(batch)

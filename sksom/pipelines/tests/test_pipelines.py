@@ -6,7 +6,7 @@ from sklearn.base import clone
 from sklearn.model_selection import cross_val_score
 
 from sksom.datasets import make_skeleton_actions
-from sksom.model_selection import CrossSubjectSplit, search_space
+from sksom.model_selection import CrossSubjectSplit, Int, OptunaSearchCV, search_space
 from sksom.pipelines import make_action_pipeline, make_preprocessing, make_svm_baseline
 
 
@@ -106,3 +106,18 @@ def test_growing_grids_stand_in_for_both_maps(generated):
     assert pipe.named_steps["second"].max_units == 100
     scores = cross_val_score(pipe, X, y, groups=subjects, cv=CrossSubjectSplit(train_subjects=(1, 3)))
     assert scores.mean() > 3 * _chance(y)
+
+
+def test_the_hierarchy_tunes_over_the_space_its_stages_describe(generated):
+    X, y, subjects = generated
+    pipe = _small_hierarchy()
+    space = search_space(pipe)
+    assert {"first__n_rows", "dynamics__orders", "ego__method", "label__learning_rate"} <= set(space)
+    small = {"first__n_rows": Int(6, 10), "first__n_columns": Int(6, 10),
+             "second__n_rows": Int(6, 10), "second__n_columns": Int(6, 10)}  # fmt: skip
+    search = OptunaSearchCV(
+        pipe, small, n_trials=2, cv=CrossSubjectSplit(train_subjects=(1, 3)), storage=None,
+        random_state=0,
+    ).fit(X, y, groups=subjects)  # fmt: skip
+    assert search.n_trials_ == 2 and search.best_score_ > 2 * _chance(y)
+    assert 6 <= search.best_estimator_.named_steps["first"].n_rows <= 10
