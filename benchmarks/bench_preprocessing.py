@@ -2,7 +2,7 @@
 
 Run::
 
-    SKSOM_DATA=/work/shared/data /work/venv/bin/python benchmarks/bench_preprocessing.py
+    SKSOM_DATA=/path/to/data python benchmarks/bench_preprocessing.py
 
 Prints two tables:
 

@@ -2,7 +2,7 @@
 
 Run::
 
-    SKSOM_DATA=/work/shared/data /work/venv/bin/python examples/plot_preprocessing.py
+    SKSOM_DATA=/path/to/data python examples/plot_preprocessing.py
 
 Writes ``docs/images/preprocessing_ego.png`` and
 ``docs/images/preprocessing_dynamics.png``. Needs the real MSR-Action3D data.
