@@ -50,7 +50,7 @@ from sksom.online import (  # noqa: E402
     segment,
     segment_f1,
 )
-from sksom.online._frontend import CausalFrontEnd  # noqa: E402
+from sksom.online._frontend import CausalFrontEnd, forward_fill_lost  # noqa: E402
 from sksom.pipelines import make_action_pipeline  # noqa: E402
 
 TRAIN_SUBJECTS = (1, 3, 5, 7, 9)
@@ -162,9 +162,15 @@ def cpu_ms(function, repeats=300):
 def part_costs(pipeline, frames, context, window):
     """CPU time of the two parts of an update: frame to map output, window to probabilities."""
     front = CausalFrontEnd(pipeline, context)
-    recent = frames[:context]
+    recent = forward_fill_lost(frames[:context], np.zeros(context, dtype=np.int64))[0]
+    history = front.prepare(recent[:-1])
     last = np.array([context - 1])
-    to_output = cpu_ms(lambda: front.map_outputs(recent, np.array([0]), last))
+
+    def frame_to_output():
+        prepared = np.concatenate([history, front.prepare(recent[-1:])])
+        return front.map_outputs(prepared, np.array([0]), last)
+
+    to_output = cpu_ms(frame_to_output)
     keys = front.trajectories([frames[: 4 * context]])[0][:window]
     to_proba = cpu_ms(lambda: front.predict_proba([keys]))
     return to_output, to_proba

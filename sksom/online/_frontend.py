@@ -22,15 +22,23 @@ Lost-tracking frames (all zeros) are replaced by the last good frame since
 the stream started; before the first good frame nothing is observed.
 """
 
-import copy
 from contextlib import contextmanager
 
 import numba
 import numpy as np
-from sklearn import config_context
 from sklearn.utils.validation import check_is_fitted
 
 from ..base import BaseSequenceEncoder
+from ..utils import SequenceBatch
+from ._steps import (
+    LastDifferences,
+    WindowEgoFrame,
+    batch_function,
+    is_per_frame,
+    lookback,
+    probability_function,
+    window_rows,
+)
 
 __all__ = ["CausalFrontEnd", "forward_fill_lost", "key_mask", "lost_frames", "single_threaded"]
 
@@ -130,11 +138,32 @@ class CausalFrontEnd:
                 f"The last step {names[-1]!r} of the pipeline has no predict_proba; the "
                 "online recognizer needs it for the confidence."
             )
-        self.frame_steps = [step for _, step in steps[:first]]
-        self.map_steps = [_with_fixed_activation_scale(step) for _, step in steps[first:k]]
+        frame_steps = [step for _, step in steps[:first]]
+        n_per_frame = next(
+            (i for i, step in enumerate(frame_steps) if not is_per_frame(step)), len(frame_steps)
+        )
+        self._prefix = [batch_function(step) for step in frame_steps[:n_per_frame]]
+        rest = frame_steps[n_per_frame:]
+        self._ego = None
+        if rest and WindowEgoFrame.applies_to(rest[0]):
+            self._ego, rest = WindowEgoFrame(rest[0]), rest[1:]
+        # Frames of a window that its last output frame depends on.
+        self.lookback = min(context, 1 + sum(lookback(step, context) - 1 for step in rest))
+        # Frame-wise steps at the end need the last frame of a window only, and so
+        # does a difference step just before them.
+        n_tail = next(
+            (i for i, step in enumerate(reversed(rest)) if not is_per_frame(step)), len(rest)
+        )
+        on_windows, tail = rest[: len(rest) - n_tail], rest[len(rest) - n_tail :]
+        self._at_last = None
+        if on_windows and LastDifferences.applies_to(on_windows[-1]):
+            self._at_last = LastDifferences(on_windows.pop())
+        self._on_windows = [batch_function(step) for step in on_windows]
+        self._tail = [batch_function(step) for step in tail]
+        self._map_steps = [batch_function(step) for _, step in steps[first:k]]
         self.encoder = steps[k][1]
         self.encoder_index = k
-        self.head = [_with_fixed_activation_scale(step) for _, step in steps[k + 1 :]]
+        self._classify = probability_function([step for _, step in steps[k + 1 :]])
         self.classes = steps[-1][1].classes_
         entry = steps[0][1]
         self.frame_shape = tuple(
@@ -144,16 +173,27 @@ class CausalFrontEnd:
 
     # -- frames to map outputs ---------------------------------------------
 
-    def map_outputs(self, frames, window_starts, positions):
+    def prepare(self, frames):
+        """The frame-wise steps at the start of the preprocessing, applied to repaired frames.
+
+        Their output is what :meth:`map_outputs` takes (and what a stream keeps
+        of its past frames): it does not depend on the context window.
+        """
+        batch = SequenceBatch(frames, np.array([0, len(frames)]))
+        for function in self._prefix:
+            batch = function(batch)
+        return batch.frames
+
+    def map_outputs(self, prepared, window_starts, positions):
         """Map output of the frames at ``positions``, each from its context window.
 
         Parameters
         ----------
-        frames : ndarray of shape (n, *frame_shape)
-            Repaired frames.
+        prepared : ndarray of shape (n, ...)
+            Repaired frames after :meth:`prepare`.
         window_starts, positions : ndarray of int, shape (m,)
             The window of frame ``positions[j]`` is
-            ``frames[window_starts[j] : positions[j] + 1]``.
+            ``prepared[window_starts[j] : positions[j] + 1]``.
 
         Returns
         -------
@@ -161,25 +201,36 @@ class CausalFrontEnd:
         """
         if not len(positions):
             return np.empty((0, 0))
-        features = []
         per_block = max(1, _FRAMES_PER_BLOCK // self.context)
-        for block in range(0, len(positions), per_block):
-            chunk = slice(block, block + per_block)
-            windows = [frames[s : e + 1] for s, e in zip(window_starts[chunk], positions[chunk])]
-            features.append(self._last_frames(windows))
-        return self._through(self.map_steps, [np.concatenate(features)])[0]
+        features = [
+            self._last_frames(prepared, window_starts[block : block + per_block],
+                              positions[block : block + per_block])
+            for block in range(0, len(positions), per_block)
+        ]  # fmt: skip
+        batch = SequenceBatch(np.concatenate(features), np.arange(len(positions) + 1), "table")
+        for function in self._map_steps:
+            batch = function(batch)
+        return batch.flat_frames
 
-    def _last_frames(self, windows):
-        transformed = self._through(self.frame_steps, windows)
-        return np.stack([np.asarray(w)[-1] for w in transformed])
-
-    @staticmethod
-    def _through(steps, X):
-        # Inputs were validated once on entry; skip sklearn's repeated checks.
-        with config_context(assume_finite=True, skip_parameter_validation=True):
-            for step in steps:
-                X = step.transform(X)
-        return X
+    def _last_frames(self, prepared, window_starts, positions):
+        """Features of the last frame of every window, from its last ``lookback`` frames."""
+        starts = np.maximum(window_starts, positions - self.lookback + 1)
+        lengths = positions - starts + 1
+        offsets = np.concatenate([[0], np.cumsum(lengths)])
+        frames = prepared[window_rows(starts, lengths)]
+        if self._ego is not None:
+            origin, axes = self._ego.frames(prepared, window_starts, positions)
+            frames = self._ego.apply(
+                frames, np.repeat(origin, lengths, axis=0), np.repeat(axes, lengths, axis=0)
+            )
+        batch = SequenceBatch(frames, offsets)
+        for function in self._on_windows:
+            batch = function(batch)
+        last = batch.frames[offsets[1:] - 1] if self._at_last is None else self._at_last(batch)
+        batch = SequenceBatch(last, np.arange(len(last) + 1))
+        for function in self._tail:
+            batch = function(batch)
+        return batch.flat_frames
 
     def window_starts(self, first_observed, positions):
         """First frame of the context window ending at each position."""
@@ -189,11 +240,10 @@ class CausalFrontEnd:
 
     def predict_proba(self, key_windows):
         """Class probabilities of windows of key activations (one per window)."""
-        with config_context(assume_finite=True, skip_parameter_validation=True):
-            X = self.encoder.transform(key_windows)
-            for step in self.head[:-1]:
-                X = step.transform(X)
-            return self.head[-1].predict_proba(X)
+        lengths = np.array([len(keys) for keys in key_windows])
+        offsets = np.concatenate([[0], np.cumsum(lengths)])
+        batch = SequenceBatch(np.concatenate(key_windows), offsets)
+        return self._classify(self.encoder._encode(batch))
 
     # -- whole sequences as streams -----------------------------------------
 
@@ -214,29 +264,18 @@ class CausalFrontEnd:
         offsets = np.concatenate([[0], np.cumsum(lengths)])
         stream = np.repeat(np.arange(len(sequences)), lengths)
         repaired, observed = forward_fill_lost(np.concatenate(sequences), offsets[stream])
-        # Unobserved frames only ever lead a stream.
-        first_observed = offsets[:-1] + np.bincount(stream[~observed], minlength=len(sequences))
-        positions = np.flatnonzero(observed)
-        stream = stream[positions]
+        # Unobserved frames only ever lead a stream: the observed ones of a stream
+        # stay consecutive.
+        stream = stream[observed]
+        prepared = self.prepare(repaired[observed])
+        positions = np.arange(len(prepared))
+        first_observed = np.searchsorted(stream, stream)
         outputs = self.map_outputs(
-            repaired, self.window_starts(first_observed[stream], positions), positions
+            prepared, self.window_starts(first_observed, positions), positions
         )
         is_key = key_mask(outputs, stream)
         counts = np.bincount(stream[is_key], minlength=len(sequences))
         return np.split(outputs[is_key], np.cumsum(counts)[:-1])
-
-
-def _with_fixed_activation_scale(step):
-    """The step, or a copy whose automatic activation scale is fixed to its value.
-
-    A map with ``activation_scale="auto"`` recomputes the scale from its
-    weights (all adjacent unit pairs) at every ``transform``: for one frame
-    that dwarfs the frame's own work. The copy gives the same output.
-    """
-    scale = getattr(step, "_activation_scale", None)
-    if getattr(step, "activation_scale", None) != "auto" or scale is None:
-        return step
-    return copy.deepcopy(step).set_params(activation_scale=scale())
 
 
 def key_mask(outputs, stream, previous=None):

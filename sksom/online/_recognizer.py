@@ -170,8 +170,7 @@ class OnlineActionRecognizer:
         -------
         self : OnlineActionRecognizer
         """
-        frame_shape = self._front.frame_shape
-        self._history = np.empty((0, *frame_shape))  # observed frames, at most context - 1
+        self._history = None  # observed frames after front.prepare, at most context - 1
         self._held = None  # last good frame, held over lost tracking
         self._last_output = None
         self._keys = None  # last window - 1 key activations
@@ -292,12 +291,14 @@ class OnlineActionRecognizer:
         Writes into ``codes`` and ``confidences`` and returns the new state
         (assigned by the caller once everything has succeeded).
         """
-        extended = np.concatenate([self._history, observed_frames])
-        at = np.arange(len(self._history), len(extended))
-        outputs = self._front.map_outputs(extended, self._front.window_starts(0, at), at)
+        prepared = self._front.prepare(observed_frames)
+        if self._history is not None:
+            prepared = np.concatenate([self._history, prepared])
+        at = np.arange(len(prepared) - len(observed_frames), len(prepared))
+        outputs = self._front.map_outputs(prepared, self._front.window_starts(0, at), at)
         is_key = key_mask(outputs, np.zeros(len(outputs), dtype=np.int64), self._last_output)
         state = {
-            "_history": extended[max(0, len(extended) - self.context + 1) :],
+            "_history": prepared[max(0, len(prepared) - self.context + 1) :],
             "_last_output": outputs[-1],
         }
         if not is_key.any():

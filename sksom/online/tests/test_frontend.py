@@ -1,0 +1,82 @@
+"""The fast causal front end against its definition through the steps' public methods."""
+
+import numpy as np
+import pytest
+from sklearn.pipeline import Pipeline
+
+from sksom.datasets import make_skeleton_actions
+from sksom.maps import SOMTransformer
+from sksom.online._frontend import CausalFrontEnd
+from sksom.online._steps import MapResponses
+from sksom.pipelines import make_action_pipeline
+from sksom.utils import SequenceBatch
+
+
+@pytest.fixture(scope="module")
+def data():
+    bunch = make_skeleton_actions(
+        n_subjects=2, n_repetitions=1, actions=[1, 13, 16], lost_tracking=0.0, random_state=0
+    )
+    return bunch.sequences, bunch.target
+
+
+def _fitted(data, **options):
+    X, y = data
+    return make_action_pipeline(
+        first_shape=(6, 6), second_shape=(5, 5), random_state=0, **options
+    ).fit(X, y)
+
+
+def _split(pipeline):
+    names = [name for name, _ in pipeline.steps]
+    return names.index("first"), names.index("encode")
+
+
+def _defined_map_outputs(pipeline, frames, context):
+    """Each frame's preprocessing: the public transform of its trailing context window."""
+    first, encoder = _split(pipeline)
+    windows = [frames[max(0, t - context + 1) : t + 1] for t in range(len(frames))]
+    preprocessed = Pipeline(pipeline.steps[:first]).transform(windows)
+    features = np.stack([window[-1] for window in preprocessed])
+    return Pipeline(pipeline.steps[first:encoder]).transform(features)
+
+
+# Each variant takes another path through the front end: differences at the last
+# frame only, a smoothing filter on the windows, an ego frame per frame (whole
+# windows), attention and scaling steps, grid coordinates without a projection.
+VARIANTS = {
+    "default": {},
+    "smoothed dynamics": {"smoothing": 5},
+    "ego per frame": {"per_sequence": False},
+    "attention, standardised": {"joints": "arms", "standardize": True},
+    "coordinates": {"encoding": "coordinates", "dynamics": (0, 1)},
+}
+
+
+@pytest.mark.parametrize("variant", VARIANTS)
+@pytest.mark.parametrize("context", [2, 40])
+def test_map_outputs_equal_public_transform_of_context_windows(data, variant, context):
+    pipeline = _fitted(data, **VARIANTS[variant])
+    frames = np.concatenate(data[0][:2])
+    front = CausalFrontEnd(pipeline, context)
+    positions = np.arange(len(frames))
+    fast = front.map_outputs(front.prepare(frames), front.window_starts(0, positions), positions)
+    np.testing.assert_allclose(fast, _defined_map_outputs(pipeline, frames, context), atol=1e-9)
+
+
+@pytest.mark.parametrize("labelling", ["delta", "vote"])
+def test_predict_proba_equals_the_head_pipeline(data, labelling):
+    pipeline = _fitted(data, labelling=labelling)
+    front = CausalFrontEnd(pipeline, 40)
+    keys = front.trajectories(data[0])
+    windows = [k[max(0, end - 6) : end] for k in keys for end in range(1, len(k) + 1, 3)]
+    head = Pipeline(pipeline.steps[_split(pipeline)[1] :])
+    np.testing.assert_allclose(front.predict_proba(windows), head.predict_proba(windows))
+
+
+@pytest.mark.parametrize("output", ["activation", "coordinates", "index", "distance", "prototype"])
+def test_map_responses_equal_the_maps_transform(output):
+    X = np.random.default_rng(0).normal(size=(200, 7))
+    som = SOMTransformer(4, 5, output=output, n_epochs=2, random_state=0).fit(X)
+    batch = SequenceBatch(X[:50], np.array([0, 20, 50]))
+    np.testing.assert_array_equal(MapResponses(som)(batch).frames, som._transform(batch).frames)
