@@ -2,6 +2,7 @@
 
 import hashlib
 import time
+from copy import deepcopy
 from numbers import Integral, Real
 
 import numpy as np
@@ -10,6 +11,7 @@ from joblib import Parallel, delayed
 from sklearn.base import BaseEstimator, MetaEstimatorMixin, _fit_context, clone
 from sklearn.metrics import check_scoring
 from sklearn.model_selection import check_cv
+from sklearn.utils import get_tags
 from sklearn.utils._available_if import available_if
 from sklearn.utils._param_validation import HasMethods, Interval, StrOptions
 from sklearn.utils.metaestimators import _safe_split
@@ -314,21 +316,27 @@ class OptunaSearchCV(MetaEstimatorMixin, BaseEstimator):
         check_is_fitted(self, "best_estimator_")
         return self.best_estimator_.classes_
 
+    @property
+    def n_features_in_(self):
+        """Number of features the best estimator was fitted on."""
+        check_is_fitted(self, "best_estimator_")
+        return self.best_estimator_.n_features_in_
+
     def __sklearn_tags__(self):
+        # The search is whatever kind of estimator it tunes (as sklearn's own searches).
         tags = super().__sklearn_tags__()
-        tags.estimator_type = _estimator_type(self.estimator)
+        inner = get_tags(self.estimator)
+        tags.estimator_type = inner.estimator_type
+        tags.classifier_tags = deepcopy(inner.classifier_tags)
+        tags.regressor_tags = deepcopy(inner.regressor_tags)
+        tags.transformer_tags = deepcopy(inner.transformer_tags)
+        tags.input_tags = deepcopy(inner.input_tags)
+        tags.target_tags = deepcopy(inner.target_tags)
         return tags
 
 
 def _is_classifier(estimator):
-    return _estimator_type(estimator) == "classifier"
-
-
-def _estimator_type(estimator):
-    try:
-        return estimator.__sklearn_tags__().estimator_type
-    except AttributeError:
-        return None
+    return get_tags(estimator).estimator_type == "classifier"
 
 
 def _jsonable(params):

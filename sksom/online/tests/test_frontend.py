@@ -7,8 +7,9 @@ from sklearn.pipeline import Pipeline
 from sksom.datasets import make_skeleton_actions
 from sksom.maps import SOMTransformer
 from sksom.online._frontend import CausalFrontEnd
-from sksom.online._steps import MapResponses
+from sksom.online._steps import LastDifferences, MapResponses
 from sksom.pipelines import make_action_pipeline
+from sksom.preprocessing import DynamicsAugmenter
 from sksom.utils import SequenceBatch
 
 
@@ -80,3 +81,14 @@ def test_map_responses_equal_the_maps_transform(output):
     som = SOMTransformer(4, 5, output=output, n_epochs=2, random_state=0).fit(X)
     batch = SequenceBatch(X[:50], np.array([0, 20, 50]))
     np.testing.assert_array_equal(MapResponses(som)(batch).frames, som._transform(batch).frames)
+
+
+@pytest.mark.parametrize("scheme", ["central", "backward"])
+@pytest.mark.parametrize("frame_rate", [None, 30.0])
+def test_last_differences_equal_the_last_frames_of_dynamics(scheme, frame_rate):
+    lengths = np.array([1, 2, 3, 6])
+    frames = np.random.default_rng(1).normal(size=(lengths.sum(), 4, 3))
+    batch = SequenceBatch(frames, np.concatenate([[0], np.cumsum(lengths)]))
+    dynamics = DynamicsAugmenter(orders=(2, 0, 1), scheme=scheme, frame_rate=frame_rate)
+    expected = dynamics.fit([frames])._transform(batch).frames[batch.offsets[1:] - 1]
+    np.testing.assert_array_equal(LastDifferences(dynamics)(batch), expected)
