@@ -2,8 +2,8 @@
 
 Usage::
 
-    SKSOM_DATA=/work/shared/data /work/venv/bin/python benchmarks/streaming.py
-    /work/venv/bin/python benchmarks/streaming.py --generated   # no real data needed
+    SKSOM_DATA=/path/to/data python benchmarks/streaming.py
+    python benchmarks/streaming.py --generated   # no real data needed
 
 Cross-subject protocol: the hierarchy (``make_action_pipeline`` defaults) is
 fitted on subjects 1, 3, 5, 7, 9 and its second map + labelling layer are
@@ -33,14 +33,14 @@ import os
 for _variable in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
     os.environ.setdefault(_variable, "1")
 
-import argparse  # noqa: E402
-import sys  # noqa: E402
-import time  # noqa: E402
+import argparse
+import sys
+import time
 
-import numpy as np  # noqa: E402
+import numpy as np
 
-from sksom.datasets import load_msr_action3d, make_skeleton_actions  # noqa: E402
-from sksom.online import (  # noqa: E402
+from sksom.datasets import load_msr_action3d, make_skeleton_actions
+from sksom.online import (
     OnlineActionRecognizer,
     detection_delay,
     edit_score,
@@ -50,8 +50,8 @@ from sksom.online import (  # noqa: E402
     segment,
     segment_f1,
 )
-from sksom.online._frontend import CausalFrontEnd, forward_fill_lost  # noqa: E402
-from sksom.pipelines import make_action_pipeline  # noqa: E402
+from sksom.online._frontend import CausalFrontEnd, forward_fill_lost
+from sksom.pipelines import make_action_pipeline
 
 TRAIN_SUBJECTS = (1, 3, 5, 7, 9)
 
@@ -205,7 +205,7 @@ def main(argv=None):
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args(argv)
     if hasattr(os, "sched_setaffinity"):
-        os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
+        os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
 
     data, title = load(args)
     if data is None:
@@ -225,13 +225,13 @@ def main(argv=None):
     windowed = fit_on_windows(pipeline, X, y, window=args.window, context=args.context)
     windows_fitted = time.perf_counter() - start - fitted
     print(f"pipeline fitted in {fitted:.1f} s, second layer on windows in {windows_fitted:.1f} s")
-    settings = dict(
-        window=args.window,
-        context=args.context,
-        min_segment_length=args.min_segment_length,
-        smoothing=args.smoothing,
-        min_confidence=args.min_confidence,
-    )
+    settings = {
+        "window": args.window,
+        "context": args.context,
+        "min_segment_length": args.min_segment_length,
+        "smoothing": args.smoothing,
+        "min_confidence": args.min_confidence,
+    }
     online = OnlineActionRecognizer(windowed, **settings)
     whole = OnlineActionRecognizer(pipeline, **settings)
 

@@ -3,12 +3,12 @@
 A fitted action pipeline is cut into four parts by walking its steps:
 
 ``frame_steps``
-    Everything before the per-frame map (``first``): the preprocessing. Each
-    frame's features are computed by these steps' public ``transform`` on a
-    *trailing context window*, the frame and the ``context - 1`` frames before
-    it, and only the window's last output frame is kept. Whatever the steps
-    do with a sequence (per-sequence ego frames, central differences,
-    interpolation), a frame's features then depend on past frames only.
+    Everything before the per-frame map (``first``): the preprocessing. A
+    frame's features are what these steps give for the last frame of its
+    *trailing context window*, the frame and the ``context - 1`` frames
+    before it. Whatever the steps do with a sequence (per-sequence ego
+    frames, central differences, interpolation), a frame's features then
+    depend on past frames only.
 ``map_steps``
     The per-frame map and any step after it up to the encoder, applied to
     each frame's features alone.
@@ -17,6 +17,15 @@ A fitted action pipeline is cut into four parts by walking its steps:
     :class:`~sksom.base.BaseSequenceEncoder`, the ``OrderedVectorEncoder``).
 ``head``
     The steps after the encoder (second map, labelling layer).
+
+The steps run through their internal per-batch methods (``_steps``): frames
+are validated once, where they enter the recognizer. The preprocessing is
+not recomputed over whole windows: the frame-wise steps at its start run
+once per frame (a stream keeps their output for its past frames), a
+per-sequence ego frame comes from the reference joints averaged over the
+window, and the remaining steps run on the last few frames of the window
+that the last output depends on (three for differences), so a frame costs
+the same whatever the ``context``.
 
 Lost-tracking frames (all zeros) are replaced by the last good frame since
 the stream started; before the first good frame nothing is observed.
@@ -138,12 +147,21 @@ class CausalFrontEnd:
                 f"The last step {names[-1]!r} of the pipeline has no predict_proba; the "
                 "online recognizer needs it for the confidence."
             )
-        frame_steps = [step for _, step in steps[:first]]
-        n_per_frame = next(
-            (i for i, step in enumerate(frame_steps) if not is_per_frame(step)), len(frame_steps)
-        )
-        self._prefix = [batch_function(step) for step in frame_steps[:n_per_frame]]
-        rest = frame_steps[n_per_frame:]
+        self._split_preprocessing([step for _, step in steps[:first]], context)
+        self._map_steps = [batch_function(step) for _, step in steps[first:k]]
+        self.encoder = steps[k][1]
+        self.encoder_index = k
+        self._classify = probability_function([step for _, step in steps[k + 1 :]])
+        self.classes = steps[-1][1].classes_
+        entry = steps[0][1]
+        self.frame_shape = tuple(getattr(entry, "frame_shape_in_", None) or (entry.n_features_in_,))
+        self.context = context
+
+    def _split_preprocessing(self, steps, context):
+        """Where each preprocessing step runs: per frame, on windows, at their last frame."""
+        n_prefix = _count_per_frame(steps)
+        self._prefix = [batch_function(step) for step in steps[:n_prefix]]
+        rest = steps[n_prefix:]
         self._ego = None
         if rest and WindowEgoFrame.applies_to(rest[0]):
             self._ego, rest = WindowEgoFrame(rest[0]), rest[1:]
@@ -151,25 +169,13 @@ class CausalFrontEnd:
         self.lookback = min(context, 1 + sum(lookback(step, context) - 1 for step in rest))
         # Frame-wise steps at the end need the last frame of a window only, and so
         # does a difference step just before them.
-        n_tail = next(
-            (i for i, step in enumerate(reversed(rest)) if not is_per_frame(step)), len(rest)
-        )
+        n_tail = _count_per_frame(rest[::-1])
         on_windows, tail = rest[: len(rest) - n_tail], rest[len(rest) - n_tail :]
         self._at_last = None
         if on_windows and LastDifferences.applies_to(on_windows[-1]):
             self._at_last = LastDifferences(on_windows.pop())
         self._on_windows = [batch_function(step) for step in on_windows]
         self._tail = [batch_function(step) for step in tail]
-        self._map_steps = [batch_function(step) for _, step in steps[first:k]]
-        self.encoder = steps[k][1]
-        self.encoder_index = k
-        self._classify = probability_function([step for _, step in steps[k + 1 :]])
-        self.classes = steps[-1][1].classes_
-        entry = steps[0][1]
-        self.frame_shape = tuple(
-            getattr(entry, "frame_shape_in_", None) or (entry.n_features_in_,)
-        )
-        self.context = context
 
     # -- frames to map outputs ---------------------------------------------
 
@@ -202,11 +208,8 @@ class CausalFrontEnd:
         if not len(positions):
             return np.empty((0, 0))
         per_block = max(1, _FRAMES_PER_BLOCK // self.context)
-        features = [
-            self._last_frames(prepared, window_starts[block : block + per_block],
-                              positions[block : block + per_block])
-            for block in range(0, len(positions), per_block)
-        ]  # fmt: skip
+        blocks = [slice(b, b + per_block) for b in range(0, len(positions), per_block)]
+        features = [self._last_frames(prepared, window_starts[b], positions[b]) for b in blocks]
         batch = SequenceBatch(np.concatenate(features), np.arange(len(positions) + 1), "table")
         for function in self._map_steps:
             batch = function(batch)
@@ -276,6 +279,11 @@ class CausalFrontEnd:
         is_key = key_mask(outputs, stream)
         counts = np.bincount(stream[is_key], minlength=len(sequences))
         return np.split(outputs[is_key], np.cumsum(counts)[:-1])
+
+
+def _count_per_frame(steps):
+    """Number of leading frame-wise steps."""
+    return next((i for i, step in enumerate(steps) if not is_per_frame(step)), len(steps))
 
 
 def key_mask(outputs, stream, previous=None):

@@ -83,7 +83,8 @@ class OnlineActionRecognizer:
         A fitted action pipeline, e.g. from
         :func:`~sksom.pipelines.make_action_pipeline`; its last step needs
         ``predict_proba``. It is never modified; build a new recognizer
-        after refitting it (maps are held through fixed-scale copies).
+        after refitting it (it keeps quantities derived from the fitted steps,
+        such as transposed map weights).
     window : int, default=10
         Key activations in the sliding window that is classified.
     context : int, default=40

@@ -276,7 +276,7 @@ class WindowEgoFrame:
 
     @staticmethod
     def apply(frames, origin, axes):
-        """``frames`` (one window's per entry of ``origin``) in the ego frames."""
+        """Frames in ego frames given per frame: origin ``(n, 3)``, axes ``(n, 3, 3)``."""
         return np.matmul(frames - origin[:, None], axes).astype(frames.dtype, copy=False)
 
 

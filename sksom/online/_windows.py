@@ -1,6 +1,7 @@
 """Training of the layers after the encoder on windows of key activations."""
 
 import copy
+
 import numpy as np
 from sklearn.base import clone
 from sklearn.pipeline import Pipeline

@@ -44,9 +44,11 @@ def _defined_map_outputs(pipeline, frames, context):
 
 # Each variant takes another path through the front end: differences at the last
 # frame only, a smoothing filter on the windows, an ego frame per frame (whole
-# windows), attention and scaling steps, grid coordinates without a projection.
+# windows), no ego frame (link scaling once per frame), attention and scaling steps,
+# grid coordinates without a projection.
 VARIANTS = {
     "default": {},
+    "no ego frame": {"ego": None},
     "smoothed dynamics": {"smoothing": 5},
     "ego per frame": {"per_sequence": False},
     "attention, standardised": {"joints": "arms", "standardize": True},
