@@ -53,15 +53,16 @@ def evaluate(data, title, cv, *, out, seed=0, first="som", echo=print):
     # Pipeline's own verbose output shows each stage as it trains.
     pipeline = make_action_pipeline(first=first, second=first, random_state=seed).set_params(verbose=True)
     (result,) = compare_models({f"{first}-{first}": pipeline}, data.sequences, data.target,
-                               groups=data.subject, cv=cv, verbose=True)  # fmt: skip
+                               groups=data.subject, cv=cv, verbose=True,
+                               return_estimators=True)  # fmt: skip
     echo(format_results([result]))
     echo(_confusion_text(result, data.action_names))
-    figures = _write_figures(pipeline, data, cv, result, Path(out), echo)
+    figures = _write_figures(data, cv, result, Path(out), echo)
     return result, figures
 
 
-def _write_figures(pipeline, data, cv, result, out, echo):
-    """Refit on the first split's training part and draw the maps and the confusion matrix."""
+def _write_figures(data, cv, result, out, echo):
+    """Draw the maps of the model fitted on the first split, and the confusion matrix."""
     try:
         import matplotlib
 
@@ -76,8 +77,7 @@ def _write_figures(pipeline, data, cv, result, out, echo):
     train, _ = next(iter(cv.split(data.sequences, data.target, data.subject)))
     sequences = [data.sequences[i] for i in train]
     target = np.asarray(data.target)[train]
-    echo("Refitting on the first training split for the figures:")
-    fitted = pipeline.fit(sequences, target)
+    fitted = result.estimators[0]
     paths = []
     for name, draw in (
         ("first_layer_trajectory.png", lambda ax: plot_trajectory(fitted, sequences[0], ax=ax,

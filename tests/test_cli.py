@@ -3,6 +3,7 @@
 import os
 import subprocess
 import sys
+from importlib.metadata import entry_points
 
 import pytest
 
@@ -23,7 +24,9 @@ def test_help_explains_the_commands(capsys):
     assert "SKSOM_DATA" in out
 
 
-def test_console_script_is_installed():
+def test_console_script_points_at_main():
+    (script,) = [e for e in entry_points(group="console_scripts") if e.name == "sksom"]
+    assert script.load() is main
     result = subprocess.run([sys.executable, "-m", "sksom.cli", "--version"], capture_output=True, text=True)
     assert result.returncode == 0 and result.stdout.startswith("sksom ")
 

@@ -31,6 +31,8 @@ class ModelResult:
         Class labels, in the order of the rows of ``confusion``.
     confusion : ndarray of shape (n_classes, n_classes)
         Confusion matrix summed over the splits (rows: true class).
+    estimators : list of estimator
+        The model fitted on every split, when ``return_estimators=True``.
     """
 
     name: str
@@ -40,6 +42,7 @@ class ModelResult:
     predict_time: np.ndarray = field(default_factory=lambda: np.empty(0))
     labels: np.ndarray = field(default_factory=lambda: np.empty(0))
     confusion: np.ndarray = field(default_factory=lambda: np.empty((0, 0)))
+    estimators: list = field(default_factory=list)
 
     @property
     def per_class_accuracy(self):
@@ -50,7 +53,9 @@ class ModelResult:
         )
 
 
-def compare_models(models, X, y, *, groups=None, cv, verbose=False, stream=None):
+def compare_models(
+    models, X, y, *, groups=None, cv, verbose=False, stream=None, return_estimators=False
+):
     """Fit and score several models on exactly the same splits.
 
     Parameters
@@ -70,6 +75,8 @@ def compare_models(models, X, y, *, groups=None, cv, verbose=False, stream=None)
         Print a line for every fit (split, model, accuracy, time).
     stream : file-like, default=None
         Where progress goes; standard error by default.
+    return_estimators : bool, default=False
+        Keep the fitted model of every split in ``ModelResult.estimators``.
 
     Returns
     -------
@@ -102,7 +109,10 @@ def compare_models(models, X, y, *, groups=None, cv, verbose=False, stream=None)
         X_train, X_test = _safe_indexing(X, train), _safe_indexing(X, test)
         for name, model in models.items():
             result = results[name]
-            _score_split(result, k, clone(model), X_train, y[train], X_test, y[test])
+            fitted = clone(model)
+            _score_split(result, k, fitted, X_train, y[train], X_test, y[test])
+            if return_estimators:
+                result.estimators.append(fitted)
             if verbose:
                 print(
                     f"split {k + 1}/{len(splits)}  {name:<24s} accuracy "

@@ -235,7 +235,10 @@ class MapLabelClassifier(ClassifierMixin, BaseEstimator):
 
     def _class_scores(self, X):
         check_is_fitted(self)
-        X = validate_data(self, X, reset=False, dtype=np.float64)
+        return self._scores(validate_data(self, X, reset=False, dtype=np.float64))
+
+    def _scores(self, X):
+        """Class scores of validated activations (callers that validated once use it)."""
         if self.method == "delta":
             return _unit_rows(X) @ self.coef_.T
         # Each class scores its most active labelled unit; classes without a unit score lowest.
@@ -275,7 +278,10 @@ class MapLabelClassifier(ClassifierMixin, BaseEstimator):
         -------
         proba : ndarray of shape (n_samples, n_classes)
         """
-        return _softmax(self._class_scores(X), self.softmax_temperature)
+        return self._probabilities(self._class_scores(X))
+
+    def _probabilities(self, scores):
+        return _softmax(scores, self.softmax_temperature)
 
     def predict(self, X):
         """Class of every sample.

@@ -289,19 +289,28 @@ class BaseMap(ClassNamePrefixFeaturesOutMixin, BaseSequenceTransformer):
         frames = _as_float64(batch.flat_frames)
         if self.output in ("activation", "distance"):
             return batch.with_frames(self._unit_responses(frames))
-        winners = self._nearest(frames)[0]
+        return batch.with_frames(self._winner_output(self._nearest(frames)[0]))
+
+    def _winner_output(self, winners):
+        """The per-frame output of ``output="index" | "prototype" | "coordinates"``."""
         if self.output == "index":
             # Float like every other output, so that padded containers can hold NaN.
-            return batch.with_frames(winners[:, np.newaxis].astype(np.float64))
+            return winners[:, np.newaxis].astype(np.float64)
         if self.output == "prototype":
-            return batch.with_frames(self.weights_[winners])
-        return batch.with_frames(self.unit_coordinates_[winners])
+            return self.weights_[winners]
+        return self.unit_coordinates_[winners]
 
-    def _unit_responses(self, frames):
-        """Distances or activities of all units for every frame, chunk by chunk."""
-        out = np.empty((frames.shape[0], self.n_units_), dtype=np.float64)
-        squared_distances(frames, self.weights_, out)
-        scale = self._activation_scale()
+    def _unit_responses(self, frames, weights_t=None, scale=None):
+        """Distances or activities of all units for every frame, chunk by chunk.
+
+        ``weights_t`` (the contiguous ``weights_.T``) and ``scale`` (the
+        activation scale) can be given by a caller that computed them once.
+        """
+        if weights_t is None:
+            weights_t = np.ascontiguousarray(self.weights_.T)
+        out = np.empty((frames.shape[0], weights_t.shape[1]), dtype=np.float64)
+        squared_distances(frames, weights_t, out)
+        scale = self._activation_scale() if scale is None else scale
         # Chunks within sklearn's working_memory bound the temporaries below.
         chunk = max(1, get_config()["working_memory"] * 2**20 // (16 * self.n_units_))
         for rows in gen_batches(frames.shape[0], chunk):

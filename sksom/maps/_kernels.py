@@ -75,9 +75,12 @@ def nearest_units(X, weights, first, first_d2, second):
 
 
 @njit(cache=True, parallel=True)
-def squared_distances(X, weights, out):
-    """Squared Euclidean distances ``out[i, u] = ||X[i] - weights[u]||²``."""
-    weights_t = np.ascontiguousarray(weights.T)
+def squared_distances(X, weights_t, out):
+    """Squared Euclidean distances ``out[i, u] = ||X[i] - w_u||²``.
+
+    The weights come feature-major, ``(F, U)`` (``weights.T``, contiguous): a
+    caller that matches many small batches against one map transposes once.
+    """
     for i in prange(X.shape[0]):
         _squared_distances_to(X[i], weights_t, out[i])
 

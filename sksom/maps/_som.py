@@ -199,12 +199,10 @@ class SOMTransformer(BaseMap):
         self.random_state = random_state
 
     def _search_space(self):
-        return {
-            "n_rows": Int(8, 40),
-            "n_columns": Int(8, 40),
-            "n_epochs": Int(5, 30),
-            "activation_contrast": Float(0.1, 1.0, log=True),
-        }
+        space = {"n_rows": Int(8, 40), "n_columns": Int(8, 40), "n_epochs": Int(5, 30)}
+        if self.output == "activation":
+            space["activation_contrast"] = Float(0.1, 1.0, log=True)
+        return space
 
     def _fit(self, batch, y):
         X = _as_float64(batch.flat_frames)

@@ -13,13 +13,11 @@ run through its internal per-batch method, on a
 - a difference :class:`~sksom.preprocessing.DynamicsAugmenter` followed by
   frame-wise steps only, at the last frame of each window only
   (:class:`LastDifferences`);
-- a :class:`~sksom.preprocessing.LinkScaler` with its layout's bone paths
-  built once (its ``_transform`` rebuilds them at every call);
 - maps through their distances to all units, with the weights transposed
   once here (the map's kernels transpose them at every call, which for one
   frame costs more than the distances) and the automatic activation scale
   computed once (the map recomputes it from all adjacent units every call);
-- the labelling layer (``method="delta"``) as the softmax of its cosines.
+- the labelling layer through its scores of already validated activations.
 
 :func:`lookback` says how many frames of its input, up to the current one,
 a step's output at the current frame depends on: this is what lets the
@@ -27,15 +25,13 @@ front end run the preprocessing on the last few frames of a context window
 instead of all of them.
 """
 
-import numba
 import numpy as np
 from sklearn.decomposition import PCA
 
 from ..base import BaseSequenceTransformer
 from ..hierarchy import MapLabelClassifier
-from ..hierarchy._labelling import _softmax, _unit_rows
 from ..maps._base import BaseMap
-from ..maps._kernels import _squared_distances_to
+from ..maps._kernels import squared_distances
 from ..preprocessing import (
     DynamicsAugmenter,
     EgoCentricTransformer,
@@ -45,11 +41,8 @@ from ..preprocessing import (
     LinkScaler,
     LostTrackingInterpolator,
 )
-from ..preprocessing._common import row_norms
 from ..preprocessing._dynamics import _STENCILS, _WINDOWS
 from ..preprocessing._ego import ego_axes
-from ..preprocessing._link import _bone_vectors, bone_paths
-from ..skeleton import get_layout
 from ..utils import SequenceBatch
 
 __all__ = [
@@ -88,20 +81,10 @@ def lookback(step, context):
     return context
 
 
-@numba.njit(cache=True, parallel=True)
-def squared_distances_t(X, weights_t, out):
-    """``out[i, u] = ||X[i] - w_u||²`` for weights stored feature-major ``(F, U)``.
-
-    The same kernel per row as the maps' own, so the same distances and winners.
-    """
-    for i in numba.prange(X.shape[0]):
-        _squared_distances_to(X[i], weights_t, out[i])
-
-
 class MapResponses:
-    """A fitted map's ``_transform`` with its weights transposed once.
-
-    Gives what ``som._transform`` gives for every ``output``.
+    """A fitted map's ``_transform`` with its transposed weights and activation scale
+    computed once (the map recomputes both at every call, which for one frame
+    costs more than the distances).
     """
 
     def __init__(self, som):
@@ -111,20 +94,13 @@ class MapResponses:
 
     def __call__(self, batch):
         som = self.som
+        frames = np.ascontiguousarray(batch.flat_frames, dtype=np.float64)
+        if som.output in ("activation", "distance"):
+            return batch.with_frames(som._unit_responses(frames, self.weights_t, self.scale))
         d2 = np.empty((batch.n_frames, self.weights_t.shape[1]))
-        squared_distances_t(
-            np.ascontiguousarray(batch.flat_frames, dtype=np.float64), self.weights_t, d2
-        )
-        if som.output == "distance":
-            return batch.with_frames(np.sqrt(d2, out=d2))
-        if som.output == "activation":
-            som._activate(d2, self.scale)
-            return batch.with_frames(d2)
-        winners = np.argmin(d2, axis=1)  # the first nearest unit, as the map's kernel picks
-        if som.output == "index":
-            return batch.with_frames(winners[:, np.newaxis].astype(np.float64))
-        table = som.weights_ if som.output == "prototype" else som.unit_coordinates_
-        return batch.with_frames(table[winners])
+        squared_distances(frames, self.weights_t, d2)
+        # argmin picks the first nearest unit, as the map's own winner search does.
+        return batch.with_frames(som._winner_output(np.argmin(d2, axis=1)))
 
 
 def _pca_projection(pca):
@@ -145,31 +121,10 @@ def _pca_projection(pca):
     return project
 
 
-def _link_scaling(links):
-    # LinkScaler._transform with the layout's bones and paths looked up once:
-    # rebuilding them at every call costs more than scaling one frame.
-    layout = get_layout(links.layout)
-    bones, paths, root = layout.bones, bone_paths(layout), layout.root
-
-    def scale(batch):
-        frames = batch.frames
-        vectors = _bone_vectors(frames, bones)
-        norms = row_norms(vectors)
-        stretch = np.divide(links.lengths_, norms, out=np.zeros_like(norms), where=norms > 0)
-        vectors *= stretch[..., None]
-        placed = np.matmul(paths, vectors)
-        placed += frames[:, [root]]
-        return batch.with_frames(placed)
-
-    return scale
-
-
 def batch_function(step):
     """``SequenceBatch -> SequenceBatch`` doing what the fitted step's ``transform`` does."""
     if isinstance(step, FrameWise) and isinstance(step.estimator_, PCA):
         return _pca_projection(step.estimator_)
-    if isinstance(step, LinkScaler):
-        return _link_scaling(step)
     if isinstance(step, BaseMap):
         return MapResponses(step)
     if isinstance(step, BaseSequenceTransformer):
@@ -184,11 +139,10 @@ def probability_function(steps):
     """``table -> class probabilities`` doing what the fitted steps after the encoder do."""
     *middle, last = steps
     functions = [_table_function(step) for step in middle]
-    if isinstance(last, MapLabelClassifier) and last.method == "delta":
-        coef_t, temperature = last.coef_.T, last.softmax_temperature
+    if isinstance(last, MapLabelClassifier):
 
         def classify(X):
-            return _softmax(_unit_rows(X) @ coef_t, temperature)
+            return last._probabilities(last._scores(X))
 
     else:
         classify = last.predict_proba

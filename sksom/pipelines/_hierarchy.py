@@ -87,7 +87,7 @@ def make_action_pipeline(
     ``n_components`` principal components — which keeps the key activations
     and the map's quantisation but loses far less of the posture. Measured
     across subjects on MSR-Action3D (all 20 actions), this lifts the
-    hierarchy from about 55% to about 70% (``docs/hierarchy.md``).
+    hierarchy from 58% to 71% (``docs/hierarchy.md``).
 
     Parameters
     ----------

@@ -93,18 +93,19 @@ class LinkScaler(SameFeatureNamesMixin, SkeletonMixin, BaseSequenceTransformer):
                 )
             self.lengths_ = lengths
         self.bone_names_ = layout.bone_names
+        # The tree is fixed at fit; building its paths costs more than scaling a frame.
+        self._bones, self._paths, self._root = layout.bones, bone_paths(layout), layout.root
 
     def _transform(self, batch):
-        layout = self._resolve_layout(batch)
         frames = batch.frames
         # In-place steps: fresh arrays of all frames cost more than the arithmetic.
-        vectors = _bone_vectors(frames, layout.bones)
+        vectors = _bone_vectors(frames, self._bones)
         norms = row_norms(vectors)
         lengths = np.broadcast_to(self.lengths_.astype(frames.dtype), norms.shape)
         stretch = np.divide(lengths, norms, out=np.zeros_like(norms), where=norms > 0)
         vectors *= stretch[..., None]
-        placed = np.matmul(bone_paths(layout).astype(frames.dtype), vectors)
-        placed += frames[:, [layout.root]]
+        placed = np.matmul(self._paths.astype(frames.dtype, copy=False), vectors)
+        placed += frames[:, [self._root]]
         return batch.with_frames(placed)
 
 
