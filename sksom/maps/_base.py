@@ -11,14 +11,13 @@ from numbers import Real
 
 import numpy as np
 from scipy.spatial import cKDTree
-from sklearn import get_config
 from sklearn.base import ClassNamePrefixFeaturesOutMixin
 from sklearn.utils import gen_batches
 from sklearn.utils._param_validation import Interval, StrOptions
 from sklearn.utils.validation import _check_feature_names_in, check_is_fitted
 
 from ..base import BaseSequenceTransformer
-from ._kernels import nearest_units, squared_distances, train_online_epoch
+from ._kernels import _MATCH_BLOCK, nearest_units, squared_distances_by_products, train_online_epoch
 
 __all__ = ["BaseMap", "decay_schedule", "grid_coordinates"]
 
@@ -239,10 +238,8 @@ class BaseMap(ClassNamePrefixFeaturesOutMixin, BaseSequenceTransformer):
     def _pca_plane(self, X, n_rows, n_columns):
         if X.shape[0] < 2:
             raise ValueError(f"init='pca' needs at least 2 frames, got n_samples = {X.shape[0]}.")
-        mean = X.mean(axis=0)
-        _, singular, components = np.linalg.svd(X - mean, full_matrices=False)
-        spread = singular / np.sqrt(X.shape[0] - 1)
-        return _plane_grid(mean, spread, components, n_rows, n_columns)
+        mean = column_sums(X) / X.shape[0]
+        return pca_plane(mean, scatter_matrix(X, mean), X.shape[0], n_rows, n_columns)
 
     def _train_online_epoch(self, X, order, alphas, sigmas, truncate, wins=None):
         """Online updates with ``X[order]``; returns their running quantization error.
@@ -308,12 +305,12 @@ class BaseMap(ClassNamePrefixFeaturesOutMixin, BaseSequenceTransformer):
         if weights_t is None:
             weights_t = np.ascontiguousarray(self.weights_.T)
         out = np.empty((frames.shape[0], weights_t.shape[1]), dtype=weights_t.dtype)
-        squared_distances(frames, weights_t, out)
         scale = self._activation_scale() if scale is None else scale
-        # Chunks within sklearn's working_memory bound the temporaries below.
-        chunk = max(1, get_config()["working_memory"] * 2**20 // (16 * self.n_units_))
-        for rows in gen_batches(frames.shape[0], chunk):
+        # Blocks of frames bound the temporaries below and stay in cache from
+        # the matrix product to the activity.
+        for rows in gen_batches(frames.shape[0], _MATCH_BLOCK):
             block = out[rows]
+            squared_distances_by_products(frames[rows], weights_t, block)
             if self.output == "distance":
                 np.sqrt(block, out=block)
             else:
@@ -328,10 +325,9 @@ class BaseMap(ClassNamePrefixFeaturesOutMixin, BaseSequenceTransformer):
             # Subtracting the minimum net input divides by the maximum
             # activity without underflowing to 0 / 0 far from the map.
             d2 -= d2.min(axis=1, keepdims=True)
-        d2 *= -1.0 / scale
+        # exp(-s / scale) ** contrast in one exp: exp(-s * contrast / scale).
+        d2 *= -self.activation_contrast / scale
         np.exp(d2, out=d2)
-        if self.activation_contrast != 1:
-            np.power(d2, self.activation_contrast, out=d2)
 
     def _activation_scale(self):
         if self.activation_scale != "auto":
@@ -539,17 +535,43 @@ def _as_dtype(frames, dtype):
     return np.ascontiguousarray(frames, dtype=dtype)
 
 
-def _plane_grid(mean, spread, components, n_rows, n_columns):
+def column_sums(frames):
+    """Per feature, the float64 sum over the frames (a moment for ``init="pca"``)."""
+    return frames.sum(axis=0, dtype=np.float64)
+
+
+def scatter_matrix(frames, mean):
+    """``Σ (x - mean)(x - mean)ᵀ`` over the frames, block by block, in float64.
+
+    Scatter matrices of disjoint parts of the frames (about the same mean)
+    add up to that of the whole, so ``init="pca"`` needs no more memory
+    than a block, and a cluster no gathering of frames.
+    """
+    scatter = np.zeros((frames.shape[1], frames.shape[1]))
+    for rows in gen_batches(frames.shape[0], _MATCH_BLOCK):
+        centred = frames[rows] - mean
+        scatter += centred.T @ centred
+    return scatter
+
+
+def pca_plane(mean, scatter, n_frames, n_rows, n_columns):
     """``init="pca"``: a regular grid on the plane of the two first principal axes.
 
-    ``spread`` holds the standard deviations along the rows of ``components``
-    (largest first); the grid spans ± one of them, its longer side along the
-    first axis.
+    From the frames' ``mean`` and ``scatter`` matrix (:func:`scatter_matrix`):
+    the grid spans ± one standard deviation along each axis, its longer side
+    along the first. An eigenvector's sign is arbitrary; it is fixed (largest
+    loading positive) so that the same frames give the same grid however
+    they were summed, locally or on a cluster.
     """
+    variances, vectors = np.linalg.eigh(scatter / (n_frames - 1))
+    order = np.argsort(variances)[::-1][:2]
+    spread = np.sqrt(np.maximum(variances[order], 0.0))
+    components = vectors[:, order].T
+    largest = np.argmax(np.abs(components), axis=1)
+    components *= np.sign(components[np.arange(len(components)), largest])[:, None]
     axes = [0, 1] if n_rows >= n_columns else [1, 0]
     plane = np.zeros((2, mean.shape[0]))
-    n_components = min(2, len(spread))
-    plane[:n_components] = components[:n_components] * spread[:n_components, None]
+    plane[: len(spread)] = components * spread[:, None]
     rows, columns = np.divmod(np.arange(n_rows * n_columns), n_columns)
     position = np.column_stack([_unit_interval(rows, n_rows), _unit_interval(columns, n_columns)])
     return mean + position[:, axes] @ plane

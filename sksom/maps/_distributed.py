@@ -16,8 +16,8 @@ import numpy as np
 from sklearn.base import clone
 from sklearn.utils.validation import check_is_fitted
 
-from ._base import _as_dtype, _plane_grid
-from ._som import _BATCH_CHUNK, SOMTransformer, batch_statistics
+from ._base import _as_dtype, column_sums, pca_plane, scatter_matrix
+from ._som import SOMTransformer, batch_statistics
 
 __all__ = ["fit_distributed", "transform_distributed"]
 
@@ -29,8 +29,8 @@ def fit_distributed(estimator, partitions, *, client=None):
     only the weights go out and the per-unit statistics come back. The
     result equals ``estimator.fit`` on all partitions' sequences in order,
     with the same ``random_state``, up to the rounding of the sums (the
-    partitions are summed separately) — except ``init="pca"``, whose
-    principal axes may point the other way (see ``docs/maps.md``).
+    partitions are summed separately), ``init="pca"`` included (both fix
+    the principal axes' directions the same way).
 
     Parameters
     ----------
@@ -233,19 +233,12 @@ def _moment_pca_plane(client, frames, n_frames, n_rows, n_columns):
     """``init="pca"`` from the summed mean and scatter matrix of the partitions."""
     if n_frames < 2:
         raise ValueError(f"init='pca' needs at least 2 frames, got n_samples = {n_frames}.")
-    sums = client.gather([client.submit(_column_sums, part, pure=False) for part in frames])
+    sums = client.gather([client.submit(column_sums, part, pure=False) for part in frames])
     mean = np.sum(sums, axis=0) / n_frames
-    scatters = client.gather([client.submit(_scatter, part, mean, pure=False) for part in frames])
-    covariance = np.sum(scatters, axis=0) / (n_frames - 1)
-    variances, vectors = np.linalg.eigh(covariance)
-    order = np.argsort(variances)[::-1]
-    spread = np.sqrt(np.maximum(variances[order], 0.0))
-    components = vectors[:, order].T
-    # An eigenvector's direction is arbitrary; fix it (largest loading
-    # positive) so that the same data give the same grid on any cluster.
-    largest = np.argmax(np.abs(components), axis=1)
-    components *= np.sign(components[np.arange(len(components)), largest])[:, None]
-    return _plane_grid(mean, spread, components, n_rows, n_columns)
+    scatters = client.gather(
+        [client.submit(scatter_matrix, part, mean, pure=False) for part in frames]
+    )
+    return pca_plane(mean, np.sum(scatters, axis=0), n_frames, n_rows, n_columns)
 
 
 # -- on the workers ----------------------------------------------------------
@@ -275,19 +268,6 @@ def _bounds(frames):
 
 def _rows(frames, indices):
     return frames[indices]
-
-
-def _column_sums(frames):
-    return frames.sum(axis=0, dtype=np.float64)
-
-
-def _scatter(frames, mean):
-    """``Σ (x - mean)(x - mean)ᵀ`` over the frames, chunk by chunk, in float64."""
-    scatter = np.zeros((frames.shape[1], frames.shape[1]))
-    for start in range(0, frames.shape[0], _BATCH_CHUNK):
-        centred = frames[start : start + _BATCH_CHUNK] - mean
-        scatter += centred.T @ centred
-    return scatter
 
 
 def _apply(estimator, part, method):

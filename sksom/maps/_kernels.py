@@ -54,30 +54,73 @@ def _squared_distances_to(x, weights_t, out):
             out[unit] += diff * diff
 
 
-@njit(cache=True, parallel=True)
+# Frames per block of the matching by matrix products: a block of products
+# (frames × units) stays within a few MB, in cache between the product and
+# the search that reads it.
+_MATCH_BLOCK = 2048
+
+
 def nearest_units(X, weights, first, first_d2, second):
     """Best and second-best matching unit of every row of ``X``.
 
     Writes the winners into ``first``, their squared distances into
     ``first_d2`` and the runners-up into ``second`` (all of length ``len(X)``).
+    Units are ranked by ``||w||² - 2 x·w`` (``||x - w||²`` without the
+    frame's own constant term), the products coming from BLAS block by
+    block — many times faster than a distance loop; the winner's squared
+    distance is then computed directly, so it carries no cancellation error.
     """
     weights_t = np.ascontiguousarray(weights.T)
+    unit_norms = np.einsum("uf,uf->u", weights, weights)
+    products = np.empty((min(_MATCH_BLOCK, X.shape[0]), weights.shape[0]), dtype=X.dtype)
+    for start in range(0, X.shape[0], _MATCH_BLOCK):
+        rows = slice(start, start + _MATCH_BLOCK)
+        block = X[rows]
+        np.matmul(block, weights_t, out=products[: block.shape[0]])
+        _two_best(block, weights, products, unit_norms, first[rows], first_d2[rows], second[rows])
+
+
+@njit(cache=True, parallel=True)
+def _two_best(X, weights, products, unit_norms, first, first_d2, second):
+    """The two units of smallest ``unit_norms - 2 products`` per row, see nearest_units."""
     n_units = weights.shape[0]
+    two = products.dtype.type(2.0)
     for i in prange(X.shape[0]):
-        d2 = np.empty(n_units, dtype=X.dtype)
-        _squared_distances_to(X[i], weights_t, d2)
         best, runner = 0, 0
-        best_d2, runner_d2 = np.inf, np.inf
+        best_score, runner_score = np.inf, np.inf
         for unit in range(n_units):
-            if d2[unit] < runner_d2:
-                if d2[unit] < best_d2:
-                    runner, runner_d2 = best, best_d2
-                    best, best_d2 = unit, d2[unit]
+            score = unit_norms[unit] - two * products[i, unit]
+            if score < runner_score:
+                if score < best_score:
+                    runner, runner_score = best, best_score
+                    best, best_score = unit, score
                 else:
-                    runner, runner_d2 = unit, d2[unit]
+                    runner, runner_score = unit, score
         first[i] = best
-        first_d2[i] = best_d2
+        first_d2[i] = _squared_distance(X[i], weights, best)
         second[i] = runner if n_units > 1 else best
+
+
+def squared_distances_by_products(X, weights_t, out):
+    """``out[i, u] = ||X[i] - w_u||²`` from BLAS's products ``X @ weights_t``.
+
+    ``||x||² - 2 x·w + ||w||²``, floored at 0 against cancellation: the same
+    distances as :func:`squared_distances` up to rounding relative to the
+    norms, many times faster for many frames.
+    """
+    np.matmul(X, weights_t, out=out)
+    _complete_squares(out, np.einsum("nf,nf->n", X, X), np.einsum("fu,fu->u", weights_t, weights_t))
+
+
+@njit(cache=True, parallel=True)
+def _complete_squares(products, frame_norms, unit_norms):
+    """``products[i, u] <- max(frame_norms[i] + unit_norms[u] - 2 products[i, u], 0)``."""
+    two = products.dtype.type(2.0)
+    zero = products.dtype.type(0.0)
+    for i in prange(products.shape[0]):
+        for unit in range(products.shape[1]):
+            d2 = frame_norms[i] + unit_norms[unit] - two * products[i, unit]
+            products[i, unit] = max(d2, zero)
 
 
 @njit(cache=True, parallel=True)

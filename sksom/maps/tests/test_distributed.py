@@ -77,27 +77,23 @@ def test_delayed_and_future_partitions(client, sequences):
     assert_allclose(on_cluster.weights_, local.weights_, rtol=1e-10, atol=1e-12)
 
 
-def test_moment_pca_is_the_local_pca_plane_up_to_the_axis_directions(client):
+def test_moment_pca_is_the_local_pca_plane(client):
     rng = np.random.default_rng(0)
     X = rng.normal(size=(400, 5)) @ rng.normal(size=(5, 5)) + 3.0
     local = SOMTransformer(4, 3, init="pca")._pca_plane(X, 4, 3)
     parts = client.scatter([X[:150], X[150:]])
-    on_cluster = _moment_pca_plane(client, parts, len(X), 4, 3)
-    mean = X.mean(axis=0)
-    # The same grid, or mirrored through the mean along either axis.
-    grid_local = (local - mean).reshape(4, 3, 5)
-    grid_cluster = (on_cluster - mean).reshape(4, 3, 5)
-    mirrors = [grid_local, grid_local[::-1], grid_local[:, ::-1], grid_local[::-1, ::-1]]
-    assert any(np.allclose(grid_cluster, m, rtol=1e-8, atol=1e-10) for m in mirrors)
+    # Both fix the eigenvectors' signs the same way: the same grid, not a mirror of it.
+    assert_allclose(_moment_pca_plane(client, parts, len(X), 4, 3), local, rtol=1e-10)
 
 
-def test_pca_fit_on_the_cluster_is_as_good_as_locally(client, sequences):
-    params = {"algorithm": "batch", "init": "pca", "random_state": 0}
+@pytest.mark.parametrize("dtype", ["float64", "float32"])
+def test_pca_fit_on_the_cluster_equals_the_local_fit(client, sequences, dtype):
+    params = {"algorithm": "batch", "init": "pca", "dtype": dtype, "random_state": 0}
     on_cluster = fit_distributed(SOMTransformer(6, 5, **params), _parts(sequences), client=client)
     local = SOMTransformer(6, 5, **params).fit(sequences)
-    assert on_cluster.quantization_error(sequences) == pytest.approx(
-        local.quantization_error(sequences), rel=0.02
-    )
+    rtol = 1e-10 if dtype == "float64" else 1e-4
+    assert_allclose(on_cluster.weights_, local.weights_, rtol=rtol, atol=rtol)
+    assert_allclose(on_cluster.quantization_error_, local.quantization_error_, rtol=rtol)
 
 
 @pytest.mark.parametrize("method", ["transform", "predict"])

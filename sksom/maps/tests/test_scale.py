@@ -8,7 +8,7 @@ from sklearn.utils._param_validation import InvalidParameterError
 
 from sksom.datasets import make_skeleton_actions
 from sksom.maps import GrowingGridTransformer, SOMTransformer, _som, batch_statistics
-from sksom.maps._kernels import nearest_units, sum_by_unit
+from sksom.maps._kernels import _two_best, nearest_units, sum_by_unit
 
 
 @pytest.fixture(scope="module")
@@ -41,7 +41,7 @@ def test_kernels_specialise_on_float32_instead_of_converting():
     weights = X[:6].copy()
     n = len(X)
     nearest_units(X, weights, np.empty(n, np.int64), np.empty(n), np.empty(n, np.int64))
-    assert any("float32" in str(sig) for sig in nearest_units.signatures)
+    assert any("float32" in str(sig) for sig in _two_best.signatures)
 
 
 def test_float32_input_to_a_float64_map_is_matched_in_float64(sequences):
