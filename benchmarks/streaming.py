@@ -33,14 +33,19 @@ subjects: frame accuracy on action frames, background frames labelled "no
 action", segment F1 at IoU 0.5, edit score, predicted / true segments, mean
 delay from an action's start to the first frame ``update`` shows its label
 (the label shown online, not the final one), and the fraction of actions
-ever shown. Latency: ``update`` timed frame by frame on one core.
+ever shown; and the quality of the shown labels themselves (the label of the
+moment, before the lag): the fraction of action frames shown correctly and of
+background frames shown as "no action". Latency: ``update`` timed frame by frame on one core.
 
-``--select`` first chooses the decoder settings (``duration_fraction``,
-``evidence_weight``) by leave-one-training-subject-out on streams of the
-training subjects only (the left-out subject's stream is scored, the
-recognizer refitted on the other four), prints that table and uses the best
-setting by mean F1; without it the recognizer's defaults are used, which
-are that choice (docs/online.md).
+``--select`` first chooses the decoder settings by leave-one-training-subject-out
+on streams of the training subjects only (the left-out subject's stream is
+scored, the recognizer refitted on the other four): ``duration_fraction`` and
+``evidence_weight`` (the final labels) by the best mean F1; then, with those,
+``shown_evidence_weight`` (the label ``update`` shows at the moment) by the best
+balanced accuracy of the shown labels (the mean of "shown acc" and "shown no
+action") among the weights whose mean delay is at most ``MAX_DELAY`` frames. It
+prints both tables and uses the choice; without it the recognizer's defaults
+are used, which are that choice (docs/online.md).
 """
 
 import os
@@ -72,9 +77,15 @@ from sksom.pipelines import make_action_pipeline
 
 TRAIN_SUBJECTS = (1, 3, 5, 7, 9)
 GRID = {"duration_fraction": (0.5, 1.0), "evidence_weight": (0.2, 0.3, 0.5)}
+SHOWN_WEIGHTS = (0.3, 0.5, 0.7, 1.0, 1.5)
+# The delay target of issue #12: 1 s at 15 fps.
+MAX_DELAY = 15.0
 # The window head's own choice by the same procedure (docs/online.md).
 WINDOW_HEAD = {"head": "window", "C": 0.1, "duration_fraction": 0.5, "evidence_weight": 0.2}
-COLUMNS = ["frame acc", "no action", "F1@0.5", "edit", "pred/true", "delay", "detected"]
+COLUMNS = [
+    "frame acc", "no action", "F1@0.5", "edit", "pred/true", "delay", "detected", "shown acc",
+    "shown no action",
+]  # fmt: skip
 
 
 def ordered_hierarchy(seed):
@@ -111,16 +122,23 @@ def subject_streams(data, subjects, args):
 
 def stream_scores(stream, labels, segments, shown):
     delay, detected = detection_delay(stream.segments, shown)
-    background = stream.labels == -1
     return {
         "frame acc": frame_accuracy(stream.labels, labels),
-        "no action": float(np.mean(labels[background] == -1)) if background.any() else np.nan,
+        "no action": background_accuracy(stream.labels, labels),
         "F1@0.5": segment_f1(stream.segments, segments, iou=0.5),
         "edit": edit_score(stream.segments, segments),
         "pred/true": len(segments) / len(stream.segments),
         "delay": delay,
         "detected": detected,
+        "shown acc": frame_accuracy(stream.labels, shown),
+        "shown no action": background_accuracy(stream.labels, shown),
     }
+
+
+def background_accuracy(y_true, y_pred):
+    """Fraction of background frames labelled "no action"."""
+    background = y_true == -1
+    return float(np.mean(y_pred[background] == -1)) if background.any() else np.nan
 
 
 def mean_scores(per_stream):
@@ -156,25 +174,46 @@ def with_settings(recognizer, **settings):
 
 
 def select(data, args):
-    """Leave one training subject out: every setting scored on training subjects only."""
-    results = {}
+    """Leave one training subject out: every setting scored on training subjects only.
+
+    Returns the tables of both stages and the chosen settings: the final
+    labels' settings by mean F1, then the shown weight by the balanced
+    accuracy of the shown labels among the weights meeting ``MAX_DELAY``.
+    """
+    folds = []
     for left_out in TRAIN_SUBJECTS:
         rest = [s for s in TRAIN_SUBJECTS if s != left_out]
         X, y, groups = subset(data, rest)
-        streams = subject_streams(data, [left_out], args)
         fitted = StreamRecognizer(random_state=args.seed).fit(X, y, groups)
-        for fraction, weight in itertools.product(*GRID.values()):
-            recognizer = with_settings(fitted, duration_fraction=fraction, evidence_weight=weight)
-            results.setdefault((fraction, weight), []).append(scored(recognizer, streams))
-        print(f"  left out subject {left_out} done", flush=True)
-    rows = {
-        f"duration_fraction={f:g} evidence_weight={w:g}": {
+        folds.append((fitted, subject_streams(data, [left_out], args)))
+        print(f"  left out subject {left_out} fitted", flush=True)
+    final = [dict(zip(GRID, values)) for values in itertools.product(*GRID.values())]
+    rows = fold_means(folds, final)
+    chosen = max(final, key=lambda settings: rows[settings_name(settings)]["F1@0.5"][0])
+    shown = [{**chosen, "shown_evidence_weight": w} for w in SHOWN_WEIGHTS]
+    shown_rows = fold_means(folds, shown)
+
+    def balanced(settings):
+        row = shown_rows[settings_name(settings)]
+        return (row["shown acc"][0] + row["shown no action"][0]) / 2
+
+    fast = [s for s in shown if shown_rows[settings_name(s)]["delay"][0] <= MAX_DELAY]
+    return rows, shown_rows, max(fast or shown, key=balanced)
+
+
+def settings_name(settings):
+    return " ".join(f"{name}={value:g}" for name, value in settings.items())
+
+
+def fold_means(folds, candidates):
+    """Mean and spread over the left-out subjects of every candidate's scores."""
+    rows = {}
+    for settings in candidates:
+        runs = [scored(with_settings(fitted, **settings), streams) for fitted, streams in folds]
+        rows[settings_name(settings)] = {
             c: (np.mean([r[c][0] for r in runs]), np.std([r[c][0] for r in runs])) for c in COLUMNS
         }
-        for (f, w), runs in results.items()
-    }
-    best = max(results, key=lambda key: np.mean([r["F1@0.5"][0] for r in results[key]]))
-    return rows, dict(zip(GRID, best))
+    return rows
 
 
 def latency(recognizer, frames):
@@ -190,7 +229,7 @@ def latency(recognizer, frames):
 
 def print_table(rows):
     width = max(len(name) for name in rows) + 2
-    print(f"{'model':<{width}}" + "".join(f"{c:>15}" for c in COLUMNS))
+    print(f"{'model':<{width}}" + "".join(f"{c:>17}" for c in COLUMNS))
     for name, row in rows.items():
         cells = []
         for c in COLUMNS:
@@ -199,7 +238,7 @@ def print_table(rows):
                 cells.append(f"{mean:8.2f} ±{spread:5.2f}")
             else:
                 cells.append(f"{100 * mean:7.1f}% ±{100 * spread:4.1f}")
-        print(f"{name:<{width}}" + "".join(f"{cell:>15}" for cell in cells))
+        print(f"{name:<{width}}" + "".join(f"{cell:>17}" for cell in cells))
 
 
 def main(argv=None):
@@ -238,9 +277,14 @@ def main(argv=None):
             "Leave-one-training-subject-out (subjects 1, 3, 5, 7, 9; mean ± sd over the "
             "five left-out subjects):"
         )
-        rows, settings = select(data, args)
+        rows, shown_rows, settings = select(data, args)
         print_table(rows)
-        print(f"chosen by mean F1@0.5: {settings}\n")
+        print("\nthe label shown at the moment, with the best of these by mean F1@0.5:")
+        print_table(shown_rows)
+        print(
+            f"chosen: {settings} (F1@0.5, then the shown labels' balanced accuracy among "
+            f"delays <= {MAX_DELAY:g})\n"
+        )
 
     X, y, groups = subset(data, TRAIN_SUBJECTS)
     test_subjects = [s for s in np.unique(data.subject) if s not in TRAIN_SUBJECTS]

@@ -121,7 +121,8 @@ class StreamRecognizer(BaseEstimator):
     ``t + lag`` and depends on frames up to ``t + lag`` only (``"change"``:
     at ``t + min_segment_length - 1``, as segments are dated back). :meth:`update`
     returns the label shown *now*, at the newest frame (the end of the best
-    path so far, which may still be revised); :attr:`segments_` and
+    path so far, with the evidence weighted by ``shown_evidence_weight``; it
+    depends on frames up to ``t`` only); :attr:`segments_` and
     :func:`segment` give the final labels. Feeding a stream frame by frame,
     in chunks or at once gives the same shown labels and segments.
 
@@ -138,8 +139,15 @@ class StreamRecognizer(BaseEstimator):
         Frames after which a label is final (1 s at 15 fps), ``"hsmm"`` and
         ``"hmm"``.
     evidence_weight : float, default=0.3
-        Weight of each frame's log posterior in the decoder (consecutive
-        frames' windows overlap, so their evidence is not independent).
+        Weight of each frame's log posterior in the decoder of the final
+        labels (consecutive frames' windows overlap, so their evidence is not
+        independent).
+    shown_evidence_weight : float, default=0.7
+        Weight of each frame's log posterior in the decoder of the label
+        shown at the moment (``"hsmm"`` and ``"hmm"``): the same model decoded
+        a second time, to the newest frame, trusting each frame more because
+        no later frame will confirm it before it is shown. It changes what
+        :meth:`update` returns, never the final labels and segments.
     duration_fraction : float, default=0.5
         Fraction of the 10th percentile of each class's training durations
         that the ``"hsmm"`` decoder makes its minimum duration.
@@ -209,6 +217,7 @@ class StreamRecognizer(BaseEstimator):
         decoder="hsmm",
         lag=15,
         evidence_weight=0.3,
+        shown_evidence_weight=0.7,
         duration_fraction=0.5,
         min_segment_length=5,
         head="neighbours",
@@ -227,6 +236,7 @@ class StreamRecognizer(BaseEstimator):
         self.decoder = decoder
         self.lag = lag
         self.evidence_weight = evidence_weight
+        self.shown_evidence_weight = shown_evidence_weight
         self.duration_fraction = duration_fraction
         self.min_segment_length = min_segment_length
         self.head = head
@@ -256,7 +266,7 @@ class StreamRecognizer(BaseEstimator):
             not isinstance(s, Integral) or isinstance(s, bool) or s < 1 for s in self.scales
         ):
             raise ValueError(f"scales must be window lengths >= 1 frame, got {self.scales!r}.")
-        for name in ("evidence_weight", "C", "frame_rate"):
+        for name in ("evidence_weight", "shown_evidence_weight", "C", "frame_rate"):
             value = getattr(self, name)
             if not isinstance(value, Real) or isinstance(value, bool) or not value > 0:
                 raise ValueError(f"{name} must be a number > 0, got {value!r}.")
@@ -374,7 +384,8 @@ class StreamRecognizer(BaseEstimator):
         """Start a new stream: forget every frame and segment.
 
         The decoder's parameters (``decoder``, ``lag``, ``evidence_weight``,
-        ``duration_fraction``, ``min_segment_length``) take effect here, so
+        ``shown_evidence_weight``, ``duration_fraction``, ``min_segment_length``)
+        take effect here, so
         they can be changed with :meth:`set_params` without refitting.
 
         Returns
@@ -389,11 +400,12 @@ class StreamRecognizer(BaseEstimator):
         self._outputs = None  # map outputs of the last lookback - 1 observed frames
         self._held = self._last_evidence = None
         self._pending = np.empty((0, len(self._labels)))  # posteriors of undecided frames
+        self._viterbi = self._shown_viterbi = None
         if self.decoder == "change":
-            self._viterbi = None
             self._segmenter = LabelSegmenter(self._labels, self.min_segment_length)
         else:
-            self._viterbi = DurationViterbi(*self._durations(), self.switch_, self.start_, self.lag)
+            model = (*self._durations(), self.switch_, self.start_, self.lag)
+            self._viterbi, self._shown_viterbi = DurationViterbi(*model), DurationViterbi(*model)
             self._segmenter = LabelSegmenter(self._labels, 1)
         self._n_frames, self._confidence = 0, 0.0
         return self
@@ -468,7 +480,10 @@ class StreamRecognizer(BaseEstimator):
             codes = np.argmax(evidence, axis=1)
             shown = self._segmenter.feed(codes, self._confidences(np.exp(log_posterior), codes))
         else:
-            shown, decided = self._viterbi.feed(evidence)
+            _, decided = self._viterbi.feed(evidence)
+            # The label of the moment: the newest frame's class on the best path of the same
+            # model with less tempered evidence (its own final decisions are not used).
+            shown = self._shown_viterbi.feed(self.shown_evidence_weight * log_posterior)[0]
             pending = np.concatenate([self._pending, np.exp(log_posterior)])
             self._segmenter.feed(decided, self._confidences(pending[: len(decided)], decided))
             self._pending = pending[len(decided) :]

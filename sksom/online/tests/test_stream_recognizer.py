@@ -135,6 +135,31 @@ def test_a_label_is_final_after_the_lag(by_decoder, stream, data, decoder):
         np.testing.assert_array_equal(segment(recognizer, changed)[0][: t + 1], labels[: t + 1])
 
 
+@pytest.mark.parametrize("decoder", RECOGNIZERS)
+def test_the_shown_label_depends_on_past_frames_only(by_decoder, stream, data, decoder):
+    *_, X_test, y_test = data
+    other = make_action_stream(X_test[::-1], y_test[::-1], idle="realistic", random_state=9)
+    shown = segment(by_decoder[decoder], stream.frames, return_shown=True)[2]
+    for t in (40, 150, 260):
+        changed = np.concatenate([stream.frames[: t + 1], other.frames[:100]])
+        now = segment(by_decoder[decoder], changed, return_shown=True)[2]
+        np.testing.assert_array_equal(now[: t + 1], shown[: t + 1])
+
+
+@pytest.mark.parametrize("decoder", ["hsmm", "neighbours"])
+def test_the_shown_weight_changes_the_shown_labels_only(by_decoder, stream, decoder):
+    fitted = by_decoder[decoder]
+    labels, segments, shown = segment(fitted, stream.frames, return_shown=True)
+    same = fitted.fresh().set_params(shown_evidence_weight=fitted.evidence_weight).reset()
+    same_labels, same_segments, same_shown = segment(same, stream.frames, return_shown=True)
+    np.testing.assert_array_equal(same_labels, labels)
+    assert [s[:3] for s in same_segments] == [s[:3] for s in segments]
+    # With one weight, the label shown at t is the end of the final decoding's best path
+    # over the frames up to t.
+    for t in (40, 150, 260):
+        assert segment(same, stream.frames[: t + 1])[0][-1] == same_shown[t]
+
+
 @pytest.mark.parametrize("head", ["hsmm", "neighbours"])
 def test_idle_frames_open_no_segment(by_decoder, data, head):
     *_, X_test, _ = data
