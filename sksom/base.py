@@ -11,7 +11,13 @@ from sklearn.base import BaseEstimator, TransformerMixin, _fit_context
 from sklearn.utils.validation import check_is_fitted, validate_data
 
 from .skeleton import get_layout
-from .utils import MAX_FEATURE_MAGNITUDE, as_sequence_batch, check_targets, sequence_kind
+from .utils import (
+    MAX_FEATURE_MAGNITUDE,
+    as_sequence_batch,
+    carried_layout,
+    check_targets,
+    sequence_kind,
+)
 
 __all__ = [
     "BaseSequenceEncoder",
@@ -36,22 +42,28 @@ class SequenceEstimatorMixin:
     _frame_ndim = None
     _ensure_finite = True
 
-    def _value_limit(self):
+    def _value_limit(self, layout=None):
         """Largest plausible absolute value of the input, and why, for the error message."""
         return (
             MAX_FEATURE_MAGNITUDE,
             "Beyond it the squared distances of sksom's maps overflow.",
         )
 
+    def _input_layout(self, X, *, reset):
+        """Layout of the frames of ``X``; only skeleton steps have one (SkeletonMixin)."""
+        return None
+
     def _validate_sequences(self, X, *, reset):
         """Check ``X`` against the sequence contract and the fitted frame shape.
 
         On ``reset`` it records ``n_features_in_`` (the flattened frame size),
-        ``frame_shape_in_`` and, for DataFrames, ``feature_names_in_``.
+        ``frame_shape_in_`` and, for DataFrames, ``feature_names_in_``; for
+        skeleton steps also ``layout_in_``, which the batch then carries.
         """
         kind = sequence_kind(X)
         expected_shape = None if reset else self.frame_shape_in_
-        max_abs, limit_reason = self._value_limit()
+        layout = self._input_layout(X, reset=reset)
+        max_abs, limit_reason = self._value_limit(layout)
         if kind == "table":
             X = validate_data(
                 self,
@@ -91,31 +103,70 @@ class SequenceEstimatorMixin:
                 f"X has frames of shape {batch.frame_shape}, but {type(self).__name__} "
                 f"was fitted on frames of shape {tuple(self.frame_shape_in_)}."
             )
-        return batch
+        layout = self._checked_layout(layout, batch.frame_shape, reset=reset)
+        return batch if layout is None else batch.with_frames(batch.frames, layout=layout)
+
+    def _checked_layout(self, layout, frame_shape, *, reset):
+        """The layout the batch carries on; only skeleton steps keep one (SkeletonMixin)."""
+        return None
 
 
 class SkeletonMixin:
-    """Resolution of the ``layout`` parameter for estimators on raw skeletons."""
+    """The skeleton layout of estimators on skeleton frames ``(J, C)``.
+
+    The layout is resolved once, in ``fit``: the one the input carries (the
+    output of an earlier skeleton step, see
+    :class:`~sksom.utils.SkeletonSequences`), else the ``layout`` parameter.
+    It is kept as ``layout_in_``, checked against the frames' joints, and the
+    batch carries it to ``_fit`` / ``_transform`` and on to the next step.
+
+    ``_layout_required``
+        ``True`` if the step cannot work without a layout (``layout=None``
+        and input without one is then an error); ``False`` if a layout only
+        names the features.
+    """
 
     _frame_ndim = 2
+    _layout_required = True
 
-    def _value_limit(self):
-        layout = get_layout(self.layout)
+    def _input_layout(self, X, *, reset):
+        if not reset:
+            return self.layout_in_
+        layout = carried_layout(X)
+        if layout is None and self.layout is not None:
+            layout = get_layout(self.layout)
+        return layout
+
+    def _value_limit(self, layout=None):
+        layout = getattr(self, "layout_in_", None) if layout is None else layout
+        if layout is None:
+            return super()._value_limit()
         return (
             layout.max_coordinate,
             f"Coordinates this large are not plausible for layout {layout.name!r} (an int32 "
             "overflow, or a unit error?); the limit is the layout's max_coordinate.",
         )
 
-    def _resolve_layout(self, batch):
-        """The fitted layout, checked against the frames' joint count."""
-        layout = get_layout(self.layout)
-        n_joints = batch.frame_shape[0]
-        if layout.n_joints != n_joints:
+    def _checked_layout(self, layout, frame_shape, *, reset):
+        if not reset:
+            return self.layout_in_
+        if layout is None and self._layout_required:
             raise ValueError(
-                f"{type(self).__name__}: frames have {n_joints} joints but layout "
-                f"{layout.name!r} has {layout.n_joints}. Pass the matching layout, "
-                "e.g. layout=get_layout(...).subset(...) after a JointSelector."
+                f"{type(self).__name__} needs a skeleton layout: the input carries none "
+                "(it does not come from a skeleton step) and layout=None."
+            )
+        self.layout_in_ = None if layout is None else self._layout_of_frames(layout, frame_shape)
+        return self.layout_in_
+
+    def _layout_of_frames(self, layout, frame_shape):
+        """The layout, checked against the frames' joints; None for feature frames."""
+        if len(frame_shape) != 2 and not self._layout_required:
+            return None  # feature frames have no joints for a layout to name
+        if layout.n_joints != frame_shape[0]:
+            raise ValueError(
+                f"{type(self).__name__}: frames have {frame_shape[0]} joints but layout "
+                f"{layout.name!r} has {layout.n_joints}. Pass the layout of the frames this "
+                "step receives."
             )
         return layout
 

@@ -106,31 +106,33 @@ def make_preprocessing(
     ['clean', 'dynamics', 'flatten', 'scale']
     """
     skeleton = None if layout is None else get_layout(layout)
+    # Only the first step is given the layout; its output carries it to the later steps
+    # (layout=None: read it from the frames), reduced by the attention if there is one.
     steps = []
     if clean:
-        steps.append(("clean", LostTrackingInterpolator(layout=layout)))
+        steps.append(("clean", LostTrackingInterpolator(layout=None)))
     if ego is not None and skeleton is not None and _has_ego_roles(skeleton):
         steps.append(
-            ("ego", EgoCentricTransformer(layout=layout, method=ego, per_sequence=per_sequence))
+            ("ego", EgoCentricTransformer(layout=None, method=ego, per_sequence=per_sequence))
         )
     if link_scaling and skeleton is not None and len(skeleton.bones):
-        steps.append(("links", LinkScaler(layout=layout)))
+        steps.append(("links", LinkScaler(layout=None)))
     if joints is not None or n_joints is not None:
         if skeleton is None:
             raise ValueError(
                 "Attention (joints or n_joints) picks joints of a skeleton layout; pass "
                 "layout=SkeletonLayout.generic(n_joints) or the data's own layout."
             )
-        steps.append(("attention", JointSelector(layout=layout, joints=joints, n_joints=n_joints)))
-    attended = joints is not None or n_joints is not None
-    steps.append(("dynamics", _dynamics_step(dynamics, smoothing, skeleton, attended)))
+        steps.append(("attention", JointSelector(layout=None, joints=joints, n_joints=n_joints)))
+    steps.append(("dynamics", _dynamics_step(dynamics, smoothing)))
+    steps[0][1].set_params(layout=skeleton)
     steps.append(("flatten", FrameFlattener()))
     if standardize:
         steps.append(("scale", FrameWise(StandardScaler())))
     return steps
 
 
-def _dynamics_step(dynamics, smoothing, skeleton, attended):
+def _dynamics_step(dynamics, smoothing):
     if not isinstance(dynamics, str):
         return DynamicsAugmenter(orders=tuple(dynamics), window_length=smoothing)
     if dynamics != "moving_pose":
@@ -139,5 +141,4 @@ def _dynamics_step(dynamics, smoothing, skeleton, attended):
         raise ValueError(
             "smoothing does not apply to dynamics='moving_pose', which smooths itself."
         )
-    # After attention the joints are a subset of the layout's: centre them on their centroid.
-    return MovingPoseDescriptor(layout=None if attended else skeleton)
+    return MovingPoseDescriptor()

@@ -3,14 +3,14 @@
 import numpy as np
 from sklearn.utils._param_validation import StrOptions
 
-from ..base import BaseSequenceTransformer
+from ..base import BaseSequenceTransformer, SkeletonMixin
 from ..utils import lost_frame_mask
 from ._common import LAYOUT_CONSTRAINT, SameFeatureNamesMixin, nearest_good_frame
 
 __all__ = ["LostTrackingInterpolator"]
 
 
-class LostTrackingInterpolator(SameFeatureNamesMixin, BaseSequenceTransformer):
+class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenceTransformer):
     """Replace lost-tracking frames by interpolation from the good frames around them.
 
     A frame is *lost* when all its values are zero (what depth sensors record
@@ -29,9 +29,11 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, BaseSequenceTransformer):
     method : {"linear", "nearest"}, default="linear"
         How lost frames inside a sequence are filled.
     layout : str, SkeletonLayout or None, default="msr_action3d"
-        Only names the output features of skeleton frames (``left_hand_x``);
-        feature frames ``(T, F)`` ignore it. As the first step of a pipeline,
-        it names the features for all later steps.
+        Layout of skeleton frames that carry none (see
+        :class:`~sksom.utils.SkeletonSequences`): it names the output
+        features (``left_hand_x``) and travels on with the frames, so as the
+        first step of a pipeline it gives every later step its layout.
+        Feature frames ``(T, F)`` ignore it.
 
     Attributes
     ----------
@@ -39,6 +41,9 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, BaseSequenceTransformer):
         Number of values of a frame.
     frame_shape_in_ : tuple of int
         Shape of a frame seen in ``fit``.
+    layout_in_ : SkeletonLayout or None
+        Layout of the frames seen in ``fit``: the one they carried, else
+        ``layout``; the output frames carry it on.
 
     Raises
     ------
@@ -58,6 +63,8 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, BaseSequenceTransformer):
     """
 
     _ensure_finite = False
+    _frame_ndim = None
+    _layout_required = False
 
     _parameter_constraints = {
         "method": [StrOptions({"linear", "nearest"})],

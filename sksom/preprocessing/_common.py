@@ -3,7 +3,7 @@
 import numpy as np
 from sklearn.utils.validation import _check_feature_names_in, check_is_fitted
 
-from ..skeleton import SkeletonLayout, get_layout
+from ..skeleton import SkeletonLayout
 
 LAYOUT_CONSTRAINT = [str, SkeletonLayout]
 
@@ -43,33 +43,17 @@ def nearest_good_frame(good, offsets):
     return previous, following, nearest
 
 
-def resolve_names_layout(layout, frame_shape):
-    """The layout that names the joints of skeleton frames; None for other frames.
-
-    A layout whose joint count differs from the frames' is an error.
-    """
-    if layout is None or len(frame_shape) != 2:
-        return None
-    layout = get_layout(layout)
-    if layout.n_joints != frame_shape[0]:
-        raise ValueError(
-            f"Frames have {frame_shape[0]} joints but layout {layout.name!r} has "
-            f"{layout.n_joints}; pass the layout of the frames this step receives."
-        )
-    return layout
-
-
-def frame_feature_names(estimator, input_features, layout=None):
+def frame_feature_names(estimator, input_features):
     """Names of the input features, shaped like one input frame.
 
     Given ``input_features`` (or ``feature_names_in_``) are used as they are;
-    otherwise skeleton frames ``(J, C)`` with a layout are named
-    ``joint_quantity`` (``left_hand_x``; ``c0``, ``c1``, ... when ``C != 3``),
-    and anything else gets scikit-learn's ``x0, x1, ...``.
+    otherwise skeleton frames ``(J, C)`` with a fitted layout (``layout_in_``)
+    are named ``joint_quantity`` (``left_hand_x``; ``c0``, ``c1``, ... when
+    ``C != 3``), and anything else gets scikit-learn's ``x0, x1, ...``.
     """
     shape = tuple(estimator.frame_shape_in_)
     if input_features is None and not hasattr(estimator, "feature_names_in_"):
-        layout = resolve_names_layout(layout, shape)
+        layout = getattr(estimator, "layout_in_", None)
         if layout is not None:
             quantities = (
                 COORDINATE_NAMES if shape[1] == 3 else tuple(f"c{k}" for k in range(shape[1]))
@@ -110,12 +94,12 @@ class SameFeatureNamesMixin:
         ----------
         input_features : array-like of str, default=None
             Input feature names. By default ``joint_x``, ``joint_y``,
-            ``joint_z`` from ``layout`` for skeleton frames, else those seen
-            in ``fit`` or ``x0, x1, ...``.
+            ``joint_z`` from the fitted layout for skeleton frames, else those
+            seen in ``fit`` or ``x0, x1, ...``.
 
         Returns
         -------
         feature_names_out : ndarray of str
         """
         check_is_fitted(self)
-        return frame_feature_names(self, input_features, self.layout).ravel()
+        return frame_feature_names(self, input_features).ravel()

@@ -7,7 +7,7 @@ from scipy.signal import savgol_filter
 from sklearn.utils._param_validation import Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted
 
-from ..base import BaseSequenceTransformer
+from ..base import BaseSequenceTransformer, SkeletonMixin
 from ..utils._search_space import Categorical
 from ._common import LAYOUT_CONSTRAINT, frame_feature_names
 
@@ -129,7 +129,7 @@ def dynamics_feature_names(names, orders):
     return np.concatenate([rename(names, order) for order in orders], axis=-1).ravel()
 
 
-class DynamicsAugmenter(BaseSequenceTransformer):
+class DynamicsAugmenter(SkeletonMixin, BaseSequenceTransformer):
     """Append velocities and accelerations to the positions of every frame.
 
     The thesis feeds its maps positions plus their 1st and 2nd order
@@ -172,8 +172,8 @@ class DynamicsAugmenter(BaseSequenceTransformer):
         times ``frame_rate``, acceleration times ``frame_rate ** 2``);
         otherwise per frame.
     layout : str or SkeletonLayout, default=None
-        Only names the output features of skeleton frames; in a pipeline the
-        names come from the previous step.
+        Only names the output features of skeleton frames that carry no
+        layout; in a pipeline they carry the previous step's.
 
     Attributes
     ----------
@@ -181,6 +181,9 @@ class DynamicsAugmenter(BaseSequenceTransformer):
         Number of values of an input frame.
     frame_shape_in_ : tuple of int
         Shape of an input frame.
+    layout_in_ : SkeletonLayout or None
+        Layout of the frames seen in ``fit``: the one they carried, else
+        ``layout``; the output frames carry it on.
 
     Examples
     --------
@@ -196,6 +199,9 @@ class DynamicsAugmenter(BaseSequenceTransformer):
     >>> DynamicsAugmenter(orders=(1,)).fit([seq]).get_feature_names_out(["hand_x"])
     array(['hand_vx'], dtype=object)
     """
+
+    _frame_ndim = None
+    _layout_required = False
 
     _parameter_constraints = {
         "orders": ["array-like"],
@@ -277,7 +283,7 @@ class DynamicsAugmenter(BaseSequenceTransformer):
         Parameters
         ----------
         input_features : array-like of str, default=None
-            Input feature names; by default from ``layout`` for skeleton
+            Input feature names; by default from the fitted layout for skeleton
             frames, else those seen in ``fit`` or ``x0, x1, ...``.
 
         Returns
@@ -285,5 +291,5 @@ class DynamicsAugmenter(BaseSequenceTransformer):
         feature_names_out : ndarray of str
         """
         check_is_fitted(self)
-        names = frame_feature_names(self, input_features, self.layout)
+        names = frame_feature_names(self, input_features)
         return dynamics_feature_names(names, self._checked_orders())

@@ -99,9 +99,13 @@ class EgoCentricTransformer(SameFeatureNamesMixin, SkeletonMixin, BaseSequenceTr
 
     Parameters
     ----------
-    layout : str or SkeletonLayout, default="msr_action3d"
-        Skeleton layout of the frames; it must have the roles ``origin``,
-        ``left_hip`` and ``right_hip`` and, for ``"robust"``, the ``up`` joint.
+    layout : str, SkeletonLayout or None, default="msr_action3d"
+        Skeleton layout of frames that carry none (the user's own arrays);
+        frames from another skeleton step carry theirs
+        (:class:`~sksom.utils.SkeletonSequences`), which comes first.
+        ``None``: only such frames. It
+        must have the roles ``origin``, ``left_hip`` and ``right_hip`` and,
+        for ``"robust"``, the ``up`` joint.
     method : {"thesis", "robust"}, default="thesis"
         Definition of the Z axis, see above. The thesis's axes jitter more
         between frames, but with one frame per sequence they classify better
@@ -128,6 +132,9 @@ class EgoCentricTransformer(SameFeatureNamesMixin, SkeletonMixin, BaseSequenceTr
         Number of values of a frame (``n_joints * 3``).
     frame_shape_in_ : tuple of int
         ``(n_joints, 3)``.
+    layout_in_ : SkeletonLayout
+        Layout of the frames seen in ``fit``: the one they carried, else
+        ``layout``.
 
     Examples
     --------
@@ -146,7 +153,7 @@ class EgoCentricTransformer(SameFeatureNamesMixin, SkeletonMixin, BaseSequenceTr
     """
 
     _parameter_constraints = {
-        "layout": LAYOUT_CONSTRAINT,
+        "layout": [*LAYOUT_CONSTRAINT, None],
         "method": [StrOptions({"robust", "thesis"})],
         "up": [str, None],
         "per_sequence": ["boolean"],
@@ -165,7 +172,7 @@ class EgoCentricTransformer(SameFeatureNamesMixin, SkeletonMixin, BaseSequenceTr
         self.reference_joints_ = self._reference_joints(batch)
 
     def _reference_joints(self, batch):
-        layout = self._resolve_layout(batch)
+        layout = batch.layout
         check_coordinates(self, batch)
         roles = ("origin", "left_hip", "right_hip")
         missing = [r for r in roles if not layout.has_role(r)]
@@ -182,7 +189,6 @@ class EgoCentricTransformer(SameFeatureNamesMixin, SkeletonMixin, BaseSequenceTr
         return joints
 
     def _transform(self, batch):
-        self._resolve_layout(batch)
         frames = batch.frames
         refs = [
             frames[:, self.reference_joints_[role]]

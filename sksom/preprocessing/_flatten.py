@@ -2,13 +2,13 @@
 
 import numpy as np
 
-from ..base import BaseSequenceTransformer
+from ..base import BaseSequenceTransformer, SkeletonMixin
 from ._common import LAYOUT_CONSTRAINT, SameFeatureNamesMixin
 
 __all__ = ["FrameFlattener"]
 
 
-class FrameFlattener(SameFeatureNamesMixin, BaseSequenceTransformer):
+class FrameFlattener(SameFeatureNamesMixin, SkeletonMixin, BaseSequenceTransformer):
     """Flatten every frame ``(J, C)`` into a feature vector ``(J * C,)``, joint by joint.
 
     sksom's maps flatten trailing frame dimensions themselves; this step is
@@ -18,8 +18,8 @@ class FrameFlattener(SameFeatureNamesMixin, BaseSequenceTransformer):
     Parameters
     ----------
     layout : str or SkeletonLayout, default=None
-        Names the joints when the step is used on its own; in a pipeline the
-        names come from the previous step.
+        Names the joints of frames that carry no layout; in a pipeline they
+        carry the previous step's. The flat output frames carry none.
 
     Attributes
     ----------
@@ -27,6 +27,9 @@ class FrameFlattener(SameFeatureNamesMixin, BaseSequenceTransformer):
         Number of values of a frame.
     frame_shape_in_ : tuple of int
         Shape of an input frame.
+    layout_in_ : SkeletonLayout or None
+        Layout of the frames seen in ``fit``: the one they carried, else
+        ``layout``.
 
     Examples
     --------
@@ -38,6 +41,9 @@ class FrameFlattener(SameFeatureNamesMixin, BaseSequenceTransformer):
     >>> flat.get_feature_names_out()[:4].tolist()
     ['right_shoulder_x', 'right_shoulder_y', 'right_shoulder_z', 'left_shoulder_x']
     """
+
+    _frame_ndim = None
+    _layout_required = False
 
     _parameter_constraints = {"layout": [*LAYOUT_CONSTRAINT, None]}
 

@@ -45,8 +45,11 @@ class JointSelector(SkeletonMixin, BaseSequenceTransformer):
 
     Parameters
     ----------
-    layout : str or SkeletonLayout, default="msr_action3d"
-        Skeleton layout of the frames.
+    layout : str, SkeletonLayout or None, default="msr_action3d"
+        Skeleton layout of frames that carry none (the user's own arrays).
+        Frames from another skeleton step carry theirs
+        (:class:`~sksom.utils.SkeletonSequences`), which comes first: after a
+        :class:`JointSelector` the reduced one. ``None``: only such frames.
     joints : str, int or sequence of str / int, default=None
         Joints to keep, in the order given: joint names, indices, roles or
         layout groups such as ``"left_arm"``, ``"arms"``, ``"torso"``.
@@ -60,8 +63,8 @@ class JointSelector(SkeletonMixin, BaseSequenceTransformer):
     joints_ : ndarray of int
         Indices of the kept joints in the input layout.
     layout_ : SkeletonLayout
-        Layout of the output frames (the subset of the input layout); pass it
-        as ``layout`` to later skeleton stages.
+        Layout of the output frames (the subset of the input layout); the
+        output carries it, so later skeleton steps use it without being told.
     motion_energy_ : ndarray of shape (n_joints_in,)
         Motion energy of every input joint on the training data; only when
         ``n_joints`` is given.
@@ -69,6 +72,9 @@ class JointSelector(SkeletonMixin, BaseSequenceTransformer):
         Number of values of an input frame.
     frame_shape_in_ : tuple of int
         ``(n_joints, n_coords)``.
+    layout_in_ : SkeletonLayout
+        Layout of the frames seen in ``fit``: the one they carried, else
+        ``layout``.
 
     Examples
     --------
@@ -84,7 +90,7 @@ class JointSelector(SkeletonMixin, BaseSequenceTransformer):
     """
 
     _parameter_constraints = {
-        "layout": LAYOUT_CONSTRAINT,
+        "layout": [*LAYOUT_CONSTRAINT, None],
         "joints": [str, Integral, "array-like", None],
         "n_joints": [Interval(Integral, 1, None, closed="left"), None],
     }
@@ -95,7 +101,7 @@ class JointSelector(SkeletonMixin, BaseSequenceTransformer):
         self.n_joints = n_joints
 
     def _fit(self, batch, y):
-        layout = self._resolve_layout(batch)
+        layout = batch.layout
         if self.joints is not None and self.n_joints is not None:
             raise ValueError("Give either joints or n_joints, not both.")
         if self.joints is not None:
@@ -115,8 +121,7 @@ class JointSelector(SkeletonMixin, BaseSequenceTransformer):
         self.layout_ = layout.subset(joints)
 
     def _transform(self, batch):
-        self._resolve_layout(batch)
-        return batch.with_frames(np.take(batch.frames, self.joints_, axis=1))
+        return batch.with_frames(np.take(batch.frames, self.joints_, axis=1), layout=self.layout_)
 
     def get_feature_names_out(self, input_features=None):
         """Names of the kept joints' features.
@@ -124,11 +129,11 @@ class JointSelector(SkeletonMixin, BaseSequenceTransformer):
         Parameters
         ----------
         input_features : array-like of str, default=None
-            Input feature names; by default from ``layout``.
+            Input feature names; by default from the fitted layout.
 
         Returns
         -------
         feature_names_out : ndarray of str
         """
         check_is_fitted(self)
-        return frame_feature_names(self, input_features, self.layout)[self.joints_].ravel()
+        return frame_feature_names(self, input_features)[self.joints_].ravel()

@@ -37,8 +37,12 @@ class LinkScaler(SameFeatureNamesMixin, SkeletonMixin, BaseSequenceTransformer):
 
     Parameters
     ----------
-    layout : str or SkeletonLayout, default="msr_action3d"
-        Skeleton layout of the frames; its ``bones`` are walked root to leaves.
+    layout : str, SkeletonLayout or None, default="msr_action3d"
+        Skeleton layout of frames that carry none (the user's own arrays);
+        frames from another skeleton step carry theirs
+        (:class:`~sksom.utils.SkeletonSequences`), which comes first.
+        ``None``: only such frames. The
+        layout's ``bones`` are walked root to leaves.
     lengths : array-like of shape (n_bones,), default=None
         Standard bone lengths in the order of ``layout.bones``. By default
         they are learned in ``fit``: the mean length of every bone over the
@@ -54,6 +58,9 @@ class LinkScaler(SameFeatureNamesMixin, SkeletonMixin, BaseSequenceTransformer):
         Number of values of a frame.
     frame_shape_in_ : tuple of int
         ``(n_joints, n_coords)``.
+    layout_in_ : SkeletonLayout
+        Layout of the frames seen in ``fit``: the one they carried, else
+        ``layout``.
 
     Examples
     --------
@@ -70,7 +77,7 @@ class LinkScaler(SameFeatureNamesMixin, SkeletonMixin, BaseSequenceTransformer):
     """
 
     _parameter_constraints = {
-        "layout": LAYOUT_CONSTRAINT,
+        "layout": [*LAYOUT_CONSTRAINT, None],
         "lengths": ["array-like", None],
     }
 
@@ -79,7 +86,7 @@ class LinkScaler(SameFeatureNamesMixin, SkeletonMixin, BaseSequenceTransformer):
         self.lengths = lengths
 
     def _fit(self, batch, y):
-        layout = self._resolve_layout(batch)
+        layout = batch.layout
         n_bones = len(layout.bones)
         if self.lengths is None:
             measured = row_norms(_bone_vectors(batch.frames, layout.bones))

@@ -6,8 +6,7 @@ import numpy as np
 from sklearn.utils._param_validation import Interval
 from sklearn.utils.validation import check_is_fitted
 
-from ..base import BaseSequenceTransformer
-from ..skeleton import get_layout
+from ..base import BaseSequenceTransformer, SkeletonMixin
 from ._common import LAYOUT_CONSTRAINT, frame_feature_names
 from ._dynamics import dynamics_feature_names, sequence_derivative
 
@@ -72,7 +71,7 @@ def _unit_frames(values, norms, floor):
     return values * scale.reshape(-1, *(1,) * (values.ndim - 1))
 
 
-class MovingPoseDescriptor(BaseSequenceTransformer):
+class MovingPoseDescriptor(SkeletonMixin, BaseSequenceTransformer):
     """The moving pose of Zanfir, Leordeanu and Sminchisescu (ICCV 2013).
 
     Each frame becomes ``[P, alpha * dP, beta * d2P]``: the pose ``P``
@@ -113,8 +112,9 @@ class MovingPoseDescriptor(BaseSequenceTransformer):
         the centroid otherwise, so layouts without roles work unchanged.
         Feature frames ``(F,)`` are never centred.
     layout : str or SkeletonLayout, default=None
-        Layout of skeleton frames: resolves ``origin`` and names the output
-        features. ``None``: joints by index (``origin`` a joint index,
+        Layout of skeleton frames that carry none (in a pipeline they carry
+        the previous step's): resolves ``origin`` and names the output
+        features. Without any: joints by index (``origin`` a joint index,
         ``"centroid"`` or ``None``; ``"auto"`` is the centroid).
 
     Attributes
@@ -125,6 +125,9 @@ class MovingPoseDescriptor(BaseSequenceTransformer):
         Number of values of an input frame.
     frame_shape_in_ : tuple of int
         Shape of an input frame.
+    layout_in_ : SkeletonLayout or None
+        Layout of the frames seen in ``fit``: the one they carried, else
+        ``layout``; the output frames carry it on.
 
     Examples
     --------
@@ -138,6 +141,9 @@ class MovingPoseDescriptor(BaseSequenceTransformer):
     >>> mp.get_feature_names_out(["hand_x"]).tolist()
     ['hand_x', 'hand_vx', 'hand_ax']
     """
+
+    _frame_ndim = None
+    _layout_required = False
 
     _parameter_constraints = {
         "alpha": [Interval(Real, 0, None, closed="left")],
@@ -163,18 +169,14 @@ class MovingPoseDescriptor(BaseSequenceTransformer):
 
     def _fit(self, batch, y):
         self.origin_ = (
-            self._resolve_origin(batch.frame_shape) if len(batch.frame_shape) == 2 else None
+            self._resolve_origin(batch.layout, batch.frame_shape)
+            if len(batch.frame_shape) == 2
+            else None
         )
 
-    def _resolve_origin(self, frame_shape):
+    def _resolve_origin(self, layout, frame_shape):
         if self.origin is None or self.origin == "centroid":
             return self.origin
-        layout = None if self.layout is None else get_layout(self.layout)
-        if layout is not None and layout.n_joints != frame_shape[0]:
-            raise ValueError(
-                f"Frames have {frame_shape[0]} joints but layout {layout.name!r} has "
-                f"{layout.n_joints}."
-            )
         if self.origin == "auto":
             has_origin = layout is not None and layout.has_role("origin")
             return layout.index("origin") if has_origin else "centroid"
@@ -221,7 +223,7 @@ class MovingPoseDescriptor(BaseSequenceTransformer):
         Parameters
         ----------
         input_features : array-like of str, default=None
-            Input feature names; by default from ``layout`` for skeleton
+            Input feature names; by default from the fitted layout for skeleton
             frames, else those seen in ``fit`` or ``x0, x1, ...``.
 
         Returns
@@ -229,5 +231,5 @@ class MovingPoseDescriptor(BaseSequenceTransformer):
         feature_names_out : ndarray of str
         """
         check_is_fitted(self)
-        names = frame_feature_names(self, input_features, self.layout)
+        names = frame_feature_names(self, input_features)
         return dynamics_feature_names(names, (0, 1, 2))

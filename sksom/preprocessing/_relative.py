@@ -4,8 +4,8 @@ import numpy as np
 from sklearn.utils._param_validation import StrOptions
 from sklearn.utils.validation import check_is_fitted
 
-from ..base import BaseSequenceTransformer
-from ._common import LAYOUT_CONSTRAINT, frame_feature_names, resolve_names_layout, row_norms
+from ..base import BaseSequenceTransformer, SkeletonMixin
+from ._common import LAYOUT_CONSTRAINT, frame_feature_names, row_norms
 
 __all__ = ["RelativeJointPositions", "joint_pairs"]
 
@@ -23,7 +23,7 @@ def joint_pairs(n_joints):
     return np.stack([first, second], axis=1).astype(np.intp)
 
 
-class RelativeJointPositions(BaseSequenceTransformer):
+class RelativeJointPositions(SkeletonMixin, BaseSequenceTransformer):
     """Posture as the positions of all joints relative to each other.
 
     For every pair of joints ``i < j`` of a skeleton frame ``(J, C)`` the
@@ -40,7 +40,9 @@ class RelativeJointPositions(BaseSequenceTransformer):
         What each joint pair contributes.
     layout : str or SkeletonLayout, default=None
         Only names the output features (``left_hand-head_x``,
-        ``left_hand-head_d``); joints are ``j0, j1, ...`` without it.
+        ``left_hand-head_d``) of frames that carry no layout (in a pipeline
+        they carry the previous step's); joints are ``j0, j1, ...`` without
+        any.
 
     Attributes
     ----------
@@ -50,6 +52,9 @@ class RelativeJointPositions(BaseSequenceTransformer):
         Number of values of an input frame.
     frame_shape_in_ : tuple of int
         ``(n_joints, n_coords)``.
+    layout_in_ : SkeletonLayout or None
+        Layout of the frames seen in ``fit``: the one they carried, else
+        ``layout``.
 
     Examples
     --------
@@ -62,7 +67,7 @@ class RelativeJointPositions(BaseSequenceTransformer):
     ['j0-j1_x', 'j0-j1_y', 'j0-j1_z']
     """
 
-    _frame_ndim = 2
+    _layout_required = False
 
     _parameter_constraints = {
         "kind": [StrOptions({"difference", "distance"})],
@@ -97,7 +102,7 @@ class RelativeJointPositions(BaseSequenceTransformer):
         ----------
         input_features : array-like of str, default=None
             Ignored unless it names the flattened input features; joints are
-            named by ``layout``, else ``j0, j1, ...``.
+            named by the fitted layout, else ``j0, j1, ...``.
 
         Returns
         -------
@@ -105,9 +110,8 @@ class RelativeJointPositions(BaseSequenceTransformer):
         """
         check_is_fitted(self)
         shape = tuple(self.frame_shape_in_)
-        layout = resolve_names_layout(self.layout, shape)
-        if layout is not None:
-            joints = layout.joints
+        if self.layout_in_ is not None:
+            joints = self.layout_in_.joints
         elif input_features is not None or hasattr(self, "feature_names_in_"):
             joints = [str(n).rpartition("_")[0] or str(n)
                       for n in frame_feature_names(self, input_features)[:, 0]]  # fmt: skip

@@ -3,7 +3,10 @@
 from ._sequences import (
     MAX_FEATURE_MAGNITUDE,
     SequenceBatch,
+    SkeletonArray,
+    SkeletonSequences,
     as_sequence_batch,
+    carried_layout,
     check_sequences,
     check_targets,
     lost_frame_mask,
@@ -18,7 +21,10 @@ from ._sequences import (
 __all__ = [
     "MAX_FEATURE_MAGNITUDE",
     "SequenceBatch",
+    "SkeletonArray",
+    "SkeletonSequences",
     "as_sequence_batch",
+    "carried_layout",
     "check_sequences",
     "check_targets",
     "lost_frame_mask",

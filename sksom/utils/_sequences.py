@@ -23,6 +23,12 @@ the others use :data:`MAX_FEATURE_MAGNITUDE`.
 Internally every form is converted once into a :class:`SequenceBatch`: all
 frames stacked into one array plus the offsets where each sequence starts, so
 that estimators work on all frames at once instead of looping over them.
+
+Skeleton frames may come with their layout: the skeleton steps return a
+:class:`SkeletonSequences` (a list) or a :class:`SkeletonArray` (a padded
+array), which carry the layout of their frames to the next step, so that a
+step after a :class:`~sksom.preprocessing.JointSelector` sees the reduced
+layout without being told.
 """
 
 import numbers
@@ -35,7 +41,10 @@ import numpy as np
 __all__ = [
     "MAX_FEATURE_MAGNITUDE",
     "SequenceBatch",
+    "SkeletonArray",
+    "SkeletonSequences",
     "as_sequence_batch",
+    "carried_layout",
     "check_sequences",
     "check_targets",
     "lost_frame_mask",
@@ -54,6 +63,10 @@ MAX_FEATURE_MAGNITUDE = 1e150
 squared distances of the maps overflow to inf."""
 
 
+# with_frames's default: the layout stays where the joints stay.
+_SAME_JOINTS = object()
+
+
 @dataclass(frozen=True, eq=False)
 class SequenceBatch:
     """Frames of a collection of sequences, stacked for vectorised work.
@@ -68,6 +81,9 @@ class SequenceBatch:
     kind : {"list", "padded", "table"}
         The container the collection came in; :meth:`to_container` returns
         the same kind.
+    layout : SkeletonLayout, default=None
+        Layout of skeleton frames ``(J, C)`` (``J`` its joints), or ``None``;
+        :meth:`to_container` hands it on with the frames.
 
     Examples
     --------
@@ -81,6 +97,14 @@ class SequenceBatch:
     frames: np.ndarray
     offsets: np.ndarray
     kind: str = "list"
+    layout: object = None
+
+    def __post_init__(self):
+        if self.layout is not None and not _has_joints_of(self.frames, self.layout):
+            raise ValueError(
+                f"Frames of shape {self.frame_shape} are not skeleton frames of layout "
+                f"{self.layout.name!r} ({self.layout.n_joints} joints)."
+            )
 
     @property
     def n_sequences(self):
@@ -123,22 +147,123 @@ class SequenceBatch:
         """The sequences as a list of arrays (views into :attr:`frames`)."""
         return unpack_sequences(self.frames, self.offsets)
 
-    def with_frames(self, frames, offsets=None):
-        """A batch of the same kind holding new frames (same offsets by default)."""
+    def with_frames(self, frames, offsets=None, *, layout=_SAME_JOINTS):
+        """A batch of the same kind holding new frames (same offsets by default).
+
+        The layout stays with frames that still have its joints (a step that
+        moves, repairs or differentiates joints keeps their names) and goes
+        with any other frames (features); ``layout`` sets a new one, e.g.
+        the subset a joint selection leaves.
+        """
         offsets = self.offsets if offsets is None else np.asarray(offsets, dtype=np.int64)
         if frames.shape[0] != offsets[-1]:
             raise ValueError(
                 f"{frames.shape[0]} frames do not match offsets ending at {offsets[-1]}."
             )
-        return SequenceBatch(frames, offsets, self.kind)
+        if layout is _SAME_JOINTS:
+            kept = self.layout is not None and _has_joints_of(frames, self.layout)
+            layout = self.layout if kept else None
+        return SequenceBatch(frames, offsets, self.kind, layout)
 
     def to_container(self):
-        """The collection in the form it arrived in (list, padded array or table)."""
+        """The collection in the form it arrived in (list, padded array or table).
+
+        Skeleton frames with a layout come as a :class:`SkeletonSequences` or
+        a :class:`SkeletonArray`, which hand the layout on to the next step.
+        """
         if self.kind == "table" and np.all(self.lengths == 1):
             return self.flat_frames
         if self.kind == "padded":
-            return pad_sequences(self.to_list())
-        return [np.array(seq) for seq in self.to_list()]
+            padded = pad_sequences(self.to_list())
+            return padded if self.layout is None else SkeletonArray(padded, self.layout)
+        sequences = [np.array(seq) for seq in self.to_list()]
+        return sequences if self.layout is None else SkeletonSequences(sequences, self.layout)
+
+
+def _has_joints_of(frames, layout):
+    """Whether stacked frames are skeleton frames ``(J, C)`` of the layout's joints."""
+    return frames.ndim == 3 and frames.shape[1] == layout.n_joints
+
+
+class SkeletonSequences(list):
+    """A list of skeleton sequences that carries the layout of their frames.
+
+    The skeleton steps return it for a list input; the next step reads the
+    layout from it instead of from its own ``layout`` parameter. It is a
+    plain list otherwise: indexing a part of it (e.g. for cross-validation)
+    gives a plain list, without the layout.
+
+    Parameters
+    ----------
+    sequences : iterable of ndarray of shape (T_i, J, C)
+        The sequences.
+    layout : SkeletonLayout
+        Layout of their frames (``J`` joints).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from sksom.skeleton import get_layout
+    >>> from sksom.utils import SkeletonSequences, carried_layout
+    >>> X = SkeletonSequences([np.zeros((4, 20, 3))], get_layout("msr_action3d"))
+    >>> carried_layout(X).name, carried_layout(list(X))
+    ('msr_action3d', None)
+    """
+
+    def __init__(self, sequences, layout):
+        super().__init__(sequences)
+        self.layout = layout
+
+
+class SkeletonArray(np.ndarray):
+    """A padded array of skeleton sequences that carries the layout of their frames.
+
+    The padded counterpart of :class:`SkeletonSequences`. Only the array a
+    step returns carries the layout: views, copies and results of arithmetic
+    are plain in what they hold (``layout`` is ``None``), since their joints
+    may no longer be the layout's.
+
+    Parameters
+    ----------
+    array : ndarray of shape (n, T_max, J, C)
+        The padded sequences.
+    layout : SkeletonLayout
+        Layout of their frames (``J`` joints).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from sksom.skeleton import get_layout
+    >>> from sksom.utils import SkeletonArray, carried_layout
+    >>> X = SkeletonArray(np.zeros((2, 4, 20, 3)), get_layout("msr_action3d"))
+    >>> carried_layout(X).name, carried_layout(X[:1])
+    ('msr_action3d', None)
+    """
+
+    def __new__(cls, array, layout):
+        carrier = np.asarray(array).view(cls)
+        carrier.layout = layout
+        return carrier
+
+    def __array_finalize__(self, obj):
+        self.layout = None
+
+
+def carried_layout(X):
+    """The layout a collection carries (the output of a skeleton step), else ``None``.
+
+    Parameters
+    ----------
+    X : object
+        A collection of sequences.
+
+    Returns
+    -------
+    layout : SkeletonLayout or None
+    """
+    if isinstance(X, (SkeletonSequences, SkeletonArray)):
+        return X.layout
+    return None
 
 
 def sequence_kind(X):

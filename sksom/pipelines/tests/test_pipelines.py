@@ -4,10 +4,12 @@ import numpy as np
 import pytest
 from sklearn.base import clone
 from sklearn.model_selection import cross_val_score
+from sklearn.pipeline import Pipeline
 
 from sksom.datasets import make_skeleton_actions
 from sksom.model_selection import CrossSubjectSplit, Int, OptunaSearchCV, search_space
 from sksom.pipelines import make_action_pipeline, make_preprocessing, make_svm_baseline
+from sksom.skeleton import get_layout
 
 
 @pytest.fixture(scope="module")
@@ -187,12 +189,15 @@ def test_thesis_variant_is_the_thesis_configuration():
     assert pipe.named_steps["dynamics"].orders == (0, 1, 2) and "ego" in pipe.named_steps
 
 
-def test_moving_pose_dynamics_replace_the_derivatives():
-    steps = dict(make_preprocessing(dynamics="moving_pose"))
-    assert type(steps["dynamics"]).__name__ == "MovingPoseDescriptor"
-    assert steps["dynamics"].layout is not None
-    attended = dict(make_preprocessing(dynamics="moving_pose", joints="arms"))
-    assert attended["dynamics"].layout is None  # the arms alone: centred on their centroid
+def test_moving_pose_dynamics_replace_the_derivatives(generated):
+    X = generated[0][:4]
+    pipe = Pipeline(make_preprocessing(dynamics="moving_pose"))
+    moving_pose = pipe.fit(X).named_steps["dynamics"]
+    assert type(moving_pose).__name__ == "MovingPoseDescriptor"
+    assert moving_pose.origin_ == get_layout("msr_action3d").index("origin")
+    # The arms alone, without the hip, carry no origin role: centred on their centroid.
+    attended = Pipeline(make_preprocessing(dynamics="moving_pose", joints="arms")).fit(X)
+    assert attended.named_steps["dynamics"].origin_ == "centroid"
     with pytest.raises(ValueError, match="smoothing does not apply"):
         make_preprocessing(dynamics="moving_pose", smoothing=5)
     with pytest.raises(ValueError, match="tuple of orders or 'moving_pose'"):
