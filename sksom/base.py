@@ -22,9 +22,48 @@ from .utils import (
 __all__ = [
     "BaseSequenceEncoder",
     "BaseSequenceTransformer",
+    "PerFrameMixin",
     "SequenceEstimatorMixin",
     "SkeletonMixin",
+    "last_frames",
+    "window_rows",
 ]
+
+
+def last_frames(batch, n_frames):
+    """The last ``min(n_frames, length)`` frames of every sequence of a batch.
+
+    Parameters
+    ----------
+    batch : SequenceBatch
+    n_frames : int
+
+    Returns
+    -------
+    tail : SequenceBatch
+        ``batch`` itself when no sequence is longer.
+    """
+    lengths = np.minimum(batch.lengths, n_frames)
+    if np.array_equal(lengths, batch.lengths):
+        return batch
+    offsets = np.concatenate([[0], np.cumsum(lengths)])
+    rows = window_rows(batch.offsets[1:] - lengths, lengths)
+    return batch.with_frames(batch.frames[rows], offsets)
+
+
+def window_rows(starts, lengths):
+    """Concatenated ``arange(start, start + length)`` of every window.
+
+    Parameters
+    ----------
+    starts, lengths : ndarray of int, shape (n_windows,)
+
+    Returns
+    -------
+    rows : ndarray of int, shape (lengths.sum(),)
+    """
+    offsets = np.concatenate([[0], np.cumsum(lengths)])
+    return np.arange(offsets[-1]) - np.repeat(offsets[:-1] - starts, lengths)
 
 
 class SequenceEstimatorMixin:
@@ -258,6 +297,70 @@ class BaseSequenceTransformer(_BaseSequenceFitTransform):
 
     def _transform(self, batch):
         raise NotImplementedError
+
+    # -- the online interface: a sequence's last frames, without validation ----
+
+    def look_back(self):
+        """Frames of a sequence, up to its last, that the last output frame depends on.
+
+        None (the default): possibly all of them. A step that declares less
+        lets an online caller run it on the last few frames of a window only.
+
+        Returns
+        -------
+        n_frames : int or None
+        """
+        return None
+
+    def transform_last(self, batch, n_frames=1):
+        """The last ``n_frames`` output frames of every sequence of a validated batch.
+
+        What :meth:`transform` gives at the end of every sequence, computed
+        from its last ``n_frames + look_back() - 1`` frames (all of them
+        when :meth:`look_back` is None). The frames are not validated: this
+        is for a caller that checked them once, e.g. the online front end,
+        which calls it for every frame of a stream.
+
+        Parameters
+        ----------
+        batch : SequenceBatch
+            Validated sequences, as the fitted step's input.
+        n_frames : int, default=1
+            Output frames wanted from the end of every sequence (all of a
+            shorter sequence).
+
+        Returns
+        -------
+        tail : SequenceBatch
+            The last ``min(n_frames, length)`` output frames of every sequence.
+        """
+        look_back = self.look_back()
+        if look_back is not None:
+            batch = last_frames(batch, n_frames + look_back - 1)
+        return last_frames(self._transform(batch), n_frames)
+
+    def prepared(self):
+        """This fitted step in the form that runs fastest on many small batches.
+
+        It has :meth:`look_back` and :meth:`transform_last`; a step whose
+        transform recomputes something from its fitted attributes at every
+        call (a map's transposed weights) computes it once here. Here: the
+        step itself.
+        """
+        return self
+
+
+class PerFrameMixin:
+    """For sequence transformers whose output frame depends on its own input frame only."""
+
+    def look_back(self):
+        """One frame: every output frame comes from its own input frame.
+
+        Returns
+        -------
+        n_frames : int
+        """
+        return 1
 
 
 class BaseSequenceEncoder(_BaseSequenceFitTransform):

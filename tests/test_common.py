@@ -24,9 +24,9 @@ from sklearn.preprocessing import StandardScaler
 from sklearn.utils.estimator_checks import parametrize_with_checks
 
 import sksom
-from sksom.base import SequenceEstimatorMixin
+from sksom.base import BaseSequenceTransformer, SequenceEstimatorMixin
 from sksom.datasets import make_skeleton_actions
-from sksom.utils import pad_sequences
+from sksom.utils import as_sequence_batch, pad_sequences
 from sksom.utils.discovery import all_estimators
 
 ESTIMATORS = dict(all_estimators())
@@ -279,3 +279,42 @@ def test_discovery_filters_by_kind_and_rejects_unknown_kinds():
 
 def test_quick_instances_name_real_estimators():
     assert set(QUICK_INSTANCES) <= set(ESTIMATORS) | {"OptunaSearchCV"}
+
+
+@pytest.fixture(scope="module")
+def tracked_data():
+    """Skeleton sequences without lost frames (which the online front end holds first)."""
+    return make_skeleton_actions(n_subjects=2, n_repetitions=1, actions=[1, 2, 3],
+                                 lost_tracking=0.0, random_state=1, return_X_y=True)  # fmt: skip
+
+
+def _random_windows(sequences, rng, n_windows=12):
+    """Windows of 1-30 frames ending anywhere in the sequences, some shorter than a look-back."""
+    windows = []
+    for _ in range(n_windows):
+        seq = sequences[rng.integers(len(sequences))]
+        end = rng.integers(1, len(seq) + 1)
+        windows.append(seq[max(0, end - rng.integers(1, 31)) : end])
+    return windows
+
+
+@pytest.mark.parametrize(
+    "estimator",
+    [est for est in ALL_INSTANCES if isinstance(est, BaseSequenceTransformer)],
+    ids=_id,
+)
+@pytest.mark.parametrize("n_frames", [1, 3])
+def test_transform_last_equals_the_end_of_transform(estimator, tracked_data, n_frames):
+    """The online interface of every sequence transformer, prepared or not, on random windows."""
+    X, y = _data_for(estimator, tracked_data)
+    fitted = clone(estimator).fit(X, y)
+    windows = _random_windows(X, np.random.default_rng(0))
+    batch = as_sequence_batch(windows)
+    expected = [out[-n_frames:] for out in fitted.transform(windows)]
+    look_back = fitted.look_back()
+    assert look_back is None or (isinstance(look_back, int) and look_back >= 1)
+    for step in (fitted, fitted.prepared()):
+        assert step.look_back() == look_back
+        tail = step.transform_last(batch, n_frames)
+        np.testing.assert_array_equal(tail.lengths, [len(e) for e in expected])
+        np.testing.assert_allclose(tail.frames, np.concatenate(expected), rtol=1e-10, atol=1e-10)

@@ -326,6 +326,19 @@ class MapLabelClassifier(ClassifierMixin, BaseEstimator):
         """
         return self._probabilities(self._class_scores(X))
 
+    def prepared(self):
+        """This fitted layer for many small calls: ``predict_proba`` without validation.
+
+        For a caller that validated the activations once (the online
+        recognizer, at every key activation).
+
+        Returns
+        -------
+        prepared : object with ``predict_proba(X)``
+        """
+        check_is_fitted(self)
+        return _PreparedLabelling(self)
+
     def _probabilities(self, scores):
         return _softmax(scores, 1.0 if self.method == "softmax" else self.softmax_temperature)
 
@@ -347,3 +360,13 @@ class MapLabelClassifier(ClassifierMixin, BaseEstimator):
         tags = super().__sklearn_tags__()
         tags.classifier_tags.multi_class = True
         return tags
+
+
+class _PreparedLabelling:
+    """A fitted :class:`MapLabelClassifier`'s ``predict_proba`` on validated activations."""
+
+    def __init__(self, layer):
+        self.layer = layer
+
+    def predict_proba(self, X):
+        return self.layer._probabilities(self.layer._scores(X))

@@ -16,10 +16,10 @@ from sklearn.utils import gen_batches
 from sklearn.utils._param_validation import Interval, StrOptions
 from sklearn.utils.validation import _check_feature_names_in, check_is_fitted
 
-from ..base import BaseSequenceTransformer
+from ..base import BaseSequenceTransformer, PerFrameMixin, last_frames
 from ._kernels import _MATCH_BLOCK, nearest_units, squared_distances_by_products, train_online_epoch
 
-__all__ = ["BaseMap", "decay_schedule", "grid_coordinates"]
+__all__ = ["BaseMap", "PreparedMap", "decay_schedule", "grid_coordinates"]
 
 # Rows of a hexagonal grid are sqrt(3)/2 apart so that all six neighbours of
 # a unit are at distance 1.
@@ -104,7 +104,7 @@ def decay_schedule(kind, start, final, steps, n_steps, rate=None):
     return np.where(fraction >= 1.0, final, values)
 
 
-class BaseMap(ClassNamePrefixFeaturesOutMixin, BaseSequenceTransformer):
+class BaseMap(ClassNamePrefixFeaturesOutMixin, PerFrameMixin, BaseSequenceTransformer):
     """Base class of self-organizing maps on frames of sequences.
 
     A subclass trains in ``_fit(batch, y)``: it sets ``self._rng`` from
@@ -286,6 +286,21 @@ class BaseMap(ClassNamePrefixFeaturesOutMixin, BaseSequenceTransformer):
         if self.output in ("activation", "distance"):
             return batch.with_frames(self._unit_responses(frames))
         return batch.with_frames(self._winner_output(self._nearest(frames)[0]))
+
+    def prepared(self):
+        """This fitted map for many small calls: its transposed weights and activation scale.
+
+        A map's ``transform`` transposes its weights and computes its
+        automatic activation scale at every call, which for one frame costs
+        more than the distances; the prepared map computes both once. It is
+        a snapshot: refit or ``partial_fit`` the map, then prepare it again.
+
+        Returns
+        -------
+        prepared : PreparedMap
+        """
+        check_is_fitted(self)
+        return PreparedMap(self)
 
     def _winner_output(self, winners):
         """The per-frame output of ``output="index" | "prototype" | "coordinates"``."""
@@ -529,6 +544,32 @@ class BaseMap(ClassNamePrefixFeaturesOutMixin, BaseSequenceTransformer):
         tags = super().__sklearn_tags__()
         tags.transformer_tags.preserves_dtype = ["float64"]
         return tags
+
+
+class PreparedMap(PerFrameMixin):
+    """A fitted map's transform on validated frames, with what it recomputes per call done once.
+
+    Made by :meth:`BaseMap.prepared`; it has the sequence transformers'
+    online interface (:meth:`look_back`, :meth:`transform_last`).
+    """
+
+    def __init__(self, som):
+        self.som = som
+        self.weights_t = np.ascontiguousarray(som.weights_.T)
+        self.unit_norms = np.einsum("fu,fu->u", self.weights_t, self.weights_t)
+        self.scale = som._activation_scale()
+
+    def transform_last(self, batch, n_frames=1):
+        """The map's output at the last ``n_frames`` frames of every sequence (not validated)."""
+        batch = last_frames(batch, n_frames)
+        som = self.som
+        frames = _as_dtype(batch.flat_frames, self.weights_t.dtype)
+        if som.output in ("activation", "distance"):
+            return batch.with_frames(som._unit_responses(frames, self.weights_t, self.scale))
+        # The ranking of the map's own winner search (nearest_units): ||w||^2 - 2 x.w, the
+        # first smallest.
+        scores = self.unit_norms - 2 * (frames @ self.weights_t)
+        return batch.with_frames(som._winner_output(np.argmin(scores, axis=1)))
 
 
 def _as_dtype(frames, dtype):

@@ -1,31 +1,31 @@
-"""The causal front end shared by the online recognizer and window training.
+"""The causal front end shared by the online recognizers and window training.
 
-A fitted action pipeline is cut into four parts by walking its steps:
+A fitted action pipeline is cut into three parts by walking its steps:
 
-``frame_steps``
-    Everything before the per-frame map (``first``): the preprocessing. A
-    frame's features are what these steps give for the last frame of its
+``steps``
+    Everything before the encoder (all steps if there is none): the
+    preprocessing, the per-frame map (``first``) and any projection after it.
+    A frame's output is what these steps give for the last frame of its
     *trailing context window*, the frame and the ``context - 1`` frames
     before it. Whatever the steps do with a sequence (per-sequence ego
-    frames, central differences, interpolation), a frame's features then
-    depend on past frames only.
-``map_steps``
-    The per-frame map and any step after it up to the encoder, applied to
-    each frame's features alone.
+    frames, central differences, interpolation), a frame's output then
+    depends on past frames only.
 ``encoder``
     The step that turns a sequence into one vector (an
     :class:`~sksom.base.BaseSequenceEncoder`, the ``OrderedVectorEncoder``).
 ``head``
     The steps after the encoder (second map, labelling layer).
 
-The steps run through their internal per-batch methods (``_steps``): frames
-are validated once, where they enter the recognizer. The preprocessing is
-not recomputed over whole windows: the frame-wise steps at its start run
-once per frame (a stream keeps their output for its past frames), a
-per-sequence ego frame comes from the reference joints averaged over the
-window, and the remaining steps run on the last few frames of the window
-that the last output depends on (three for differences), so a frame costs
-the same whatever the ``context``.
+Every step runs through the sequence transformers' online interface
+(:meth:`~sksom.base.BaseSequenceTransformer.look_back`,
+:meth:`~sksom.base.BaseSequenceTransformer.transform_last`, on its
+:meth:`~sksom.base.BaseSequenceTransformer.prepared` form): frames are
+validated once, where they enter the recognizer, and a window is not
+recomputed whole. The leading steps that look back one frame run once per
+frame (a stream keeps their output for its past frames); each later step
+gives only the last frames of its window that the steps after it need (its
+own look-back added to theirs), so with declared look-backs a frame costs the
+same whatever the ``context``.
 
 Lost-tracking frames (all zeros) are replaced by the last good frame since
 the stream started; before the first good frame nothing is observed.
@@ -37,17 +37,8 @@ import numba
 import numpy as np
 from sklearn.utils.validation import check_is_fitted
 
-from ..base import BaseSequenceEncoder
+from ..base import BaseSequenceEncoder, BaseSequenceTransformer, last_frames, window_rows
 from ..utils import MAX_FEATURE_MAGNITUDE, SequenceBatch
-from ._steps import (
-    LastDifferences,
-    WindowEgoFrame,
-    batch_function,
-    is_per_frame,
-    lookback,
-    probability_function,
-    window_rows,
-)
 
 __all__ = ["CausalFrontEnd", "forward_fill_lost", "key_mask", "lost_frames", "single_threaded"]
 
@@ -136,9 +127,7 @@ class CausalFrontEnd:
     classifier : bool, default=True
         Whether the pipeline must classify (an encoder, then a last step with
         ``predict_proba``). Without, any pipeline of sequence transformers
-        will do (:meth:`map_outputs` only): every step from one named
-        ``first`` on runs per frame; without such a step, all are
-        preprocessing.
+        will do (:meth:`map_outputs` only).
     """
 
     def __init__(self, pipeline, context, classifier=True):
@@ -157,58 +146,49 @@ class CausalFrontEnd:
                 f"{names}); the online recognizer needs e.g. an OrderedVectorEncoder."
             )
         k = encoders[0] if encoders else len(steps)
-        # Without an encoder or a step named first, every step is preprocessing.
-        first = names.index("first") if "first" in names[:k] else k - int(classifier)
-        if first < 0:
+        if classifier and k == 0:
             raise ValueError(f"pipeline has no per-frame map before its encoder {names[k]!r}.")
         if classifier and not hasattr(steps[-1][1], "predict_proba"):
             raise ValueError(
                 f"The last step {names[-1]!r} of the pipeline has no predict_proba; the "
                 "online recognizer needs it for the confidence."
             )
-        self._split_preprocessing([step for _, step in steps[:first]], context)
-        self._map_steps = [batch_function(step) for _, step in steps[first:k]]
+        self._split([_online_step(step) for _, step in steps[:k]], context)
         if classifier:
             self.encoder = steps[k][1]
             self.encoder_index = k
-            self._classify = probability_function([step for _, step in steps[k + 1 :]])
+            self._classify = _probability_function([step for _, step in steps[k + 1 :]])
             self.classes = steps[-1][1].classes_
         entry = steps[0][1]
         self.frame_shape = tuple(getattr(entry, "frame_shape_in_", None) or (entry.n_features_in_,))
         self.max_coordinate = _coordinate_limit([step for _, step in steps])
         self.context = context
 
-    def _split_preprocessing(self, steps, context):
-        """Where each preprocessing step runs: per frame, on windows, at their last frame."""
-        n_prefix = _count_per_frame(steps)
-        self._prefix = [batch_function(step) for step in steps[:n_prefix]]
-        rest = steps[n_prefix:]
-        self._ego = None
-        if rest and WindowEgoFrame.applies_to(rest[0]):
-            self._ego, rest = WindowEgoFrame(rest[0]), rest[1:]
-        # Frames of a window that its last output frame depends on.
-        self.lookback = min(context, 1 + sum(lookback(step, context) - 1 for step in rest))
-        # Frame-wise steps at the end need the last frame of a window only, and so
-        # does a difference step just before them.
-        n_tail = _count_per_frame(rest[::-1])
-        on_windows, tail = rest[: len(rest) - n_tail], rest[len(rest) - n_tail :]
-        self._at_last = None
-        if on_windows and LastDifferences.applies_to(on_windows[-1]):
-            self._at_last = LastDifferences(on_windows.pop())
-        self._on_windows = [batch_function(step) for step in on_windows]
-        self._tail = [batch_function(step) for step in tail]
+    def _split(self, steps, context):
+        """The leading steps that run once per frame, and the output frames each later one gives."""
+        n_prefix = next((i for i, s in enumerate(steps) if s.look_back() != 1), len(steps))
+        self._prefix, self._on_windows = steps[:n_prefix], steps[n_prefix:]
+        # Walking back from the last step (one output frame): the frames a step must give
+        # are those the steps after it need.
+        self._frames_out, needed = [], 1
+        for step in reversed(self._on_windows):
+            self._frames_out.insert(0, needed)
+            look_back = step.look_back()
+            needed = None if look_back is None or needed is None else needed + look_back - 1
+        # Frames of a window that its last output depends on.
+        self.lookback = context if needed is None else min(context, needed)
 
     # -- frames to map outputs ---------------------------------------------
 
     def prepare(self, frames):
-        """The frame-wise steps at the start of the preprocessing, applied to repaired frames.
+        """The leading steps that look back one frame, applied to repaired frames.
 
         Their output is what :meth:`map_outputs` takes (and what a stream keeps
         of its past frames): it does not depend on the context window.
         """
         batch = SequenceBatch(frames, np.array([0, len(frames)]))
-        for function in self._prefix:
-            batch = function(batch)
+        for step in self._prefix:
+            batch = step.transform_last(batch, len(frames))
         return batch.frames
 
     def map_outputs(self, prepared, window_starts, positions):
@@ -230,31 +210,19 @@ class CausalFrontEnd:
             return np.empty((0, 0))
         per_block = max(1, _FRAMES_PER_BLOCK // self.context)
         blocks = [slice(b, b + per_block) for b in range(0, len(positions), per_block)]
-        features = [self._last_frames(prepared, window_starts[b], positions[b]) for b in blocks]
-        batch = SequenceBatch(np.concatenate(features), np.arange(len(positions) + 1), "table")
-        for function in self._map_steps:
-            batch = function(batch)
-        return batch.flat_frames
+        return np.concatenate(
+            [self._last_frames(prepared, window_starts[b], positions[b]) for b in blocks]
+        )
 
     def _last_frames(self, prepared, window_starts, positions):
-        """Features of the last frame of every window, from its last ``lookback`` frames."""
+        """Output of the last frame of every window, from its last ``lookback`` frames."""
         starts = np.maximum(window_starts, positions - self.lookback + 1)
         lengths = positions - starts + 1
         offsets = np.concatenate([[0], np.cumsum(lengths)])
-        frames = prepared[window_rows(starts, lengths)]
-        if self._ego is not None:
-            origin, axes = self._ego.frames(prepared, window_starts, positions)
-            frames = self._ego.apply(
-                frames, np.repeat(origin, lengths, axis=0), np.repeat(axes, lengths, axis=0)
-            )
-        batch = SequenceBatch(frames, offsets)
-        for function in self._on_windows:
-            batch = function(batch)
-        last = batch.frames[offsets[1:] - 1] if self._at_last is None else self._at_last(batch)
-        batch = SequenceBatch(last, np.arange(len(last) + 1))
-        for function in self._tail:
-            batch = function(batch)
-        return batch.flat_frames
+        batch = SequenceBatch(prepared[window_rows(starts, lengths)], offsets)
+        for step, n_frames in zip(self._on_windows, self._frames_out):
+            batch = step.transform_last(batch, n_frames)
+        return last_frames(batch, 1).flat_frames
 
     def window_starts(self, first_observed, positions):
         """First frame of the context window ending at each position."""
@@ -323,9 +291,41 @@ class CausalFrontEnd:
         return np.split(outputs[is_key], np.cumsum(counts)[:-1])
 
 
-def _count_per_frame(steps):
-    """Number of leading frame-wise steps."""
-    return next((i for i, step in enumerate(steps) if not is_per_frame(step)), len(steps))
+def _online_step(step):
+    """A pipeline step before the encoder in its prepared online form."""
+    if not isinstance(step, BaseSequenceTransformer):
+        raise TypeError(
+            f"The online recognizer runs sksom sequence transformers only before the "
+            f"encoder; got {type(step).__name__}."
+        )
+    return step.prepared()
+
+
+def _probability_function(steps):
+    """``table -> class probabilities`` doing what the fitted steps after the encoder do.
+
+    Maps and the labelling layer run prepared (no validation: the encoder's
+    output is a valid table); other steps through their public methods.
+    """
+    *middle, last = steps
+    functions = [_table_function(step) for step in middle]
+    classify = last.prepared().predict_proba if hasattr(last, "prepared") else last.predict_proba
+
+    def predict_proba(X):
+        for function in functions:
+            X = function(X)
+        return classify(X)
+
+    return predict_proba
+
+
+def _table_function(step):
+    if not isinstance(step, BaseSequenceTransformer):
+        return step.transform
+    prepared = step.prepared()
+    return lambda X: (
+        prepared.transform_last(SequenceBatch(X, np.arange(len(X) + 1), "table")).frames
+    )
 
 
 def key_mask(outputs, stream, previous=None):

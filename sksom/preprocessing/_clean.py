@@ -75,6 +75,19 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
         self.method = method
         self.layout = layout
 
+    def look_back(self):
+        """One frame, for streams whose lost frames were held before (the online front end).
+
+        A good frame is its own output; a lost last frame would borrow the
+        nearest good one, arbitrarily far back, so a caller running this on a
+        stream's last frames holds the last good frame over lost ones first.
+
+        Returns
+        -------
+        n_frames : int
+        """
+        return 1
+
     def _transform(self, batch):
         frames = batch.frames
         lost = lost_frame_mask(frames)

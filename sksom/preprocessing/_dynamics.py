@@ -256,6 +256,22 @@ class DynamicsAugmenter(SkeletonMixin, BaseSequenceTransformer):
             )
         return orders.tolist()
 
+    def look_back(self):
+        """Frames at the end of a sequence that its last output frame depends on.
+
+        The smoothing window, or the widest difference stencil of ``orders``
+        (one-sided at the end: 3 frames for the central scheme).
+
+        Returns
+        -------
+        n_frames : int
+        """
+        if self.window_length is not None:
+            return self.window_length
+        return max(
+            _WINDOWS[self.scheme][order][0] if order else 1 for order in self._checked_orders()
+        )
+
     def _transform(self, batch):
         frames = batch.frames
         parts = [self._quantity(frames, batch.offsets, order) for order in self._checked_orders()]

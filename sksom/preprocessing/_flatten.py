@@ -2,13 +2,13 @@
 
 import numpy as np
 
-from ..base import BaseSequenceTransformer, SkeletonMixin
+from ..base import BaseSequenceTransformer, PerFrameMixin, SkeletonMixin
 from ._common import LAYOUT_CONSTRAINT, SameFeatureNamesMixin
 
 __all__ = ["FrameFlattener"]
 
 
-class FrameFlattener(SameFeatureNamesMixin, SkeletonMixin, BaseSequenceTransformer):
+class FrameFlattener(SameFeatureNamesMixin, SkeletonMixin, PerFrameMixin, BaseSequenceTransformer):
     """Flatten every frame ``(J, C)`` into a feature vector ``(J * C,)``, joint by joint.
 
     sksom's maps flatten trailing frame dimensions themselves; this step is

@@ -5,11 +5,12 @@ import warnings
 
 import numpy as np
 from sklearn.base import clone
+from sklearn.decomposition import PCA
 from sklearn.utils import get_tags
 from sklearn.utils._param_validation import HasMethods
 from sklearn.utils.validation import check_is_fitted
 
-from ..base import BaseSequenceTransformer
+from ..base import BaseSequenceTransformer, PerFrameMixin, last_frames
 from ._common import frame_feature_names
 
 __all__ = ["FrameWise"]
@@ -36,7 +37,7 @@ def _at_most_as_many_components(estimator, frames):
     return estimator
 
 
-class FrameWise(BaseSequenceTransformer):
+class FrameWise(PerFrameMixin, BaseSequenceTransformer):
     """Lift a 2D scikit-learn transformer to collections of sequences.
 
     ``fit`` fits a clone of ``estimator`` on all training frames at once (each
@@ -87,6 +88,22 @@ class FrameWise(BaseSequenceTransformer):
         frames = batch.flat_frames
         self.estimator_ = _at_most_as_many_components(clone(self.estimator), frames).fit(frames)
 
+    def prepared(self):
+        """This fitted step for many small calls: a PCA inside as its bare projection.
+
+        sklearn's ``PCA.transform`` validates its input at every call, which
+        for one frame costs more than the projection; other estimators run
+        through their ``transform``.
+
+        Returns
+        -------
+        prepared : FrameWise or object with ``look_back`` and ``transform_last``
+        """
+        check_is_fitted(self)
+        if isinstance(self.estimator_, PCA):
+            return _PreparedProjection(self.estimator_)
+        return self
+
     def _transform(self, batch):
         transformed = self.estimator_.transform(batch.flat_frames)
         return batch.with_frames(np.asarray(transformed))
@@ -114,3 +131,23 @@ class FrameWise(BaseSequenceTransformer):
         tags.input_tags.allow_nan = inner.input_tags.allow_nan
         tags.transformer_tags.preserves_dtype = inner.transformer_tags.preserves_dtype
         return tags
+
+
+class _PreparedProjection(PerFrameMixin):
+    """A fitted PCA's transform (sklearn's formula, whitening included) without validation."""
+
+    def __init__(self, pca):
+        self.components_t = pca.components_.T
+        self.centre = pca.mean_.reshape(1, -1) @ self.components_t
+        self.scale = None
+        if pca.whiten:
+            eps = np.finfo(pca.explained_variance_.dtype).eps
+            self.scale = np.maximum(np.sqrt(pca.explained_variance_), eps)
+
+    def transform_last(self, batch, n_frames=1):
+        batch = last_frames(batch, n_frames)
+        projected = batch.flat_frames @ self.components_t
+        projected -= self.centre
+        if self.scale is not None:
+            projected /= self.scale
+        return batch.with_frames(projected)

@@ -6,7 +6,7 @@ import numpy as np
 from sklearn.utils._param_validation import Interval
 from sklearn.utils.validation import check_is_fitted
 
-from ..base import BaseSequenceTransformer, SkeletonMixin
+from ..base import BaseSequenceTransformer, PerFrameMixin, SkeletonMixin
 from ._common import LAYOUT_CONSTRAINT, frame_feature_names
 
 __all__ = ["JointSelector", "motion_energy"]
@@ -32,7 +32,7 @@ def motion_energy(batch):
     return np.square(steps[within], dtype=np.float64).sum(axis=-1).mean(axis=0)
 
 
-class JointSelector(SkeletonMixin, BaseSequenceTransformer):
+class JointSelector(SkeletonMixin, PerFrameMixin, BaseSequenceTransformer):
     """Keep a subset of the joints (the thesis's attention mechanism).
 
     Either the joints are given (``joints``), or the ``n_joints`` joints

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from ..base import BaseSequenceTransformer, SkeletonMixin
+from ..base import BaseSequenceTransformer, PerFrameMixin, SkeletonMixin
 from ._common import LAYOUT_CONSTRAINT, SameFeatureNamesMixin, row_norms
 
 __all__ = ["LinkScaler"]
@@ -21,7 +21,7 @@ def bone_paths(layout):
     return paths
 
 
-class LinkScaler(SameFeatureNamesMixin, SkeletonMixin, BaseSequenceTransformer):
+class LinkScaler(SameFeatureNamesMixin, SkeletonMixin, PerFrameMixin, BaseSequenceTransformer):
     """Give every bone a standard length while keeping its direction.
 
     Walking the kinematic tree from the root to the leaves, each joint is

@@ -12,6 +12,9 @@ from ._dynamics import dynamics_feature_names, sequence_derivative
 
 __all__ = ["MovingPoseDescriptor", "gaussian_smooth_sequences"]
 
+# Frames of the differences at the end of a sequence (3-point one-sided stencils).
+_DIFFERENCE_FRAMES = 3
+
 
 def gaussian_smooth_sequences(frames, offsets, sigma, radius):
     """Gaussian smoothing along time, within each sequence.
@@ -190,6 +193,18 @@ class MovingPoseDescriptor(SkeletonMixin, BaseSequenceTransformer):
         if not -frame_shape[0] <= self.origin < frame_shape[0]:
             raise ValueError(f"origin={self.origin} is out of range for {frame_shape[0]} joints.")
         return int(self.origin) % frame_shape[0]
+
+    def look_back(self):
+        """Frames at the end of a sequence that its last output frame depends on.
+
+        The one-sided differences at the last frame use the last three
+        smoothed poses, each smoothed over ``radius`` frames before it.
+
+        Returns
+        -------
+        n_frames : int
+        """
+        return _DIFFERENCE_FRAMES + (self.radius if self.sigma is not None else 0)
 
     def _transform(self, batch):
         pose = self._centred(batch.frames)

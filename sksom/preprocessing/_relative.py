@@ -4,7 +4,7 @@ import numpy as np
 from sklearn.utils._param_validation import StrOptions
 from sklearn.utils.validation import check_is_fitted
 
-from ..base import BaseSequenceTransformer, SkeletonMixin
+from ..base import BaseSequenceTransformer, PerFrameMixin, SkeletonMixin
 from ._common import LAYOUT_CONSTRAINT, frame_feature_names, row_norms
 
 __all__ = ["RelativeJointPositions", "joint_pairs"]
@@ -23,7 +23,7 @@ def joint_pairs(n_joints):
     return np.stack([first, second], axis=1).astype(np.intp)
 
 
-class RelativeJointPositions(SkeletonMixin, BaseSequenceTransformer):
+class RelativeJointPositions(SkeletonMixin, PerFrameMixin, BaseSequenceTransformer):
     """Posture as the positions of all joints relative to each other.
 
     For every pair of joints ``i < j`` of a skeleton frame ``(J, C)`` the

@@ -5,12 +5,9 @@ import pytest
 from sklearn.pipeline import Pipeline
 
 from sksom.datasets import make_skeleton_actions
-from sksom.maps import SOMTransformer
+from sksom.online import make_stream_front_end
 from sksom.online._frontend import CausalFrontEnd
-from sksom.online._steps import LastDifferences, MapResponses
 from sksom.pipelines import make_action_pipeline
-from sksom.preprocessing import DynamicsAugmenter
-from sksom.utils import SequenceBatch
 
 
 @pytest.fixture(scope="module")
@@ -77,20 +74,18 @@ def test_predict_proba_equals_the_head_pipeline(data, labelling):
     np.testing.assert_allclose(front.predict_proba(windows), head.predict_proba(windows))
 
 
-@pytest.mark.parametrize("output", ["activation", "coordinates", "index", "distance", "prototype"])
-def test_map_responses_equal_the_maps_transform(output):
-    X = np.random.default_rng(0).normal(size=(200, 7))
-    som = SOMTransformer(4, 5, output=output, n_epochs=2, random_state=0).fit(X)
-    batch = SequenceBatch(X[:50], np.array([0, 20, 50]))
-    np.testing.assert_array_equal(MapResponses(som)(batch).frames, som._transform(batch).frames)
-
-
-@pytest.mark.parametrize("scheme", ["central", "backward"])
-@pytest.mark.parametrize("frame_rate", [None, 30.0])
-def test_last_differences_equal_the_last_frames_of_dynamics(scheme, frame_rate):
-    lengths = np.array([1, 2, 3, 6])
-    frames = np.random.default_rng(1).normal(size=(lengths.sum(), 4, 3))
-    batch = SequenceBatch(frames, np.concatenate([[0], np.cumsum(lengths)]))
-    dynamics = DynamicsAugmenter(orders=(2, 0, 1), scheme=scheme, frame_rate=frame_rate)
-    expected = dynamics.fit([frames])._transform(batch).frames[batch.offsets[1:] - 1]
-    np.testing.assert_array_equal(LastDifferences(dynamics)(batch), expected)
+@pytest.mark.parametrize("kind", ["moving_pose", "map"])
+@pytest.mark.parametrize("context", [2, 40])
+def test_stream_front_ends_equal_public_transform_of_context_windows(data, kind, context):
+    """The stream recognizer's front ends: all steps before no encoder, each a window's end."""
+    X, _ = data
+    pipeline = make_stream_front_end(kind, first_shape=(5, 5), random_state=0).fit(X)
+    frames = np.concatenate(X[:2])
+    front = CausalFrontEnd(pipeline, context, classifier=False)
+    positions = np.arange(len(frames))
+    fast = front.map_outputs(front.prepare(frames), front.window_starts(0, positions), positions)
+    windows = [frames[max(0, t - context + 1) : t + 1] for t in positions]
+    defined = np.stack([out[-1] for out in pipeline.transform(windows)])
+    np.testing.assert_allclose(fast, defined, atol=1e-9)
+    # The moving pose looks back 5 frames, not the whole context.
+    assert front.lookback == (min(context, 5) if kind == "moving_pose" else context)
