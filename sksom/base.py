@@ -43,9 +43,10 @@ def last_frames(batch, n_frames):
     tail : SequenceBatch
         ``batch`` itself when no sequence is longer.
     """
-    lengths = np.minimum(batch.lengths, n_frames)
-    if np.array_equal(lengths, batch.lengths):
+    lengths = batch.lengths
+    if lengths.max(initial=0) <= n_frames:
         return batch
+    lengths = np.minimum(lengths, n_frames)
     offsets = np.concatenate([[0], np.cumsum(lengths)])
     rows = window_rows(batch.offsets[1:] - lengths, lengths)
     return batch.with_frames(batch.frames[rows], offsets)
