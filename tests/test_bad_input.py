@@ -115,6 +115,8 @@ def test_sequence_contract_errors(name, case, skeletons):
     action, error, message = CONTRACT_CASES[case]
     X, y = skeletons
     X, y = X[:4], y[:4]
+    if _make(name).__sklearn_tags__().input_tags.positive_only:
+        X = [np.abs(s) for s in X]  # e.g. map activity: valid data but for the case's fault
     with pytest.raises(error, match=message):
         action(name, X, y)
 

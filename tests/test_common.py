@@ -110,6 +110,14 @@ _VOTE_NEEDS_A_MAP = (
     "method='vote' labels map units by their wins; the check's 2-feature data is a 'map' "
     "of 2 units, fewer than its 3 classes"
 )
+_LIKELIHOOD_NEEDS_A_MAP = (
+    "the classes are distributions over map units; the check's 2-feature blobs are a 'map' "
+    "of 2 units, on which 3 classes differ only by how strongly each unit is active"
+)
+_NEGATIVE_IS_NOT_ACTIVITY = (
+    "the check feeds negative values despite the positive_only tag; negative map activity is "
+    "refused with a ValueError by design"
+)
 
 
 _NEEDS_ACTION_SEQUENCES = (
@@ -132,6 +140,12 @@ def _expected_failures(estimator):
     if name == "LostTrackingInterpolator":
         return dict.fromkeys(("check_estimators_dtypes", "check_estimators_pickle"),
                              _ZERO_ROWS_ARE_LOST)  # fmt: skip
+    if name == "MapLikelihoodClassifier":
+        return {
+            "check_classifiers_classes": _UNLABELLED_MARKER,
+            "check_classifiers_train": _LIKELIHOOD_NEEDS_A_MAP,
+            "check_decision_proba_consistency": _NEGATIVE_IS_NOT_ACTIVITY,
+        }
     if name == "MapLabelClassifier":
         failed = {"check_classifiers_classes": _UNLABELLED_MARKER}
         if estimator.method == "vote":
@@ -163,11 +177,15 @@ def _id(estimator):
 
 
 def _data_for(estimator, skeleton_data):
-    """Skeleton sequences for estimators that take them, else short feature sequences."""
+    """Skeleton sequences for estimators that take them, else short feature sequences
+    (their magnitudes for estimators of non-negative input, such as map activity)."""
     X, y = skeleton_data
     if getattr(estimator, "_frame_ndim", None) == 2 or "layout" in estimator.get_params():
         return [s.copy() for s in X], y
-    return [s.reshape(len(s), -1)[:, :6].copy() for s in X], y
+    features = [s.reshape(len(s), -1)[:, :6].copy() for s in X]
+    if estimator.__sklearn_tags__().input_tags.positive_only:
+        features = [np.abs(s) for s in features]
+    return features, y
 
 
 def _fitted_output(estimator, X, y):

@@ -60,7 +60,62 @@ def _labelled_part(y):
     return np.ones(y.shape[0], dtype=bool)
 
 
-class MapLabelClassifier(ClassifierMixin, BaseEstimator):
+class ClassScoresMixin:
+    """``decision_function``, ``predict_proba`` and ``predict`` from a matrix of class scores.
+
+    A classifier implements ``_class_scores(X)`` — validated input to one score per
+    sample and class, the higher the likelier — and ``_probabilities(scores)``.
+    """
+
+    def decision_function(self, X):
+        """Class scores of every sample.
+
+        Parameters
+        ----------
+        X : array-like
+            Samples to score, in the form ``fit`` takes them.
+
+        Returns
+        -------
+        scores : ndarray of shape (n_samples, n_classes), or (n_samples,) for two classes
+            For two classes, the score of ``classes_[1]`` minus that of ``classes_[0]``.
+        """
+        scores = self._class_scores(X)
+        if len(self.classes_) == 2:
+            return scores[:, 1] - scores[:, 0]
+        return scores
+
+    def predict_proba(self, X):
+        """Probability of every class for every sample (a softmax of the class scores).
+
+        Parameters
+        ----------
+        X : array-like
+            Samples to give probabilities for, as ``fit`` takes them.
+
+        Returns
+        -------
+        proba : ndarray of shape (n_samples, n_classes)
+        """
+        return self._probabilities(self._class_scores(X))
+
+    def predict(self, X):
+        """The class of every sample.
+
+        Parameters
+        ----------
+        X : array-like
+            Samples to classify, in the form ``fit`` takes them.
+
+        Returns
+        -------
+        labels : ndarray of shape (n_samples,)
+        """
+        scores = self._class_scores(X)
+        return self.classes_[np.argmax(scores, axis=1)]
+
+
+class MapLabelClassifier(ClassScoresMixin, ClassifierMixin, BaseEstimator):
     """Third layer of the hierarchy: label the second map's activity with classes.
 
     The second map clusters action patterns without labels; this layer
@@ -296,36 +351,6 @@ class MapLabelClassifier(ClassifierMixin, BaseEstimator):
                 scores[:, c] = X[:, units].max(axis=1)
         return scores
 
-    def decision_function(self, X):
-        """Class scores: network outputs (delta) or best unit activation per class (vote).
-
-        Parameters
-        ----------
-        X : array-like of shape (n_samples, n_units)
-
-        Returns
-        -------
-        scores : ndarray of shape (n_samples, n_classes), or (n_samples,) for two classes
-            For two classes, the score of ``classes_[1]`` minus that of ``classes_[0]``.
-        """
-        scores = self._class_scores(X)
-        if len(self.classes_) == 2:
-            return scores[:, 1] - scores[:, 0]
-        return scores
-
-    def predict_proba(self, X):
-        """Softmax of the class scores at temperature ``softmax_temperature``.
-
-        Parameters
-        ----------
-        X : array-like of shape (n_samples, n_units)
-
-        Returns
-        -------
-        proba : ndarray of shape (n_samples, n_classes)
-        """
-        return self._probabilities(self._class_scores(X))
-
     def prepared(self):
         """This fitted layer for many small calls: ``predict_proba`` without validation.
 
@@ -341,20 +366,6 @@ class MapLabelClassifier(ClassifierMixin, BaseEstimator):
 
     def _probabilities(self, scores):
         return _softmax(scores, 1.0 if self.method == "softmax" else self.softmax_temperature)
-
-    def predict(self, X):
-        """Class of every sample.
-
-        Parameters
-        ----------
-        X : array-like of shape (n_samples, n_units)
-
-        Returns
-        -------
-        labels : ndarray of shape (n_samples,)
-        """
-        scores = self._class_scores(X)
-        return self.classes_[np.argmax(scores, axis=1)]
 
     def __sklearn_tags__(self):
         tags = super().__sklearn_tags__()

@@ -1,0 +1,87 @@
+import numpy as np
+import pytest
+
+from sksom.hierarchy import MapLikelihoodClassifier
+
+
+def _visits(n_per_class=6, n_units=9, seed=0):
+    """Sequences of unit activity; class k mostly activates units 3k..3k+2."""
+    rng = np.random.default_rng(seed)
+    X, y = [], []
+    for label in range(3):
+        for _ in range(n_per_class):
+            n_frames = rng.integers(3, 9)
+            activity = rng.uniform(0.0, 0.2, size=(n_frames, n_units))
+            winners = 3 * label + rng.integers(0, 3, size=n_frames)
+            activity[np.arange(n_frames), winners] = 1.0
+            X.append(activity)
+            y.append(label)
+    return X, np.array(y)
+
+
+def test_recognises_classes_by_the_units_their_frames_visit():
+    X, y = _visits()
+    X_test, y_test = _visits(seed=1)
+    clf = MapLikelihoodClassifier().fit(X, y)
+    assert clf.score(X_test, y_test) == 1.0
+    np.testing.assert_allclose(clf.unit_probabilities_.sum(axis=1), 1.0)
+    # Every class puts most of its mass on its own units.
+    own = [clf.unit_probabilities_[k, 3 * k : 3 * k + 3].sum() for k in range(3)]
+    assert min(own) > 0.5
+
+
+def test_a_sequence_scores_the_mean_evidence_of_its_frames():
+    X, y = _visits()
+    clf = MapLikelihoodClassifier().fit(X, y)
+    sequence = X[4]
+    one_frame_each = [frame[None] for frame in sequence]
+    np.testing.assert_allclose(
+        clf.decision_function([sequence])[0], clf.decision_function(one_frame_each).mean(axis=0)
+    )
+    proba = clf.predict_proba([sequence])
+    np.testing.assert_allclose(proba.sum(), 1.0)
+    assert np.argmax(proba) == np.argmax(clf.decision_function([sequence]))
+
+
+def test_only_the_shape_of_a_frames_activity_matters():
+    X, y = _visits()
+    scaled = [seq * np.arange(1, len(seq) + 1)[:, None] for seq in X]
+    a, b = MapLikelihoodClassifier().fit(X, y), MapLikelihoodClassifier().fit(scaled, y)
+    np.testing.assert_allclose(a.unit_probabilities_, b.unit_probabilities_)
+    np.testing.assert_allclose(a.decision_function(X), b.decision_function(scaled))
+
+
+def test_frames_without_activity_carry_no_evidence():
+    X, y = _visits()
+    clf = MapLikelihoodClassifier().fit(X, y)
+    with_silence = [np.vstack([seq, np.zeros((2, seq.shape[1]))]) for seq in X]
+    np.testing.assert_allclose(clf.decision_function(with_silence), clf.decision_function(X))
+    refit = MapLikelihoodClassifier().fit(with_silence, y)
+    np.testing.assert_allclose(refit.unit_probabilities_, clf.unit_probabilities_)
+
+
+def test_unlabelled_sequences_are_ignored():
+    X, y = _visits()
+    y_partly = y.copy()
+    y_partly[::4] = -1
+    labelled = np.flatnonzero(y_partly != -1)
+    semi = MapLikelihoodClassifier().fit(X, y_partly)
+    only_labelled = MapLikelihoodClassifier().fit([X[i] for i in labelled], y[labelled])
+    np.testing.assert_array_equal(semi.classes_, [0, 1, 2])
+    np.testing.assert_allclose(semi.unit_probabilities_, only_labelled.unit_probabilities_)
+    with pytest.raises(ValueError, match="All samples are unlabelled"):
+        MapLikelihoodClassifier().fit(X, np.full(len(X), -1))
+
+
+def test_negative_activity_is_refused():
+    X, y = _visits()
+    with pytest.raises(ValueError, match="Negative values"):
+        MapLikelihoodClassifier().fit([seq - 0.5 for seq in X], y)
+
+
+def test_smoothing_keeps_unvisited_units_from_ruling_a_class_out():
+    X = [np.array([[1.0, 0.0, 0.0]]), np.array([[0.0, 0.0, 1.0]])]
+    clf = MapLikelihoodClassifier(alpha=0.5).fit(X, ["a", "b"])
+    assert np.all(clf.unit_probabilities_ > 0)
+    # Unit 1, which no class visited, is equally likely under both.
+    np.testing.assert_allclose(clf.predict_proba([np.array([[0.0, 1.0, 0.0]])]), 0.5)
