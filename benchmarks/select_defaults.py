@@ -50,10 +50,11 @@ from sksom.model_selection import CrossSubjectSplit  # noqa: E402
 from sksom.pipelines import make_action_pipeline, make_svm_baseline  # noqa: E402
 
 # Per model: the factory, its fixed arguments, and the values tried for every option
-# (the factory's default first).
+# (the factory's default first). A grid size is one option: rows and columns together.
+_FIRST = "first_n_rows=first_n_columns"
 MODELS = {
     "hierarchy": (make_action_pipeline, {}, {
-        "first_shape": [(30, 30), (20, 20), (40, 40)],
+        _FIRST: [30, 20, 40],
         "activation_contrast": [4.0, 2.0, 8.0],
         "levels": [3, 2, 4],
         "C": [10.0, 1.0, 100.0],
@@ -61,7 +62,7 @@ MODELS = {
         "ego": [None, "thesis"],
     }),
     "hierarchy-ordered": (make_action_pipeline, {"variant": "ordered"}, {
-        "first_shape": [(25, 25), (30, 30)],
+        _FIRST: [25, 30],
         "n_components": [20, 10],
         "length": [20, "max"],
         "dynamics": [(0, 1, 2), "moving_pose"],
@@ -82,7 +83,9 @@ N_RANDOM_SPLITS = 5
 
 
 def _with_seed(factory, fixed, params):
-    options = {**fixed, **params}
+    options = {}
+    for option, value in {**fixed, **params}.items():
+        options.update(dict.fromkeys(option.split("="), value))  # "a=b": both get the value
     if factory is make_action_pipeline:
         options.setdefault("random_state", 0)
     return factory(**options)

@@ -36,7 +36,7 @@ def skeletons():
 
 def _small_hierarchy(**params):
     return make_action_pipeline(
-        variant="ordered", first_shape=(4, 4), second_shape=(3, 3), first_epochs=1, second_epochs=1,
+        variant="ordered", first_n_rows=4, first_n_columns=4, second_n_rows=3, second_n_columns=3, first_n_epochs=1, second_n_epochs=1,
         n_components=3, random_state=0, **params,
     )  # fmt: skip
 
@@ -171,9 +171,12 @@ def test_label_count_fails_before_any_map_trains(skeletons, monkeypatch):
             {"variant": "ordered", "n_components": 2.5},
             "n_components must be a positive int or 'all'; got 2.5",
         ),
-        ({"first_shape": (5,)}, r"first_shape must be a pair \(n_rows, n_columns\).*\(5,\)"),
-        ({"variant": "ordered", "second_shape": (3, 0)}, r"second_shape must be a pair .*\(3, 0\)"),
-        ({"first_shape": "big"}, "first_shape must be a pair"),
+        ({"first_n_rows": 0}, "first_n_rows must be a positive int; got 0"),
+        (
+            {"variant": "ordered", "second_n_columns": 2.5},
+            "second_n_columns must be a positive int",
+        ),
+        ({"first_n_columns": "big"}, "first_n_columns must be a positive int; got 'big'"),
         ({"first": "kohonen"}, "Unknown map kind 'kohonen'"),
         ({"variant": "ordered", "encoding": "winners"}, "Unknown encoding 'winners'"),
     ],
@@ -194,10 +197,12 @@ def test_short_sequences_fit_with_a_smaller_projection(skeletons):
     ):
         model = make_action_pipeline(
             variant="ordered",
-            first_shape=(4, 4),
-            second_shape=(3, 3),
-            first_epochs=1,
-            second_epochs=1,
+            first_n_rows=4,
+            first_n_columns=4,
+            second_n_rows=3,
+            second_n_columns=3,
+            first_n_epochs=1,
+            second_n_epochs=1,
             random_state=0,
         ).fit(two_frames, y)
     assert model.named_steps["project"].estimator_.n_components_ == n

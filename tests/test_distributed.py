@@ -16,7 +16,12 @@ distributed = pytest.importorskip(
 def test_hierarchy_cross_validates_under_joblibs_dask_backend():
     data = make_skeleton_actions(n_subjects=4, n_repetitions=2, random_state=0)
     pipe = make_action_pipeline(
-        variant="ordered", first_shape=(8, 8), second_shape=(6, 6), random_state=0
+        variant="ordered",
+        first_n_rows=8,
+        first_n_columns=8,
+        second_n_rows=6,
+        second_n_columns=6,
+        random_state=0,
     )
     pipe.set_params(label__max_iter=50)
     args = (pipe, data.sequences, data.target)

@@ -47,7 +47,7 @@ def features(skeletons):
 
 def _small_hierarchy(**params):
     return make_action_pipeline(
-        variant="ordered", first_shape=(4, 4), second_shape=(3, 3), first_epochs=1, second_epochs=2,
+        variant="ordered", first_n_rows=4, first_n_columns=4, second_n_rows=3, second_n_columns=3, first_n_epochs=1, second_n_epochs=2,
         n_components=3, random_state=0, **params,
     )  # fmt: skip
 
@@ -117,7 +117,7 @@ def test_round_trip_is_bit_identical(name, request, tmp_path):
 def test_round_trip_of_the_object_classifier(tmp_path):
     data = make_object_actions(n_subjects=2, n_repetitions=1, n_objects=(2, 3), random_state=0)
     model = ActorObjectClassifier(
-        make_svm_baseline(), object_rows=3, object_columns=3, random_state=0
+        make_svm_baseline(), object_n_rows=3, object_n_columns=3, random_state=0
     ).fit(data.scenes, data.action_object)
     _assert_same_results(model, _round_trip(model, tmp_path), data.scenes, ["predict"])
 

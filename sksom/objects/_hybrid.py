@@ -9,12 +9,13 @@ from sklearn.linear_model import LogisticRegression
 from sklearn.pipeline import make_pipeline
 from sklearn.preprocessing import StandardScaler
 from sklearn.utils import check_random_state
-from sklearn.utils._param_validation import HasMethods, Interval
+from sklearn.utils._param_validation import HasMethods, Hidden, Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted
 
 from ..features import TemporalPyramid
 from ..maps import SOMTransformer
 from ..skeleton import SkeletonLayout, get_layout
+from ..utils._deprecation import DEPRECATED, renamed_parameter
 from ..utils._search_space import Float, Int
 from ._relations import RELATION_FEATURES, candidate_relations
 from ._scenes import check_scenes
@@ -27,6 +28,12 @@ NO_OBJECT = -1
 _PROBABILITY_FLOOR = 1e-6
 _DISTANCE = RELATION_FEATURES.index("distance")
 _DISPLACEMENT = [RELATION_FEATURES.index(f"displacement_{c}") for c in "xyz"]
+# Parameters renamed in 0.1 (docs/index.md, "Names"): old name, new name.
+_RENAMED = (
+    ("object_rows", "object_n_rows"),
+    ("object_columns", "object_n_columns"),
+    ("object_epochs", "object_n_epochs"),
+)
 
 
 def _check_targets(y, objects):
@@ -100,7 +107,7 @@ class ActorObjectClassifier(ClassifierMixin, BaseEstimator):
       frame (:func:`~sksom.objects.hand_object_relations`: offset, distance,
       the object's and the hand's motion, the object's displacement). The
       standardised relation frames of all objects train a self-organizing
-      map (``object_rows × object_columns``, batch training). Each object is
+      map (``object_n_rows × object_n_columns``, batch training). Each object is
       described by its activity on the map pooled over time (means over the
       whole scene and each half, and the peak), the temporal pyramid of its
       relations, its closest approach to the hand and its largest
@@ -137,9 +144,9 @@ class ActorObjectClassifier(ClassifierMixin, BaseEstimator):
         Layout of the skeletons.
     hands : tuple of str, default=("left_hand", "right_hand")
         Joints that can act on objects.
-    object_rows, object_columns : int, default=8
-        Grid of the object path's map.
-    object_epochs : int, default=10
+    object_n_rows, object_n_columns : int, default=8
+        Grid size of the object path's map.
+    object_n_epochs : int, default=10
         Batch-training epochs of that map.
     object_weight : float, default=1.0
         Weight of the object path in the action decision; 0 leaves the
@@ -150,6 +157,9 @@ class ActorObjectClassifier(ClassifierMixin, BaseEstimator):
     random_state : int, RandomState instance or None, default=None
         Seeds the actor path (when built by default), the map and the
         regressions.
+    object_rows, object_columns, object_epochs : int
+        Deprecated: use ``object_n_rows``, ``object_n_columns`` and
+        ``object_n_epochs``; removed in 0.2.
 
     Attributes
     ----------
@@ -183,7 +193,7 @@ class ActorObjectClassifier(ClassifierMixin, BaseEstimator):
     >>> from sksom.pipelines import make_svm_baseline
     >>> X, Y = make_object_actions(n_subjects=3, n_repetitions=2, random_state=0,
     ...                            return_X_y=True)
-    >>> clf = ActorObjectClassifier(make_svm_baseline(), object_rows=5, object_columns=5,
+    >>> clf = ActorObjectClassifier(make_svm_baseline(), object_n_rows=5, object_n_columns=5,
     ...                             random_state=0).fit(X, Y)
     >>> clf.predict(X[:2]).shape
     (2, 2)
@@ -195,12 +205,16 @@ class ActorObjectClassifier(ClassifierMixin, BaseEstimator):
         "actor": [HasMethods(["fit", "predict"]), None],
         "layout": [str, SkeletonLayout],
         "hands": [tuple, list],
-        "object_rows": [Interval(Integral, 1, None, closed="left")],
-        "object_columns": [Interval(Integral, 1, None, closed="left")],
-        "object_epochs": [Interval(Integral, 1, None, closed="left")],
+        "object_n_rows": [Interval(Integral, 1, None, closed="left")],
+        "object_n_columns": [Interval(Integral, 1, None, closed="left")],
+        "object_n_epochs": [Interval(Integral, 1, None, closed="left")],
         "object_weight": [Interval(Real, 0, None, closed="left")],
         "C": [Interval(Real, 0, None, closed="neither")],
         "random_state": ["random_state"],
+        **{
+            old: [Interval(Integral, 1, None, closed="left"), Hidden(StrOptions({DEPRECATED}))]
+            for old, _ in _RENAMED
+        },
     }
 
     def __init__(
@@ -209,27 +223,33 @@ class ActorObjectClassifier(ClassifierMixin, BaseEstimator):
         *,
         layout="msr_action3d",
         hands=("left_hand", "right_hand"),
-        object_rows=8,
-        object_columns=8,
-        object_epochs=10,
+        object_n_rows=8,
+        object_n_columns=8,
+        object_n_epochs=10,
         object_weight=1.0,
         C=1.0,
         random_state=None,
+        object_rows=DEPRECATED,
+        object_columns=DEPRECATED,
+        object_epochs=DEPRECATED,
     ):
         self.actor = actor
         self.layout = layout
         self.hands = hands
-        self.object_rows = object_rows
-        self.object_columns = object_columns
-        self.object_epochs = object_epochs
+        self.object_n_rows = object_n_rows
+        self.object_n_columns = object_n_columns
+        self.object_n_epochs = object_n_epochs
         self.object_weight = object_weight
         self.C = C
         self.random_state = random_state
+        self.object_rows = object_rows
+        self.object_columns = object_columns
+        self.object_epochs = object_epochs
 
     def _search_space(self):
         return {
-            "object_rows": Int(4, 12),
-            "object_columns": Int(4, 12),
+            "object_n_rows": Int(4, 12),
+            "object_n_columns": Int(4, 12),
             "object_weight": Float(0.1, 10.0, log=True),
             "C": Float(1e-2, 1e2, log=True),
         }
@@ -300,12 +320,16 @@ class ActorObjectClassifier(ClassifierMixin, BaseEstimator):
 
     def _fit_descriptors(self, candidates, seed):
         self.relation_scaler_ = StandardScaler().fit(candidates.relations.frames)
+        n_rows, n_columns, n_epochs = (
+            renamed_parameter(type(self).__name__, old, getattr(self, old), new, getattr(self, new))
+            for old, new in _RENAMED
+        )
         self.object_map_ = SOMTransformer(
-            self.object_rows,
-            self.object_columns,
+            n_rows,
+            n_columns,
             algorithm="batch",
             init="pca",
-            n_epochs=self.object_epochs,
+            n_epochs=n_epochs,
             output="activation",
             random_state=seed,
         ).fit(self.relation_scaler_.transform(candidates.relations.frames))

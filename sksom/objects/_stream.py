@@ -31,7 +31,7 @@ class ActorObjectStream:
     >>> from sksom.pipelines import make_svm_baseline
     >>> X, Y = make_object_actions(n_subjects=2, n_repetitions=2, random_state=0,
     ...                            return_X_y=True)
-    >>> clf = ActorObjectClassifier(make_svm_baseline(), object_rows=4, object_columns=4,
+    >>> clf = ActorObjectClassifier(make_svm_baseline(), object_n_rows=4, object_n_columns=4,
     ...                             random_state=0).fit(X, Y)
     >>> stream = ActorObjectStream(clf)
     >>> skeleton, objects = X[0]

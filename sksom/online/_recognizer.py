@@ -5,6 +5,7 @@ from numbers import Integral, Real
 import numpy as np
 
 from ..utils import MAX_FEATURE_MAGNITUDE
+from ..utils._deprecation import DEPRECATED, renamed_parameter
 from ._frontend import CausalFrontEnd, forward_fill_lost, key_mask, single_threaded
 from ._segmenter import LabelSegmenter
 
@@ -134,13 +135,15 @@ class OnlineActionRecognizer:
     min_segment_length : int, default=5
         Frames a new label must persist before it opens a segment (the
         shortest segment emitted).
-    smoothing : int, default=1
+    probability_window : int, default=1
         Key activations over which the class probabilities are averaged
         before the prediction (1: none).
     min_confidence : float, default=0.0
         Predictions less confident than this count as "no label".
     unknown_label : object, default=-1
         Label shown where no action is recognised.
+    smoothing : int
+        Deprecated: use ``probability_window``; removed in 0.2.
 
     Attributes
     ----------
@@ -158,8 +161,8 @@ class OnlineActionRecognizer:
     >>> from sksom.pipelines import make_action_pipeline
     >>> data = make_skeleton_actions(n_subjects=2, n_repetitions=1, actions=[1, 14],
     ...                              random_state=0)
-    >>> pipe = make_action_pipeline(variant="ordered", first_shape=(6, 6), second_shape=(4, 4),
-    ...                             random_state=0)
+    >>> pipe = make_action_pipeline(variant="ordered", first_n_rows=6, first_n_columns=6,
+    ...                             second_n_rows=4, second_n_columns=4, random_state=0)
     >>> pipe = pipe.fit(data.sequences, data.target)
     >>> recognizer = OnlineActionRecognizer(pipe, window=10)
     >>> stream = make_action_stream(data.sequences, data.target, random_state=0)
@@ -175,15 +178,19 @@ class OnlineActionRecognizer:
         window=10,
         context=40,
         min_segment_length=5,
-        smoothing=1,
+        probability_window=1,
         min_confidence=0.0,
         unknown_label=-1,
+        smoothing=DEPRECATED,
     ):
         self.pipeline = pipeline
         self.window = check_int("window", window, 1)
         self.context = check_int("context", context, 1)
         self.min_segment_length = check_int("min_segment_length", min_segment_length, 1)
-        self.smoothing = check_int("smoothing", smoothing, 1)
+        probability_window = renamed_parameter(
+            type(self).__name__, "smoothing", smoothing, "probability_window", probability_window
+        )
+        self.probability_window = check_int("probability_window", probability_window, 1)
         if not isinstance(min_confidence, Real) or not 0.0 <= min_confidence <= 1.0:
             raise ValueError(f"min_confidence must be in [0, 1], got {min_confidence!r}.")
         self.min_confidence = float(min_confidence)
@@ -201,7 +208,7 @@ class OnlineActionRecognizer:
             "window": self.window,
             "context": self.context,
             "min_segment_length": self.min_segment_length,
-            "smoothing": self.smoothing,
+            "probability_window": self.probability_window,
             "min_confidence": self.min_confidence,
             "unknown_label": self.unknown_label,
         }
@@ -217,7 +224,7 @@ class OnlineActionRecognizer:
         self._held = None  # last good frame, held over lost tracking
         self._last_output = None
         self._keys = None  # last window - 1 key activations
-        self._proba = np.empty((0, len(self.classes_)))  # last smoothing - 1 predictions
+        self._proba = np.empty((0, len(self.classes_)))  # last probability_window - 1 predictions
         self._unknown = len(self._labels) - 1
         self._code, self._confidence = self._unknown, 0.0
         self._segmenter.reset()
@@ -364,18 +371,20 @@ class OnlineActionRecognizer:
         return state
 
     def _smoothed(self, proba):
-        """Mean probabilities over the last ``smoothing`` keys, and the rows to keep.
+        """Mean probabilities over the last ``probability_window`` keys, and the rows to keep.
 
         The padding with NaN rows makes every key's mean the same computation
         whichever call of :meth:`update_many` it falls in.
         """
-        if self.smoothing == 1:
+        if self.probability_window == 1:
             return proba, self._proba
         extended = np.concatenate([self._proba, proba])
-        padded = np.concatenate([np.full((self.smoothing - 1, proba.shape[1]), np.nan), extended])
-        windows = np.lib.stride_tricks.sliding_window_view(padded, self.smoothing, axis=0)
+        padded = np.concatenate(
+            [np.full((self.probability_window - 1, proba.shape[1]), np.nan), extended]
+        )
+        windows = np.lib.stride_tricks.sliding_window_view(padded, self.probability_window, axis=0)
         means = np.nanmean(windows[len(self._proba) :], axis=-1)
-        return means, extended[max(0, len(extended) - self.smoothing + 1) :]
+        return means, extended[max(0, len(extended) - self.probability_window + 1) :]
 
     def _segmenter_codes(self, codes, confidences):
         doubtful = confidences < self.min_confidence

@@ -49,8 +49,8 @@ def segment(recognizer, stream, *, return_shown=False):
     >>> from sksom.pipelines import make_action_pipeline
     >>> data = make_skeleton_actions(n_subjects=2, n_repetitions=1, actions=[1, 14],
     ...                              random_state=0)
-    >>> pipe = make_action_pipeline(variant="ordered", first_shape=(6, 6), second_shape=(4, 4),
-    ...                             random_state=0)
+    >>> pipe = make_action_pipeline(variant="ordered", first_n_rows=6, first_n_columns=6,
+    ...                             second_n_rows=4, second_n_columns=4, random_state=0)
     >>> recognizer = OnlineActionRecognizer(pipe.fit(data.sequences, data.target), window=10)
     >>> stream = make_action_stream(data.sequences, data.target, random_state=0)
     >>> labels, segments = segment(recognizer, stream.frames)

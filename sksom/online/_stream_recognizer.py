@@ -19,6 +19,7 @@ from ..preprocessing import (
     LostTrackingInterpolator,
     MovingPoseDescriptor,
 )
+from ..utils._deprecation import DEPRECATED, renamed_parameter
 from ._decoder import DurationViterbi
 from ._evidence import FrameNeighbours, WindowEvidence
 from ._frontend import CausalFrontEnd, forward_fill_lost, single_threaded
@@ -51,7 +52,14 @@ def _runs(codes):
 
 
 def make_stream_front_end(
-    kind="map", *, layout="msr_action3d", first_shape=(25, 25), n_components=20, random_state=None
+    kind="map",
+    *,
+    layout="msr_action3d",
+    first_n_rows=25,
+    first_n_columns=25,
+    n_components=20,
+    random_state=None,
+    first_shape=DEPRECATED,
 ):
     """The front ends measured for the stream heads.
 
@@ -67,6 +75,22 @@ def make_stream_front_end(
     does not change when the offline defaults of
     :func:`~sksom.pipelines.make_action_pipeline` do. Fitted without labels.
 
+    Parameters
+    ----------
+    kind : {"map", "moving_pose"}, default="map"
+        Which front end, see above.
+    layout : str or SkeletonLayout, default="msr_action3d"
+        Layout of the skeletons (given to the first step; the later ones
+        read it from the frames).
+    first_n_rows, first_n_columns : int, default=25
+        Grid size of the SOM of postures (step ``first``, ``kind="map"``).
+    n_components : int, default=20
+        Principal components of its prototypes (step ``project``).
+    random_state : int, RandomState instance or None, default=None
+        Seeds the map and the projection.
+    first_shape : tuple of int
+        Deprecated: use ``first_n_rows`` and ``first_n_columns``; removed in 0.2.
+
     Returns
     -------
     pipeline : sklearn.pipeline.Pipeline
@@ -74,8 +98,8 @@ def make_stream_front_end(
     if kind == "moving_pose":
         return Pipeline([
             ("clean", LostTrackingInterpolator(layout=layout)),
-            ("links", LinkScaler(layout=layout)),
-            ("moving_pose", MovingPoseDescriptor(layout=layout)),
+            ("links", LinkScaler(layout=None)),
+            ("moving_pose", MovingPoseDescriptor()),
             ("flatten", FrameFlattener()),
         ])  # fmt: skip
     if kind != "map":
@@ -83,7 +107,11 @@ def make_stream_front_end(
     steps = make_preprocessing(
         layout=layout, ego="thesis", per_sequence=True, dynamics=(0, 1, 2), standardize=False
     )
-    n_rows, n_columns = first_shape
+    shape = renamed_parameter(
+        "make_stream_front_end", "first_shape", first_shape,
+        "first_n_rows and first_n_columns", (first_n_rows, first_n_columns),
+    )  # fmt: skip
+    n_rows, n_columns = shape
     first = SOMTransformer(n_rows, n_columns, algorithm="batch", n_epochs=10, init="pca",
                            output="prototype", random_state=random_state)  # fmt: skip
     projection = FrameWise(PCA(n_components=n_components, random_state=random_state))
@@ -199,7 +227,7 @@ class StreamRecognizer(BaseEstimator):
     ...                              random_state=0)
     >>> train = data.subject <= 2
     >>> X = [s for s, keep in zip(data.sequences, train) if keep]
-    >>> front_end = make_stream_front_end(first_shape=(6, 6), random_state=0).fit(X)
+    >>> front_end = make_stream_front_end(first_n_rows=6, first_n_columns=6, random_state=0).fit(X)
     >>> recognizer = StreamRecognizer(front_end, random_state=0).fit(X, data.target[train])
     >>> test = [s for s, keep in zip(data.sequences, train) if not keep]
     >>> stream = make_action_stream(test, data.target[~train], idle="realistic",

@@ -99,8 +99,8 @@ def fit_on_windows(pipeline, X, y, *, window=10, context=40, min_keys=5, stride=
     >>> from sksom.pipelines import make_action_pipeline
     >>> data = make_skeleton_actions(n_subjects=2, n_repetitions=1, actions=[1, 14],
     ...                              random_state=0)
-    >>> pipe = make_action_pipeline(variant="ordered", first_shape=(6, 6), second_shape=(4, 4),
-    ...                             random_state=0)
+    >>> pipe = make_action_pipeline(variant="ordered", first_n_rows=6, first_n_columns=6,
+    ...                             second_n_rows=4, second_n_columns=4, random_state=0)
     >>> pipe = pipe.fit(data.sequences, data.target)
     >>> windowed = fit_on_windows(pipe, data.sequences, data.target, window=10)
     >>> [name for name, _ in windowed.steps] == [name for name, _ in pipe.steps]

@@ -9,6 +9,7 @@ from ..features import TemporalPyramid
 from ..hierarchy import MapLabelClassifier, OrderedVectorEncoder
 from ..maps import GrowingGridTransformer, SOMTransformer
 from ..preprocessing import FrameWise
+from ..utils._deprecation import DEPRECATED, renamed_parameter
 from ._preprocessing import make_preprocessing
 
 __all__ = ["ENCODINGS", "MAP_KINDS", "VARIANTS", "make_action_pipeline"]
@@ -22,13 +23,14 @@ VARIANTS = ("pyramid", "ordered", "thesis")
 # Defaults of every variant, chosen inside the training subjects (benchmarks/select_defaults.py).
 _VARIANT_DEFAULTS = {
     "pyramid": {
-        "first_shape": (30, 30), "levels": 3, "activation_contrast": 4.0,
+        "first_n_rows": 30, "first_n_columns": 30, "levels": 3, "activation_contrast": 4.0,
         "labelling": "softmax", "C": 10.0, "dynamics": "moving_pose",
     },
     "ordered": {
-        "second": "som", "encoding": "prototype", "first_shape": (25, 25),
-        "second_shape": (30, 30), "second_epochs": 20, "n_components": 20, "length": 20,
-        "labelling": "delta", "C": 10.0, "dynamics": (0, 1, 2),
+        "second": "som", "encoding": "prototype", "first_n_rows": 25, "first_n_columns": 25,
+        "second_n_rows": 30, "second_n_columns": 30, "second_n_epochs": 20,
+        "n_components": 20, "length": 20, "labelling": "delta", "C": 10.0,
+        "dynamics": (0, 1, 2),
     },
 }  # fmt: skip
 _VARIANT_DEFAULTS["thesis"] = {
@@ -38,27 +40,38 @@ _VARIANT_DEFAULTS["thesis"] = {
 }
 
 
-def _check_grid_shape(name, shape):
-    """``(n_rows, n_columns)`` of positive ints, or a ValueError naming the parameter."""
+def _check_grid_size(step, options):
+    """``(n_rows, n_columns)`` of a map from the options, or a ValueError naming the option."""
+    size = []
+    for dimension in ("n_rows", "n_columns"):
+        name, value = f"{step}_{dimension}", options[f"{step}_{dimension}"]
+        if not isinstance(value, numbers.Integral) or isinstance(value, bool) or value < 1:
+            raise ValueError(f"{name} must be a positive int; got {value!r}.")
+        size.append(int(value))
+    return tuple(size)
+
+
+def _renamed_shape(step, shape, given):
+    """The deprecated ``<step>_shape=(rows, columns)`` as the options that replace it."""
+    shape = renamed_parameter(
+        "make_action_pipeline", f"{step}_shape", shape, f"{step}_n_rows and {step}_n_columns", None
+    )
+    if shape is None:
+        return
     try:
-        n_rows, n_columns = shape
-        valid = all(isinstance(n, numbers.Integral) and not isinstance(n, bool) and n >= 1
-                    for n in (n_rows, n_columns))  # fmt: skip
+        given[f"{step}_n_rows"], given[f"{step}_n_columns"] = shape
     except (TypeError, ValueError):
-        valid = False
-    if not valid:
         raise ValueError(
-            f"{name} must be a pair (n_rows, n_columns) of positive ints; got {shape!r}."
-        )
-    return int(n_rows), int(n_columns)
+            f"{step}_shape must be a pair (n_rows, n_columns) of positive ints; got {shape!r}."
+        ) from None
 
 
-def _make_map(kind, shape, output, n_epochs, random_state, **activation):
+def _make_map(kind, size, output, n_epochs, random_state, **activation):
     if kind not in MAP_KINDS:
         raise ValueError(f"Unknown map kind {kind!r}; choose one of {', '.join(MAP_KINDS)}.")
-    n_rows, n_columns = shape
+    n_rows, n_columns = size
     if kind == "growing_grid":
-        # The grid grows to its own shape; the given one only bounds its number of units.
+        # The grid grows to its own shape; the given size only bounds its number of units.
         # A tenth of Fritzke's steps per unit reaches nearly the same quantisation error
         # (docs/growing_grid.md) in a tenth of the time.
         return GrowingGridTransformer(
@@ -77,7 +90,7 @@ def _make_map(kind, shape, output, n_epochs, random_state, **activation):
     )
 
 
-def _first_layer(kind, shape, n_epochs, encoding, n_components, random_state):
+def _first_layer(kind, size, n_epochs, encoding, n_components, random_state):
     """The first map, and for prototypes the projection of their postures."""
     if encoding not in ENCODINGS:
         raise ValueError(f"Unknown encoding {encoding!r}; choose one of {', '.join(ENCODINGS)}.")
@@ -88,8 +101,8 @@ def _first_layer(kind, shape, n_epochs, encoding, n_components, random_state):
     if not valid_components:
         raise ValueError(f"n_components must be a positive int or 'all'; got {n_components!r}.")
     if encoding == "coordinates":
-        return [("first", _make_map(kind, shape, "coordinates", n_epochs, random_state))]
-    steps = [("first", _make_map(kind, shape, "prototype", n_epochs, random_state))]
+        return [("first", _make_map(kind, size, "coordinates", n_epochs, random_state))]
+    steps = [("first", _make_map(kind, size, "prototype", n_epochs, random_state))]
     if n_components != "all":
         pca = PCA(n_components=n_components, random_state=random_state)
         steps.append(("project", FrameWise(pca)))
@@ -102,10 +115,12 @@ def make_action_pipeline(
     *,
     variant="pyramid",
     encoding=None,
-    first_shape=None,
-    second_shape=None,
-    first_epochs=10,
-    second_epochs=None,
+    first_n_rows=None,
+    first_n_columns=None,
+    second_n_rows=None,
+    second_n_columns=None,
+    first_n_epochs=10,
+    second_n_epochs=None,
     n_components=None,
     length=None,
     levels=None,
@@ -115,6 +130,10 @@ def make_action_pipeline(
     dynamics=None,
     standardize=False,
     random_state=None,
+    first_shape=DEPRECATED,
+    second_shape=DEPRECATED,
+    first_epochs=DEPRECATED,
+    second_epochs=DEPRECATED,
     **preprocessing,
 ):
     """The hierarchical SOM architecture for action recognition as a Pipeline.
@@ -123,7 +142,8 @@ def make_action_pipeline(
     → an encoding of every sequence's path over that map → [a second map of
     whole actions] → a labelling layer that turns it into a class. Every
     parameter of every stage stays reachable with ``set_params``
-    (``"first__n_rows"``, ``"pool__levels"``, ...), for tuning. There are three
+    (``"first__n_rows"``, ``"pool__levels"``, ...), for tuning; the step
+    names are API (``docs/index.md``, "Names"). There are three
     variants, each with its own defaults (``docs/hierarchy.md``):
 
     - ``"pyramid"`` (default): the first map's activity of every frame,
@@ -150,7 +170,7 @@ def make_action_pipeline(
     ----------
     first : {"som", "growing_grid"}, default="som"
         Kind of the first map: Kohonen's SOM, or Fritzke's growing grid
-        (which grows up to the units of the given shape).
+        (which grows up to the units of the given grid size).
     second : {"som", "growing_grid"}, default=None
         Kind of the second map (``"som"``; not for ``"pyramid"``).
     variant : {"pyramid", "ordered", "thesis"}, default="pyramid"
@@ -158,15 +178,16 @@ def make_action_pipeline(
     encoding : {"prototype", "coordinates"}, default=None
         What the ordered vectors are made of: the winners' prototypes
         (``"ordered"``) or their grid coordinates (``"thesis"``).
-    first_shape : tuple of int, default=None
-        Grid shape of the first map: (30, 30) for ``"pyramid"``, (25, 25)
-        otherwise.
-    second_shape : tuple of int, default=None
-        Grid shape of the second map, (30, 30).
-    first_epochs : int, default=10
+    first_n_rows, first_n_columns : int, default=None
+        Grid size of the first map (step ``first``): 30 × 30 for
+        ``"pyramid"``, 25 × 25 otherwise. A growing grid grows up to
+        ``n_rows * n_columns`` units.
+    second_n_rows, second_n_columns : int, default=None
+        Grid size of the second map (step ``second``), 30 × 30.
+    first_n_epochs : int, default=10
         Training epochs of the first SOM (batch training); growing grids
         follow their own growth and fine-tuning schedule.
-    second_epochs : int, default=None
+    second_n_epochs : int, default=None
         Training epochs of the second SOM, 20.
     n_components : int or "all", default=None
         Principal components of the prototypes (``encoding="prototype"``), 20;
@@ -192,6 +213,12 @@ def make_action_pipeline(
         Standardise the features of the preprocessing.
     random_state : int, RandomState instance or None, default=None
         Seeds the maps, the projection and the labelling layer.
+    first_shape, second_shape : tuple of int
+        Deprecated: use ``first_n_rows`` and ``first_n_columns`` (and
+        ``second_...``); removed in 0.2.
+    first_epochs, second_epochs : int
+        Deprecated: use ``first_n_epochs`` and ``second_n_epochs``; removed
+        in 0.2.
     **preprocessing
         Other options of :func:`make_preprocessing` (``joints``, ``n_joints``,
         ``ego``, ...); ``"pyramid"`` sets ``ego=None`` unless given.
@@ -213,19 +240,30 @@ def make_action_pipeline(
     """
     if variant not in VARIANTS:
         raise ValueError(f"Unknown variant {variant!r}; choose one of {', '.join(VARIANTS)}.")
+    owner = "make_action_pipeline"
+    first_n_epochs = renamed_parameter(
+        owner, "first_epochs", first_epochs, "first_n_epochs", first_n_epochs
+    )
+    second_n_epochs = renamed_parameter(
+        owner, "second_epochs", second_epochs, "second_n_epochs", second_n_epochs
+    )
     given = {
-        "second": second, "encoding": encoding, "first_shape": first_shape,
-        "second_shape": second_shape, "second_epochs": second_epochs, "length": length,
-        "levels": levels, "activation_contrast": activation_contrast, "labelling": labelling,
+        "second": second, "encoding": encoding, "first_n_rows": first_n_rows,
+        "first_n_columns": first_n_columns, "second_n_rows": second_n_rows,
+        "second_n_columns": second_n_columns, "length": length, "levels": levels,
+        "second_n_epochs": second_n_epochs, "activation_contrast": activation_contrast,
+        "labelling": labelling,
         "C": C, "dynamics": dynamics, "n_components": n_components,
     }  # fmt: skip
+    _renamed_shape("first", first_shape, given)
+    _renamed_shape("second", second_shape, given)
     options = _variant_options(variant, given)
     if variant == "pyramid":
         preprocessing.setdefault("ego", None)
     steps = make_preprocessing(
         dynamics=options["dynamics"], standardize=standardize, **preprocessing
     )
-    first_shape = _check_grid_shape("first_shape", options["first_shape"])
+    first_size = _check_grid_size("first", options)
     labeller = MapLabelClassifier(
         options["labelling"], learning_rate=0.02, max_iter=300, C=options["C"],
         random_state=random_state,
@@ -236,20 +274,25 @@ def make_action_pipeline(
             "activation_contrast": options["activation_contrast"],
         }
         steps += [
-            ("first", _make_map(first, first_shape, "activation", first_epochs, random_state, **contrast)),
+            ("first", _make_map(first, first_size, "activation", first_n_epochs, random_state, **contrast)),
             ("pool", TemporalPyramid(levels=options["levels"], velocity=False)),
             ("label", labeller),
         ]  # fmt: skip
         return Pipeline(steps)
-    second_shape = _check_grid_shape("second_shape", options["second_shape"])
+    second_size = _check_grid_size("second", options)
     steps += _first_layer(
-        first, first_shape, first_epochs, options["encoding"], options["n_components"], random_state
+        first,
+        first_size,
+        first_n_epochs,
+        options["encoding"],
+        options["n_components"],
+        random_state,
     )
     # A Gaussian activity of the squared distance, three map resolutions wide, gives the
     # labelling layer graded evidence from the units around the winner (an RBF network).
     activation = {"activation_distance": "squared", "activation_contrast": 1 / 3}
     second_map = _make_map(
-        options["second"], second_shape, "activation", options["second_epochs"], random_state,
+        options["second"], second_size, "activation", options["second_n_epochs"], random_state,
         **activation,
     )  # fmt: skip
     steps += [

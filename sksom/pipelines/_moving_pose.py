@@ -83,13 +83,15 @@ def make_moving_pose_baseline(
         link_scaling = layout is not None and len(get_layout(layout).bones) > 0
     steps = []
     if clean:
-        steps.append(("clean", LostTrackingInterpolator(layout=layout)))
+        steps.append(("clean", LostTrackingInterpolator(layout=None)))
     if link_scaling:
-        steps.append(("links", LinkScaler(layout=layout)))
+        steps.append(("links", LinkScaler(layout=None)))
     steps += [
         ("moving_pose", MovingPoseDescriptor(alpha=alpha, beta=beta, sigma=sigma,
-                                             normalize=normalize, layout=layout)),
+                                             normalize=normalize)),
         ("flatten", FrameFlattener()),
         ("vote", FrameVoteClassifier(n_neighbors, weighting=weighting, time_weight=time_weight)),
     ]  # fmt: skip
+    # The first step is given the layout; its output carries it to the later ones.
+    steps[0][1].set_params(layout=layout)
     return Pipeline(steps)

@@ -13,6 +13,7 @@ from ..preprocessing import (
     MovingPoseDescriptor,
 )
 from ..skeleton import get_layout
+from ..utils._deprecation import DEPRECATED, renamed_parameter
 
 __all__ = ["make_preprocessing"]
 
@@ -34,8 +35,9 @@ def make_preprocessing(
     joints=None,
     n_joints=None,
     dynamics=(0, 1, 2),
-    smoothing=None,
+    window_length=None,
     standardize=True,
+    smoothing=DEPRECATED,
 ):
     """The steps from raw skeletons to standardised feature frames.
 
@@ -85,12 +87,15 @@ def make_preprocessing(
         in every frame and weighted (Zanfir et al. 2013,
         :class:`~sksom.preprocessing.MovingPoseDescriptor`), which makes the
         three parts weigh the same whatever the units and frame rate.
-    smoothing : int, default=None
-        Savitzky-Golay window (frames): positions and derivatives then come from
-        a local polynomial fit instead of plain differences (not with
-        ``dynamics="moving_pose"``, which smooths on its own).
+    window_length : int, default=None
+        Savitzky-Golay window (frames) of the dynamics: positions and
+        derivatives then come from a local polynomial fit instead of plain
+        differences (not with ``dynamics="moving_pose"``, which smooths on its
+        own). The ``dynamics`` step's own parameter of that name.
     standardize : bool, default=True
         Standardise every feature over all training frames.
+    smoothing : int
+        Deprecated: use ``window_length``; removed in 0.2.
 
     Returns
     -------
@@ -105,6 +110,9 @@ def make_preprocessing(
     >>> [name for name, _ in make_preprocessing(layout=SkeletonLayout.generic(4))]
     ['clean', 'dynamics', 'flatten', 'scale']
     """
+    window_length = renamed_parameter(
+        "make_preprocessing", "smoothing", smoothing, "window_length", window_length
+    )
     skeleton = None if layout is None else get_layout(layout)
     # Only the first step is given the layout; its output carries it to the later steps
     # (layout=None: read it from the frames), reduced by the attention if there is one.
@@ -124,21 +132,21 @@ def make_preprocessing(
                 "layout=SkeletonLayout.generic(n_joints) or the data's own layout."
             )
         steps.append(("attention", JointSelector(layout=None, joints=joints, n_joints=n_joints)))
-    steps.append(("dynamics", _dynamics_step(dynamics, smoothing)))
-    steps[0][1].set_params(layout=skeleton)
+    steps.append(("dynamics", _dynamics_step(dynamics, window_length)))
+    steps[0][1].set_params(layout=layout)
     steps.append(("flatten", FrameFlattener()))
     if standardize:
         steps.append(("scale", FrameWise(StandardScaler())))
     return steps
 
 
-def _dynamics_step(dynamics, smoothing):
+def _dynamics_step(dynamics, window_length):
     if not isinstance(dynamics, str):
-        return DynamicsAugmenter(orders=tuple(dynamics), window_length=smoothing)
+        return DynamicsAugmenter(orders=tuple(dynamics), window_length=window_length)
     if dynamics != "moving_pose":
         raise ValueError(f"dynamics must be a tuple of orders or 'moving_pose'; got {dynamics!r}.")
-    if smoothing is not None:
+    if window_length is not None:
         raise ValueError(
-            "smoothing does not apply to dynamics='moving_pose', which smooths itself."
+            "window_length does not apply to dynamics='moving_pose', which smooths itself."
         )
     return MovingPoseDescriptor()

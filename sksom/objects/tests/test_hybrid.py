@@ -19,7 +19,7 @@ MOVING = ("push", "pull", "lift", "put down")
 
 def _small(**params):
     return ActorObjectClassifier(
-        make_svm_baseline(), object_rows=5, object_columns=5, random_state=0, **params
+        make_svm_baseline(), object_n_rows=5, object_n_columns=5, random_state=0, **params
     )
 
 
@@ -169,8 +169,9 @@ def test_a_stream_fed_frame_by_frame_agrees_with_the_prefixes(fitted, split):
 def test_the_hierarchy_as_actor_path(split):
     X_train, Y_train, X_test, Y_test = split
     clf = ActorObjectClassifier(
-        make_action_pipeline(variant="ordered", first_shape=(5, 5), second_shape=(4, 4), random_state=0),
-        object_rows=4, object_columns=4, random_state=0,
+        make_action_pipeline(variant="ordered", first_n_rows=5, first_n_columns=5,
+                             second_n_rows=4, second_n_columns=4, random_state=0),
+        object_n_rows=4, object_n_columns=4, random_state=0,
     ).fit(X_train, Y_train)  # fmt: skip
     assert [name for name, _ in clf.actor_.steps][-3:] == ["encode", "second", "label"]
     assert clf.object_score(X_test, Y_test) >= 0.9
@@ -183,7 +184,7 @@ def test_cross_val_score_across_subjects_and_tuning(data):
     )  # fmt: skip
     assert scores.shape == (1,) and 0.9 <= scores[0] <= 1.0
     space = search_space(_small(), {"actor__svm__C": None, "actor__svm__gamma": None})
-    assert {"object_rows", "object_weight", "C"} <= set(space)
+    assert {"object_n_rows", "object_weight", "C"} <= set(space)
     search = OptunaSearchCV(
         _small(), param_distributions={k: None for k in search_space(_small()) if "actor" in k},
         n_trials=2, cv=CrossSubjectSplit(train_subjects=TRAIN_SUBJECTS), storage=None,

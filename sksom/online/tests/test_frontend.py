@@ -21,7 +21,13 @@ def data():
 def _fitted(data, **options):
     X, y = data
     return make_action_pipeline(
-        variant="ordered", first_shape=(6, 6), second_shape=(5, 5), random_state=0, **options
+        variant="ordered",
+        first_n_rows=6,
+        first_n_columns=6,
+        second_n_rows=5,
+        second_n_columns=5,
+        random_state=0,
+        **options,
     ).fit(X, y)
 
 
@@ -46,7 +52,7 @@ def _defined_map_outputs(pipeline, frames, context):
 VARIANTS = {
     "default": {},
     "no ego frame": {"ego": None},
-    "smoothed dynamics": {"smoothing": 5},
+    "smoothed dynamics": {"window_length": 5},
     "ego per frame": {"per_sequence": False},
     "attention, standardised": {"joints": "arms", "standardize": True},
     "coordinates": {"encoding": "coordinates", "dynamics": (0, 1)},

@@ -6,7 +6,6 @@ from sklearn.exceptions import NotFittedError
 from sklearn.pipeline import Pipeline
 from sklearn.preprocessing import StandardScaler
 
-from sksom.datasets import make_skeleton_actions
 from sksom.online import (
     OnlineActionRecognizer,
     detection_delay,
@@ -22,22 +21,9 @@ WINDOW = 10
 
 
 @pytest.fixture(scope="module")
-def data():
-    """Three clearly different actions, little variation; subjects 1-3 train, 4 tests."""
-    bunch = make_skeleton_actions(
-        n_subjects=4,
-        n_repetitions=2,
-        actions=[1, 13, 16],
-        variation=0.3,
-        noise=0.005,
-        lost_tracking=0.0,
-        camera=False,
-        random_state=0,
-    )
-    train = bunch.subject <= 3
-    X = [s for s, keep in zip(bunch.sequences, train) if keep]
-    X_test = [s for s, keep in zip(bunch.sequences, train) if not keep]
-    return X, bunch.target[train], X_test, bunch.target[~train]
+def data(three_actions):
+    d = three_actions
+    return d.X, d.y, d.X_test, d.y_test
 
 
 @pytest.fixture(scope="module")
@@ -89,9 +75,11 @@ def test_update_frame_by_frame_equals_segment(windowed, stream):
     assert found[:-1] == recognizer.segments_[: len(found) - 1]
 
 
-@pytest.mark.parametrize("smoothing", [1, 4])
-def test_update_many_in_any_chunks_equals_frame_by_frame(windowed, stream, smoothing):
-    recognizer = OnlineActionRecognizer(windowed, window=WINDOW, smoothing=smoothing)
+@pytest.mark.parametrize("probability_window", [1, 4])
+def test_update_many_in_any_chunks_equals_frame_by_frame(windowed, stream, probability_window):
+    recognizer = OnlineActionRecognizer(
+        windowed, window=WINDOW, probability_window=probability_window
+    )
     whole = recognizer.update_many(stream.frames)
     one_by_one = _frame_by_frame(recognizer.reset(), stream.frames[:80])
     np.testing.assert_array_equal(one_by_one, whole[:80])
@@ -210,3 +198,11 @@ def test_windows_help_on_partial_actions(pipeline, windowed, data):
     parts = OnlineActionRecognizer(windowed, window=WINDOW).predict_sequences(halves)[0]
     assert np.mean(parts == y_test) >= np.mean(whole == y_test)
     assert np.mean(parts == y_test) > 1 / 3
+
+
+def test_smoothing_is_the_old_name_of_probability_window(windowed, stream):
+    with pytest.warns(FutureWarning, match="'smoothing' was renamed 'probability_window'"):
+        old = OnlineActionRecognizer(windowed, window=WINDOW, smoothing=4)
+    new = OnlineActionRecognizer(windowed, window=WINDOW, probability_window=4)
+    assert old.get_params() == new.get_params()
+    assert old.update_many(stream.frames).tolist() == new.update_many(stream.frames).tolist()

@@ -3,7 +3,6 @@ import pytest
 from sklearn.pipeline import Pipeline
 
 import sksom
-from sksom.datasets import make_skeleton_actions
 from sksom.hierarchy import MapLabelClassifier, OrderedVectorEncoder
 from sksom.maps import SOMTransformer
 from sksom.online import (
@@ -23,28 +22,15 @@ RECOGNIZERS = [*DECODERS, "neighbours"]
 
 
 @pytest.fixture(scope="module")
-def data():
-    """Three clearly different actions; subjects 1-3 train, 4 tests."""
-    bunch = make_skeleton_actions(
-        n_subjects=4,
-        n_repetitions=2,
-        actions=[1, 13, 16],
-        variation=0.3,
-        noise=0.005,
-        lost_tracking=0.0,
-        camera=False,
-        random_state=0,
-    )
-    train = bunch.subject <= 3
-    X = [s for s, keep in zip(bunch.sequences, train) if keep]
-    X_test = [s for s, keep in zip(bunch.sequences, train) if not keep]
-    return X, bunch.target[train], bunch.subject[train], X_test, bunch.target[~train]
+def data(three_actions):
+    d = three_actions
+    return d.X, d.y, d.subject, d.X_test, d.y_test
 
 
 @pytest.fixture(scope="module")
 def front_end(data):
     X, *_ = data
-    return make_stream_front_end(first_shape=(8, 8), random_state=0).fit(X)
+    return make_stream_front_end(first_n_rows=8, first_n_columns=8, random_state=0).fit(X)
 
 
 @pytest.fixture(scope="module")

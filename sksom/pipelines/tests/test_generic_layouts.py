@@ -32,7 +32,9 @@ def tracked_points():
 
 def _models(layout):
     return {
-        "hierarchy": make_action_pipeline(layout=layout, first_shape=(8, 8), random_state=0),
+        "hierarchy": make_action_pipeline(
+            layout=layout, first_n_rows=8, first_n_columns=8, random_state=0
+        ),
         "svm": make_svm_baseline(layout=layout),
         "moving pose": make_moving_pose_baseline(layout=layout),
     }

@@ -25,13 +25,19 @@ def _chance(y):
 def _small_hierarchy(**options):
     """The ordered-vector hierarchy on smaller maps: the behaviour under test, at test speed."""
     return make_action_pipeline(
-        variant="ordered", first_shape=(12, 12), second_shape=(10, 10), random_state=0, **options
+        variant="ordered",
+        first_n_rows=12,
+        first_n_columns=12,
+        second_n_rows=10,
+        second_n_columns=10,
+        random_state=0,
+        **options,
     )
 
 
 def _small_pyramid(**options):
     """The default (pyramid) hierarchy on a smaller map."""
-    return make_action_pipeline(first_shape=(12, 12), random_state=0, **options)
+    return make_action_pipeline(first_n_rows=12, first_n_columns=12, random_state=0, **options)
 
 
 def test_preprocessing_steps_follow_the_options():
@@ -162,7 +168,7 @@ def test_pyramid_learns_from_a_share_of_labels(generated):
 @pytest.mark.parametrize(
     "option",
     [
-        {"second_shape": (5, 5)},
+        {"second_n_rows": 5},
         {"second": "som"},
         {"length": 10},
         {"encoding": "coordinates"},
@@ -198,7 +204,7 @@ def test_moving_pose_dynamics_replace_the_derivatives(generated):
     # The arms alone, without the hip, carry no origin role: centred on their centroid.
     attended = Pipeline(make_preprocessing(dynamics="moving_pose", joints="arms")).fit(X)
     assert attended.named_steps["dynamics"].origin_ == "centroid"
-    with pytest.raises(ValueError, match="smoothing does not apply"):
-        make_preprocessing(dynamics="moving_pose", smoothing=5)
+    with pytest.raises(ValueError, match="window_length does not apply"):
+        make_preprocessing(dynamics="moving_pose", window_length=5)
     with pytest.raises(ValueError, match="tuple of orders or 'moving_pose'"):
         make_preprocessing(dynamics="fourier")
