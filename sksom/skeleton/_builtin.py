@@ -9,13 +9,36 @@ from ._layout import SkeletonLayout, register_layout
 __all__ = ["KINECT_V1", "KINECT_V2", "MSR_ACTION3D", "OPENNI"]
 
 
-def _limb_groups(side_joints):
-    """Groups per side plus their unions, e.g. ``left_arm`` + ``right_arm`` = ``arms``."""
-    groups = dict(side_joints)
-    for limb in ("arm", "leg"):
-        groups[f"{limb}s"] = [*side_joints[f"left_{limb}"], *side_joints[f"right_{limb}"]]
-    return groups
+def _body_groups(arm, leg, torso):
+    """The groups every built-in layout has, from one arm's and one leg's joints.
 
+    ``arm`` and ``leg`` name the joints without their side (``"elbow"``):
+    ``left_arm``, ``right_arm``, ``left_leg``, ``right_leg``, their unions
+    ``arms`` and ``legs``, the ``torso`` as given, ``hands``, ``feet`` and
+    ``extremities``; so attention by group reads the same on every layout.
+    """
+    limbs = {"arm": arm, "leg": leg}
+    groups = {
+        f"{side}_{limb}": [f"{side}_{joint}" for joint in joints]
+        for limb, joints in limbs.items()
+        for side in ("left", "right")
+    }
+    for limb in limbs:
+        groups[f"{limb}s"] = [*groups[f"left_{limb}"], *groups[f"right_{limb}"]]
+    return {
+        **groups,
+        "torso": list(torso),
+        "hands": ["left_hand", "right_hand"],
+        "feet": ["left_foot", "right_foot"],
+        "extremities": ["head", "left_hand", "right_hand", "left_foot", "right_foot"],
+    }
+
+
+# MSR-Action3D was recorded with a Kinect v1: the same limbs.
+_KINECT_V1_LIMBS = {
+    "arm": ["shoulder", "elbow", "wrist", "hand"],
+    "leg": ["hip", "knee", "ankle", "foot"],
+}
 
 # The joint tables are laid out by hand, several names a line, so the formatter skips them.
 # fmt: off
@@ -30,20 +53,10 @@ MSR_ACTION3D = SkeletonLayout(
     # Bones of the dataset's README as a tree rooted at the hip centre (joint 7).
     parents=[2, 2, 3, 6, 6, 6, None, 0, 1, 7, 8, 9, 10, 4, 5, 13, 14, 15, 16, 2],
     roles={"origin": "hip_centre"},
-    groups={
-        **_limb_groups(
-            {
-                "left_arm": ["left_shoulder", "left_elbow", "left_wrist", "left_hand"],
-                "right_arm": ["right_shoulder", "right_elbow", "right_wrist", "right_hand"],
-                "left_leg": ["left_hip", "left_knee", "left_ankle", "left_foot"],
-                "right_leg": ["right_hip", "right_knee", "right_ankle", "right_foot"],
-            }
-        ),
-        "torso": ["hip_centre", "spine", "neck", "head", "left_hip", "right_hip"],
-        "hands": ["left_hand", "right_hand"],
-        "feet": ["left_foot", "right_foot"],
-        "extremities": ["head", "left_hand", "right_hand", "left_foot", "right_foot"],
-    },
+    groups=_body_groups(
+        **_KINECT_V1_LIMBS,
+        torso=["hip_centre", "spine", "neck", "head", "left_hip", "right_hip"],
+    ),
 )
 # fmt: on
 
@@ -58,20 +71,10 @@ KINECT_V1 = SkeletonLayout(
     ],
     parents=[None, 0, 1, 2, 2, 4, 5, 6, 2, 8, 9, 10, 0, 12, 13, 14, 0, 16, 17, 18],
     roles={"origin": "hip_centre", "neck": "shoulder_centre"},
-    groups={
-        **_limb_groups(
-            {
-                "left_arm": ["left_shoulder", "left_elbow", "left_wrist", "left_hand"],
-                "right_arm": ["right_shoulder", "right_elbow", "right_wrist", "right_hand"],
-                "left_leg": ["left_hip", "left_knee", "left_ankle", "left_foot"],
-                "right_leg": ["right_hip", "right_knee", "right_ankle", "right_foot"],
-            }
-        ),
-        "torso": ["hip_centre", "spine", "shoulder_centre", "head", "left_hip", "right_hip"],
-        "hands": ["left_hand", "right_hand"],
-        "feet": ["left_foot", "right_foot"],
-        "extremities": ["head", "left_hand", "right_hand", "left_foot", "right_foot"],
-    },
+    groups=_body_groups(
+        **_KINECT_V1_LIMBS,
+        torso=["hip_centre", "spine", "shoulder_centre", "head", "left_hip", "right_hip"],
+    ),
 )
 # fmt: on
 
@@ -90,29 +93,14 @@ KINECT_V2 = SkeletonLayout(
         1, 7, 6, 11, 10,
     ],
     roles={"origin": "spine_base", "spine": "spine_mid"},
-    groups={
-        **_limb_groups(
-            {
-                "left_arm": [
-                    "left_shoulder", "left_elbow", "left_wrist", "left_hand",
-                    "left_hand_tip", "left_thumb",
-                ],
-                "right_arm": [
-                    "right_shoulder", "right_elbow", "right_wrist", "right_hand",
-                    "right_hand_tip", "right_thumb",
-                ],
-                "left_leg": ["left_hip", "left_knee", "left_ankle", "left_foot"],
-                "right_leg": ["right_hip", "right_knee", "right_ankle", "right_foot"],
-            }
-        ),
-        "torso": [
+    groups=_body_groups(
+        arm=["shoulder", "elbow", "wrist", "hand", "hand_tip", "thumb"],
+        leg=["hip", "knee", "ankle", "foot"],
+        torso=[
             "spine_base", "spine_mid", "spine_shoulder", "neck", "head", "left_hip",
             "right_hip",
         ],
-        "hands": ["left_hand", "right_hand"],
-        "feet": ["left_foot", "right_foot"],
-        "extremities": ["head", "left_hand", "right_hand", "left_foot", "right_foot"],
-    },
+    ),
 )
 # fmt: on
 
@@ -127,20 +115,11 @@ OPENNI = SkeletonLayout(
     parents=[1, 2, None, 1, 3, 4, 1, 6, 7, 2, 9, 10, 2, 12, 13],
     # NITE has no hip centre: the torso joint is its stomach and the way up.
     roles={"origin": "torso"},
-    groups={
-        **_limb_groups(
-            {
-                "left_arm": ["left_shoulder", "left_elbow", "left_hand"],
-                "right_arm": ["right_shoulder", "right_elbow", "right_hand"],
-                "left_leg": ["left_hip", "left_knee", "left_foot"],
-                "right_leg": ["right_hip", "right_knee", "right_foot"],
-            }
-        ),
-        "torso": ["torso", "neck", "head", "left_hip", "right_hip"],
-        "hands": ["left_hand", "right_hand"],
-        "feet": ["left_foot", "right_foot"],
-        "extremities": ["head", "left_hand", "right_hand", "left_foot", "right_foot"],
-    },
+    groups=_body_groups(
+        arm=["shoulder", "elbow", "hand"],
+        leg=["hip", "knee", "foot"],
+        torso=["torso", "neck", "head", "left_hip", "right_hip"],
+    ),
 )
 # fmt: on
 
