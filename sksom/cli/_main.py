@@ -133,6 +133,18 @@ def _add_output_option(parser, default):
     )
 
 
+def _add_command(commands, name, handler, help, description, *, data=None, figures=False):
+    """A subcommand: its data options (``"protocol"``: with the protocol, ``"data"``: without)
+    and ``--out`` for figures, first, then its own arguments."""
+    command = commands.add_parser(name, help=help, description=description)
+    if data is not None:
+        _add_data_options(command, protocol=data == "protocol")
+    if figures:
+        _add_output_option(command, "sksom-output")
+    command.set_defaults(handler=handler)
+    return command
+
+
 def build_parser():
     """The argument parser of the ``sksom`` command."""
     parser = OneLineParser(
@@ -141,48 +153,40 @@ def build_parser():
     parser.add_argument("--version", action="version", version=f"sksom {__version__}")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND")
 
-    demo = commands.add_parser(
-        "demo", help="the main job: train and test the hierarchy on built-in data",
-        description="Generate the built-in data, train the default SOM hierarchy on subjects "
-        "1, 3, 5, 7, 9, test it on the others, print accuracy and a confusion matrix, and write "
-        "figures of the maps and the confusion matrix.",
+    demo = _add_command(
+        commands, "demo", _cmd_demo, "the main job: train and test the hierarchy on built-in data",
+        "Generate the built-in data, train the default SOM hierarchy on subjects 1, 3, 5, 7, 9, "
+        "test it on the others, print accuracy and a confusion matrix, and write figures of the "
+        "maps and the confusion matrix.",
+        figures=True,
     )  # fmt: skip
     demo.add_argument("--n-subjects", type=positive_int, default=10, help="subjects to generate")
     demo.add_argument(
         "--seed", type=non_negative_int, default=0, help="random_state of data and models"
     )
-    _add_output_option(demo, "sksom-output")
-    demo.set_defaults(handler=_cmd_demo)
-
-    evaluate = commands.add_parser(
-        "evaluate", help="train and test the hierarchy under a protocol",
-        description="Train and test the default SOM hierarchy under an evaluation protocol; "
-        "print accuracy and a confusion matrix and write figures.",
+    _add_command(
+        commands, "evaluate", _cmd_evaluate, "train and test the hierarchy under a protocol",
+        "Train and test the default SOM hierarchy under an evaluation protocol; print accuracy "
+        "and a confusion matrix and write figures.",
+        data="protocol", figures=True,
     )  # fmt: skip
-    _add_data_options(evaluate)
-    _add_output_option(evaluate, "sksom-output")
-    evaluate.set_defaults(handler=_cmd_evaluate)
-
-    compare = commands.add_parser(
-        "compare", help="hierarchies, SVM baselines and Moving Pose side by side",
-        description="Run the SOM hierarchies, the SVM baselines and the Moving Pose baseline "
-        "(Zanfir et al. 2013) on the same splits and print "
-        "accuracy, macro-F1, fit time and predict time; write a per-class accuracy figure.",
+    _add_command(
+        commands, "compare", _cmd_compare, "hierarchies, SVM baselines and Moving Pose side by side",
+        "Run the SOM hierarchies, the SVM baselines and the Moving Pose baseline (Zanfir et al. "
+        "2013) on the same splits and print accuracy, macro-F1, fit time and predict time; write "
+        "a per-class accuracy figure.",
+        data="protocol", figures=True,
     )  # fmt: skip
-    _add_data_options(compare)
-    _add_output_option(compare, "sksom-output")
-    compare.set_defaults(handler=_cmd_compare)
-
-    tune = commands.add_parser(
-        "tune", help="tune a model with Optuna",
-        description="Search the model's parameters with Optuna under the protocol; the study "
-        "persists in --storage and resumes when run again with the same settings. The search "
+    tune = _add_command(
+        commands, "tune", _cmd_tune, "tune a model with Optuna",
+        "Search the model's parameters with Optuna under the protocol; the study persists in "
+        "--storage and resumes when run again with the same settings. The search "
         "cross-validates inside the training part (cross-subject: leave one training subject "
         "out, 5 folds; thesis: 3 folds): a hierarchy trial on MSR-Action3D fits a model of "
-        "about 20 s per fold, an SVM trial takes seconds. A line is printed after every fold and every trial (trial n of N, the best "
-        "score so far, an estimate of the time left).",
+        "about 20 s per fold, an SVM trial takes seconds. A line is printed after every fold "
+        "and every trial (trial n of N, the best score so far, an estimate of the time left).",
+        data="protocol",
     )  # fmt: skip
-    _add_data_options(tune)
     tune.add_argument("--model", choices=["hierarchy", "svm"], default="hierarchy")
     tune.add_argument("--trials", type=positive_int, default=20, help="trials to run (default: 20)")
     tune.add_argument(
@@ -191,22 +195,17 @@ def build_parser():
     tune.add_argument("--storage", default="sqlite:///sksom-studies.db",
                       help="Optuna storage URL (default: sqlite:///sksom-studies.db)")  # fmt: skip
     tune.add_argument("--study-name", default=None, help="study name (default: from the settings)")
-    tune.set_defaults(handler=_cmd_tune)
-
-    data = commands.add_parser(
-        "data", help="summarise a data set",
-        description="Load a data set and print its summary: sequences, frames, subjects, "
-        "actions, lost-tracking frames and skipped files.",
+    _add_command(
+        commands, "data", _cmd_data, "summarise a data set",
+        "Load a data set and print its summary: sequences, frames, subjects, actions, "
+        "lost-tracking frames and skipped files.",
+        data="data",
     )  # fmt: skip
-    _add_data_options(data, protocol=False)
-    data.set_defaults(handler=_cmd_data)
-
-    layouts = commands.add_parser(
-        "layouts", help="list the skeleton layouts, or show one",
-        description="List the skeleton layouts, or show one's joints, roles and groups.",
+    layouts = _add_command(
+        commands, "layouts", _cmd_layouts, "list the skeleton layouts, or show one",
+        "List the skeleton layouts, or show one's joints, roles and groups.",
     )  # fmt: skip
     layouts.add_argument("name", nargs="?", help="a layout name, e.g. msr_action3d")
-    layouts.set_defaults(handler=_cmd_layouts)
 
     add_stream_command(commands)
     return parser
