@@ -85,7 +85,7 @@ def test_predict_proba_equals_the_head_pipeline(data, labelling):
 def test_stream_front_ends_equal_public_transform_of_context_windows(data, kind, context):
     """The stream recognizer's front ends: all steps before no encoder, each a window's end."""
     X, _ = data
-    pipeline = make_stream_front_end(kind, first_shape=(5, 5), random_state=0).fit(X)
+    pipeline = make_stream_front_end(kind, first_n_rows=5, first_n_columns=5, random_state=0).fit(X)
     frames = np.concatenate(X[:2])
     front = CausalFrontEnd(pipeline, context, classifier=False)
     positions = np.arange(len(frames))
