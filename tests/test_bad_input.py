@@ -21,6 +21,7 @@ from sksom.datasets import load_msr_action3d, make_skeleton_actions, read_skelet
 from sksom.hierarchy import MapLabelClassifier
 from sksom.maps import SOMTransformer
 from sksom.pipelines import make_action_pipeline, make_svm_baseline
+from sksom.pipelines._testing import small_action_pipeline
 from sksom.preprocessing import EgoCentricTransformer, FrameWise, LinkScaler
 from sksom.skeleton import SkeletonLayout, get_layout
 from sksom.utils.discovery import all_estimators
@@ -35,10 +36,9 @@ def skeletons():
 
 
 def _small_hierarchy(**params):
-    return make_action_pipeline(
-        variant="ordered", first_n_rows=4, first_n_columns=4, second_n_rows=3, second_n_columns=3, first_n_epochs=1, second_n_epochs=1,
-        n_components=3, random_state=0, **params,
-    )  # fmt: skip
+    return small_action_pipeline(
+        4, 3, first_n_epochs=1, second_n_epochs=1, n_components=3, **params
+    )
 
 
 # -- the sequence contract, on every public sequence estimator ---------------------------
@@ -195,16 +195,8 @@ def test_short_sequences_fit_with_a_smaller_projection(skeletons):
         match=rf"allow at most {n} components; PCA keeps {n} instead "
         r"of n_components=20",
     ):
-        model = make_action_pipeline(
-            variant="ordered",
-            first_n_rows=4,
-            first_n_columns=4,
-            second_n_rows=3,
-            second_n_columns=3,
-            first_n_epochs=1,
-            second_n_epochs=1,
-            random_state=0,
-        ).fit(two_frames, y)
+        model = small_action_pipeline(4, 3, first_n_epochs=1, second_n_epochs=1)
+        model.fit(two_frames, y)
     assert model.named_steps["project"].estimator_.n_components_ == n
     assert set(model.predict(two_frames)) <= set(y)
 

@@ -6,7 +6,7 @@ from joblib import parallel_config
 from sklearn.model_selection import GroupKFold, cross_val_score
 
 from sksom.datasets import make_skeleton_actions
-from sksom.pipelines import make_action_pipeline
+from sksom.pipelines._testing import small_action_pipeline
 
 distributed = pytest.importorskip(
     "distributed", reason="the 'distributed' extra (dask[distributed]) is not installed"
@@ -15,14 +15,7 @@ distributed = pytest.importorskip(
 
 def test_hierarchy_cross_validates_under_joblibs_dask_backend():
     data = make_skeleton_actions(n_subjects=4, n_repetitions=2, random_state=0)
-    pipe = make_action_pipeline(
-        variant="ordered",
-        first_n_rows=8,
-        first_n_columns=8,
-        second_n_rows=6,
-        second_n_columns=6,
-        random_state=0,
-    )
+    pipe = small_action_pipeline(8, 6)
     pipe.set_params(label__max_iter=50)
     args = (pipe, data.sequences, data.target)
     kwargs = dict(groups=data.subject, cv=GroupKFold(2))

@@ -20,7 +20,8 @@ from sksom.hierarchy import MapLabelClassifier, OrderedVectorEncoder
 from sksom.maps import GrowingGridTransformer, SOMTransformer
 from sksom.model_selection import Int
 from sksom.objects import ActorObjectClassifier
-from sksom.pipelines import make_action_pipeline, make_svm_baseline
+from sksom.pipelines import make_svm_baseline
+from sksom.pipelines._testing import small_action_pipeline
 from sksom.preprocessing import (
     DynamicsAugmenter,
     EgoCentricTransformer,
@@ -46,10 +47,9 @@ def features(skeletons):
 
 
 def _small_hierarchy(**params):
-    return make_action_pipeline(
-        variant="ordered", first_n_rows=4, first_n_columns=4, second_n_rows=3, second_n_columns=3, first_n_epochs=1, second_n_epochs=2,
-        n_components=3, random_state=0, **params,
-    )  # fmt: skip
+    return small_action_pipeline(
+        4, 3, first_n_epochs=1, second_n_epochs=2, n_components=3, **params
+    )
 
 
 # (estimator, data it is fitted on, the methods whose results must survive the round trip)

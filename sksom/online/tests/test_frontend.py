@@ -7,7 +7,7 @@ from sklearn.pipeline import Pipeline
 from sksom.datasets import make_skeleton_actions
 from sksom.online import make_stream_front_end
 from sksom.online._frontend import CausalFrontEnd
-from sksom.pipelines import make_action_pipeline
+from sksom.pipelines._testing import small_action_pipeline
 
 
 @pytest.fixture(scope="module")
@@ -20,15 +20,7 @@ def data():
 
 def _fitted(data, **options):
     X, y = data
-    return make_action_pipeline(
-        variant="ordered",
-        first_n_rows=6,
-        first_n_columns=6,
-        second_n_rows=5,
-        second_n_columns=5,
-        random_state=0,
-        **options,
-    ).fit(X, y)
+    return small_action_pipeline(6, 5, **options).fit(X, y)
 
 
 def _split(pipeline):

@@ -9,6 +9,7 @@ from sklearn.pipeline import Pipeline
 from sksom.datasets import make_skeleton_actions
 from sksom.model_selection import CrossSubjectSplit, Int, OptunaSearchCV, search_space
 from sksom.pipelines import make_action_pipeline, make_preprocessing, make_svm_baseline
+from sksom.pipelines._testing import small_action_pipeline
 from sksom.skeleton import get_layout
 
 
@@ -24,15 +25,7 @@ def _chance(y):
 
 def _small_hierarchy(**options):
     """The ordered-vector hierarchy on smaller maps: the behaviour under test, at test speed."""
-    return make_action_pipeline(
-        variant="ordered",
-        first_n_rows=12,
-        first_n_columns=12,
-        second_n_rows=10,
-        second_n_columns=10,
-        random_state=0,
-        **options,
-    )
+    return small_action_pipeline(12, 10, **options)
 
 
 def _small_pyramid(**options):
