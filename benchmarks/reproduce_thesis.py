@@ -6,7 +6,7 @@ sets and on all 20 actions. This script runs, under that protocol and under the
 standard cross-subject protocol, with the thesis's published number beside every
 measured one (mean ± std over splits):
 
-- ``pyramid``: the default hierarchy, ``make_action_pipeline()``, plain defaults;
+- ``defaults``: the default hierarchy, ``make_action_pipeline()``, plain defaults;
 - ``ordered``: the thesis's layers (ordered vectors, second map, delta rule) with
   prototype encoding, ``variant="ordered"``, plain;
 - ``ordered+attention``: the same with per-set attention: the arm joints for set 1
@@ -43,7 +43,7 @@ PUBLISHED = {
 FEATURES = {"positions": (0,), "dynamics": (0, 1, 2)}
 THESIS_SETS = ("set1", "set2", "all")
 CROSS_SUBJECT_SETS = ("all", "AS1", "AS2", "AS3")
-VARIANTS = ("pyramid", "ordered", "ordered+attention", "thesis")
+VARIANTS = ("defaults", "ordered", "ordered+attention", "thesis")
 
 
 def _attention(subset):
@@ -54,11 +54,11 @@ def _models(subset, kinds, features, variants, random_state):
     """``{name: (pipeline, key of the published number)}`` for one action set."""
     models = {}
     for kind in kinds:
-        if "pyramid" in variants:
+        if "defaults" in variants:
             model = make_action_pipeline(first=kind, random_state=random_state)
-            models[f"{kind} pyramid (defaults)"] = (model, None)
+            models[f"{kind} hierarchy (defaults)"] = (model, None)
         for feature in features:
-            for variant in [v for v in variants if v != "pyramid"]:
+            for variant in [v for v in variants if v != "defaults"]:
                 options = _attention(subset) if variant == "ordered+attention" else {}
                 model = make_action_pipeline(
                     first=kind, second=kind, variant=variant.split("+")[0],

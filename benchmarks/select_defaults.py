@@ -9,7 +9,8 @@ and their preprocessing, as a script you can rerun on your own data:
    of MSR-Action3D's cross-subject protocol by default). The best value of every option
    is kept if it beats the default by more than one training sequence's worth
    (1 / the number of training sequences; otherwise the default stays), and the
-   combination is scored the same way. The test subjects play no part.
+   combination is scored the same way (if it scores below the best single change, that
+   change alone is kept). The test subjects play no part.
 2. **One test.** With ``--final``, the selected model is fitted on all training subjects
    and scored once on the test subjects — on all readable sequences and on the
    557-sequence list of the papers (``cvpr12=True``) — then over 5 random 5/5 subject
@@ -50,10 +51,17 @@ from sksom.model_selection import CrossSubjectSplit  # noqa: E402
 from sksom.pipelines import make_action_pipeline, make_svm_baseline  # noqa: E402
 
 # Per model: the factory, its fixed arguments, and the values tried for every option
-# (the factory's default first). A grid size is one option: rows and columns together.
+# (the factory's default first). A grid size is one option: rows and columns together;
+# an option with "__" is a parameter of a step (``set_params``).
 _FIRST = "first_n_rows=first_n_columns"
 MODELS = {
     "hierarchy": (make_action_pipeline, {}, {
+        _FIRST: [60, 50, 70],
+        "activation_contrast": [4.0, 8.0],
+        "label__alpha": [1e-3, 1e-4, 1e-2],
+        "ego": [None, "thesis"],
+    }),
+    "hierarchy-pyramid": (make_action_pipeline, {"variant": "pyramid"}, {
         _FIRST: [30, 20, 40],
         "activation_contrast": [4.0, 2.0, 8.0],
         "levels": [3, 2, 4],
@@ -78,17 +86,20 @@ MODELS = {
         "ego": [None, "thesis"],
     }),
 }  # fmt: skip
-DEFAULT_MODELS = ("hierarchy", "svm-rbf", "svm-linear")
+DEFAULT_MODELS = ("hierarchy", "hierarchy-pyramid", "svm-rbf", "svm-linear")
 N_RANDOM_SPLITS = 5
 
 
 def _with_seed(factory, fixed, params):
-    options = {}
+    options, step_params = {}, {}
     for option, value in {**fixed, **params}.items():
-        options.update(dict.fromkeys(option.split("="), value))  # "a=b": both get the value
+        if "__" in option:
+            step_params[option] = value
+        else:
+            options.update(dict.fromkeys(option.split("="), value))  # "a=b": both get the value
     if factory is make_action_pipeline:
         options.setdefault("random_state", 0)
-    return factory(**options)
+    return factory(**options).set_params(**step_params)
 
 
 class InnerScores:
@@ -118,12 +129,16 @@ class InnerScores:
 
 
 def select(name, inner, echo=print):
-    """One option at a time around the defaults; keep the best value of every option."""
+    """One option at a time around the defaults; keep the best value of every option.
+
+    The options that beat the defaults are then tried together; if together they score
+    below the best of them alone (options that interact), that one alone is kept.
+    """
     _, _, grid = MODELS[name]
     margin = 1 / len(inner.y)  # a smaller gain is one sequence, and keeps the default
     default_score = inner(name, {})
     echo(f"{name}: inner CV {default_score:.3f} with the defaults")
-    chosen, rows = {}, [(name, "defaults", "", default_score)]
+    chosen, alone, rows = {}, [], [(name, "defaults", "", default_score)]
     for option, values in grid.items():
         best_value, best_score = values[0], default_score
         for value in values[1:]:
@@ -134,10 +149,20 @@ def select(name, inner, echo=print):
                 best_value, best_score = value, score
         if best_value != values[0]:
             chosen[option] = best_value
+            alone.append((best_score, {option: best_value}))
+    if len(chosen) > 1:
+        together = inner(name, chosen)
+        rows.append((name, "together: " + _options_text(chosen), "", together))
+        best_alone, option_alone = max(alone, key=lambda pair: pair[0])
+        if together < best_alone:
+            chosen = option_alone
     if chosen:
-        rows.append((name, "selected: " + ", ".join(f"{k}={v!r}" for k, v in chosen.items()),
-                     "", inner(name, chosen)))  # fmt: skip
+        rows.append((name, "selected: " + _options_text(chosen), "", inner(name, chosen)))
     return chosen, rows
+
+
+def _options_text(options):
+    return ", ".join(f"{k}={v!r}" for k, v in options.items())
 
 
 def _subsets(data):

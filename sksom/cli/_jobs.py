@@ -40,7 +40,17 @@ def make_cv(protocol, *, n_splits=10, seed=0):
 
 
 def _models(kinds, seed):
-    models = {f"{k} hierarchy": make_action_pipeline(first=k, random_state=seed) for k in kinds}
+    models = {}
+    for kind in kinds:
+        if kind == "growing_grid":
+            # A growing grid trains every unit it inserts with steps of its own, so its fit
+            # grows with the square of its units: bounded by the default 60×60 map it takes
+            # minutes. It is compared in the pyramid variant (900 units), as measured there.
+            models[f"{kind} hierarchy (pyramid)"] = make_action_pipeline(
+                first=kind, variant="pyramid", random_state=seed
+            )
+        else:
+            models[f"{kind} hierarchy"] = make_action_pipeline(first=kind, random_state=seed)
     models["SVM (RBF)"] = make_svm_baseline(kernel="rbf")
     models["SVM (linear)"] = make_svm_baseline(kernel="linear", random_state=seed)
     models["Moving Pose (Zanfir et al. 2013)"] = make_moving_pose_baseline()
@@ -101,7 +111,7 @@ def _write_figures(data, cv, result, out, echo):
                                                                 action_names=data.action_names)),
         ("confusion_matrix.png", lambda ax: plot_confusion_matrix(result, action_names=data.action_names, ax=ax)),
     ]  # fmt: skip
-    if "second" not in fitted.named_steps:  # the default (pyramid) hierarchy has one map
+    if "second" not in fitted.named_steps:  # the likelihood and pyramid hierarchies have one map
         del figures[1]
     for name, draw in figures:
         fig, ax = plt.subplots(figsize=(8, 7), layout="constrained")

@@ -114,9 +114,9 @@ class MapLikelihoodClassifier(
         sequence_classes = np.full(batch.n_sequences, -1)
         sequence_classes[labelled] = np.searchsorted(self.classes_, y[labelled])
         frame_classes = sequence_classes[batch.sequence_index]
-        keep = frame_classes >= 0
-        counts = np.zeros((len(self.classes_), batch.flat_frames.shape[1]))
-        np.add.at(counts, frame_classes[keep], self._assignments(batch)[keep])
+        # Every class's summed assignments, as one matrix product over the frames.
+        membership = frame_classes[None, :] == np.arange(len(self.classes_))[:, None]
+        counts = membership.astype(np.float64) @ self._assignments(batch)
         counts += self.alpha
         self.unit_probabilities_ = counts / counts.sum(axis=1, keepdims=True)
         return self

@@ -6,7 +6,7 @@ from sklearn.decomposition import PCA
 from sklearn.pipeline import Pipeline
 
 from ..features import TemporalPyramid
-from ..hierarchy import MapLabelClassifier, OrderedVectorEncoder
+from ..hierarchy import MapLabelClassifier, MapLikelihoodClassifier, OrderedVectorEncoder
 from ..maps import GrowingGridTransformer, SOMTransformer
 from ..preprocessing import FrameWise
 from ..utils._deprecation import DEPRECATED, renamed_parameter
@@ -18,10 +18,14 @@ MAP_KINDS = ("som", "growing_grid")
 
 ENCODINGS = ("prototype", "coordinates")
 
-VARIANTS = ("pyramid", "ordered", "thesis")
+VARIANTS = ("likelihood", "pyramid", "ordered", "thesis")
 
 # Defaults of every variant, chosen inside the training subjects (benchmarks/select_defaults.py).
 _VARIANT_DEFAULTS = {
+    "likelihood": {
+        "first_n_rows": 60, "first_n_columns": 60, "activation_contrast": 4.0,
+        "dynamics": "moving_pose",
+    },
     "pyramid": {
         "first_n_rows": 30, "first_n_columns": 30, "levels": 3, "activation_contrast": 4.0,
         "labelling": "softmax", "C": 10.0, "dynamics": "moving_pose",
@@ -113,7 +117,7 @@ def make_action_pipeline(
     first="som",
     second=None,
     *,
-    variant="pyramid",
+    variant="likelihood",
     encoding=None,
     first_n_rows=None,
     first_n_columns=None,
@@ -142,16 +146,20 @@ def make_action_pipeline(
     → an encoding of every sequence's path over that map → [a second map of
     whole actions] → a labelling layer that turns it into a class. Every
     parameter of every stage stays reachable with ``set_params``
-    (``"first__n_rows"``, ``"pool__levels"``, ...), for tuning; the step
-    names are API (``docs/index.md``, "Names"). There are three
+    (``"first__n_rows"``, ``"label__alpha"``, ...), for tuning; the step
+    names are API (``docs/index.md``, "Names"). There are four
     variants, each with its own defaults (``docs/hierarchy.md``):
 
-    - ``"pyramid"`` (default): the first map's activity of every frame,
-      sharpened around the winner (``activation_contrast``), averaged over a
+    - ``"likelihood"`` (default): the first map's activity of every frame,
+      sharpened around the winner (``activation_contrast``), labelled frame
+      by frame: every class is a distribution over the map's units, and a
+      sequence gets the class under which its frames' activity is most likely
+      (:class:`~sksom.hierarchy.MapLikelihoodClassifier`). Frames are Moving
+      Pose descriptors (``dynamics="moving_pose"``) without an ego frame.
+    - ``"pyramid"``: the same first map, its activity averaged over a
       temporal pyramid of ``levels`` (the whole sequence, its halves, its
       quarters, ...: :class:`~sksom.features.TemporalPyramid`), labelled by a
-      softmax network (``MapLabelClassifier("softmax")``). Frames are Moving
-      Pose descriptors (``dynamics="moving_pose"``) without an ego frame.
+      softmax network (``MapLabelClassifier("softmax")``).
     - ``"ordered"``: Gharaee's layers — ordered vectors of the first map's key
       activations (:class:`~sksom.hierarchy.OrderedVectorEncoder`) → a second
       map, whose activity a delta-rule network labels — with the winners
@@ -172,15 +180,15 @@ def make_action_pipeline(
         Kind of the first map: Kohonen's SOM, or Fritzke's growing grid
         (which grows up to the units of the given grid size).
     second : {"som", "growing_grid"}, default=None
-        Kind of the second map (``"som"``; not for ``"pyramid"``).
-    variant : {"pyramid", "ordered", "thesis"}, default="pyramid"
+        Kind of the second map (``"som"``; for ``"ordered"`` and ``"thesis"``).
+    variant : {"likelihood", "pyramid", "ordered", "thesis"}, default="likelihood"
         Architecture above the first map, see above.
     encoding : {"prototype", "coordinates"}, default=None
         What the ordered vectors are made of: the winners' prototypes
         (``"ordered"``) or their grid coordinates (``"thesis"``).
     first_n_rows, first_n_columns : int, default=None
-        Grid size of the first map (step ``first``): 30 × 30 for
-        ``"pyramid"``, 25 × 25 otherwise. A growing grid grows up to
+        Grid size of the first map (step ``first``): 60 × 60 for
+        ``"likelihood"``, 30 × 30 for ``"pyramid"``, 25 × 25 otherwise. A growing grid grows up to
         ``n_rows * n_columns`` units.
     second_n_rows, second_n_columns : int, default=None
         Grid size of the second map (step ``second``), 30 × 30.
@@ -197,18 +205,19 @@ def make_action_pipeline(
     levels : int, default=None
         Levels of the temporal pyramid (``"pyramid"``), 3.
     activation_contrast : float, default=None
-        Exponent of the first map's max-normalised activity (``"pyramid"``),
-        4: a frame excites its winner and, less and less, the units whose
-        weights are nearly as close.
+        Exponent of the first map's max-normalised activity (``"likelihood"``
+        and ``"pyramid"``), 4: a frame excites its winner and, less and less,
+        the units whose weights are nearly as close.
     labelling : {"delta", "vote", "softmax"}, default=None
-        Rule of the labelling layer (:class:`MapLabelClassifier`):
-        ``"softmax"`` for ``"pyramid"``, ``"delta"`` otherwise.
+        Rule of the labelling layer of the pooled and ordered variants
+        (:class:`MapLabelClassifier`): ``"softmax"`` for ``"pyramid"``,
+        ``"delta"`` for ``"ordered"`` and ``"thesis"``.
     C : float, default=None
         Inverse L2 penalty of the softmax labelling layer, 10.
     dynamics : tuple of int or "moving_pose", default=None
         Frame features of the preprocessing: ``"moving_pose"`` for
-        ``"pyramid"``, positions, velocities and accelerations ``(0, 1, 2)``
-        otherwise.
+        ``"likelihood"`` and ``"pyramid"``, positions, velocities and
+        accelerations ``(0, 1, 2)`` otherwise.
     standardize : bool, default=False
         Standardise the features of the preprocessing.
     random_state : int, RandomState instance or None, default=None
@@ -221,7 +230,8 @@ def make_action_pipeline(
         in 0.2.
     **preprocessing
         Other options of :func:`make_preprocessing` (``joints``, ``n_joints``,
-        ``ego``, ...); ``"pyramid"`` sets ``ego=None`` unless given.
+        ``ego``, ...); ``"likelihood"`` and ``"pyramid"`` set ``ego=None``
+        unless given.
 
     Returns
     -------
@@ -232,7 +242,9 @@ def make_action_pipeline(
     >>> from sksom.pipelines import make_action_pipeline
     >>> pipe = make_action_pipeline(random_state=0)
     >>> [name for name, _ in pipe.steps]
-    ['clean', 'links', 'dynamics', 'flatten', 'first', 'pool', 'label']
+    ['clean', 'links', 'dynamics', 'flatten', 'first', 'label']
+    >>> [name for name, _ in make_action_pipeline(variant="pyramid").steps][-3:]
+    ['first', 'pool', 'label']
     >>> [name for name, _ in make_action_pipeline(variant="ordered").steps][-5:]
     ['first', 'project', 'encode', 'second', 'label']
     >>> [name for name, _ in make_action_pipeline(variant="thesis").steps][-4:]
@@ -258,26 +270,33 @@ def make_action_pipeline(
     _renamed_shape("first", first_shape, given)
     _renamed_shape("second", second_shape, given)
     options = _variant_options(variant, given)
-    if variant == "pyramid":
+    activity = variant in ("likelihood", "pyramid")  # labelled from every frame's activity
+    if activity:
         preprocessing.setdefault("ego", None)
     steps = make_preprocessing(
         dynamics=options["dynamics"], standardize=standardize, **preprocessing
     )
     first_size = _check_grid_size("first", options)
+    if activity:
+        # Every frame excites its winner and, less and less, the units nearly as close.
+        contrast = {
+            "activation_normalize": True,
+            "activation_contrast": options["activation_contrast"],
+        }
+        steps.append(
+            ("first", _make_map(first, first_size, "activation", first_n_epochs, random_state, **contrast))
+        )  # fmt: skip
+    if variant == "likelihood":
+        return Pipeline([*steps, ("label", MapLikelihoodClassifier())])
     labeller = MapLabelClassifier(
         options["labelling"], learning_rate=0.02, max_iter=300, C=options["C"],
         random_state=random_state,
     )  # fmt: skip
     if variant == "pyramid":
-        contrast = {
-            "activation_normalize": True,
-            "activation_contrast": options["activation_contrast"],
-        }
         steps += [
-            ("first", _make_map(first, first_size, "activation", first_n_epochs, random_state, **contrast)),
             ("pool", TemporalPyramid(levels=options["levels"], velocity=False)),
             ("label", labeller),
-        ]  # fmt: skip
+        ]
         return Pipeline(steps)
     second_size = _check_grid_size("second", options)
     steps += _first_layer(

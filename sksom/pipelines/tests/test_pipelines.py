@@ -28,9 +28,16 @@ def _small_hierarchy(**options):
     return small_action_pipeline(12, 10, **options)
 
 
-def _small_pyramid(**options):
-    """The default (pyramid) hierarchy on a smaller map."""
+def _small_default(**options):
+    """The default (likelihood) hierarchy on a smaller map."""
     return make_action_pipeline(first_n_rows=12, first_n_columns=12, random_state=0, **options)
+
+
+def _small_pyramid(**options):
+    """The pyramid hierarchy on a smaller map."""
+    return make_action_pipeline(
+        variant="pyramid", first_n_rows=12, first_n_columns=12, random_state=0, **options
+    )
 
 
 def test_preprocessing_steps_follow_the_options():
@@ -139,22 +146,33 @@ def test_the_hierarchy_tunes_over_the_space_its_stages_describe(generated):
     assert 6 <= search.best_estimator_.named_steps["first"].n_rows <= 10
 
 
-def test_default_pyramid_recognises_unseen_subjects_well_above_chance(generated):
+@pytest.mark.parametrize(
+    ("make", "top"),
+    [(_small_default, ["first", "label"]), (_small_pyramid, ["first", "pool", "label"])],
+)
+def test_frame_activity_variants_recognise_unseen_subjects_well_above_chance(generated, make, top):
     X, y, subjects = generated
-    pipe = _small_pyramid()
-    assert [name for name, _ in pipe.steps][-3:] == ["first", "pool", "label"]
+    pipe = make()
+    assert [name for name, _ in pipe.steps][-len(top) :] == top
     assert "ego" not in pipe.named_steps
     assert type(pipe.named_steps["dynamics"]).__name__ == "MovingPoseDescriptor"
+    assert pipe.named_steps["first"].output == "activation"
     scores = cross_val_score(
         pipe, X, y, groups=subjects, cv=CrossSubjectSplit(train_subjects=(1, 3))
     )
     assert scores.mean() > 3 * _chance(y)
 
 
-def test_pyramid_learns_from_a_share_of_labels(generated):
+def test_default_labels_every_frames_activity():
+    label = make_action_pipeline().named_steps["label"]
+    assert type(label).__name__ == "MapLikelihoodClassifier"
+
+
+@pytest.mark.parametrize("make", [_small_default, _small_pyramid])
+def test_frame_activity_variants_learn_from_a_share_of_labels(generated, make):
     X, y, _ = generated
     y_partly = np.where(np.random.default_rng(0).uniform(size=len(y)) < 0.3, -1, y)
-    pipe = _small_pyramid().fit(X, y_partly)
+    pipe = make().fit(X, y_partly)
     assert set(pipe.classes_) == set(np.unique(y))
 
 
@@ -168,8 +186,16 @@ def test_pyramid_learns_from_a_share_of_labels(generated):
         {"n_components": 5},
     ],
 )
-def test_pyramid_refuses_the_options_of_other_variants(option):
+def test_frame_activity_variants_refuse_the_options_of_other_variants(option):
+    with pytest.raises(ValueError, match="variant='likelihood' has no"):
+        make_action_pipeline(**option)
     with pytest.raises(ValueError, match="variant='pyramid' has no"):
+        make_action_pipeline(variant="pyramid", **option)
+
+
+@pytest.mark.parametrize("option", [{"levels": 2}, {"C": 1.0}, {"labelling": "softmax"}])
+def test_likelihood_variant_refuses_the_pyramid_options(option):
+    with pytest.raises(ValueError, match="variant='likelihood' has no"):
         make_action_pipeline(**option)
 
 
