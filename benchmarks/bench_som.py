@@ -156,22 +156,29 @@ def numpy_winners(X, weights):
     return distances.argmin(axis=1)
 
 
+def time_row(what, seconds, peer_seconds, target):
+    """A row of times: ours, the peer's, and how many times faster ours is."""
+    return (what, seconds, peer_seconds, peer_seconds / seconds, target)
+
+
+def error_row(what, error, peer_error, target):
+    """A row of map errors: ours, the peer's, and ours relative to the peer's."""
+    return (what, error, peer_error, error / peer_error, target)
+
+
 def batch_rows(X, runs, peer_time, peer_qe, peer_te):
     rows = []
     for n_epochs, sigma_final in BATCH_RUNS:
         batch, seconds = fastest(runs, lambda: batch_map(X, n_epochs, sigma_final))
         qe, te = batch.quantization_error(X), batch.topographic_error(X)
         rows += [
-            (
+            time_row(
                 f"batch, {n_epochs} epochs, sigma_final={sigma_final}, vs MiniSom online (s)",
-                seconds,
-                peer_time,
-                peer_time / seconds,
-                ">= 20x",
+                seconds, peer_time, ">= 20x",
             ),
-            ("  quantization error: batch vs MiniSom online", qe, peer_qe, qe / peer_qe, "<= 1.00"),
-            ("  topographic error: batch vs MiniSom online", te, peer_te, te / peer_te, "(info)"),
-        ]
+            error_row("  quantization error: batch vs MiniSom online", qe, peer_qe, "<= 1.00"),
+            error_row("  topographic error: batch vs MiniSom online", te, peer_te, "(info)"),
+        ]  # fmt: skip
     return rows
 
 
@@ -190,12 +197,8 @@ def compare(X, n_epochs, runs, label):
     qe, te = ours.quantization_error(X), ours.topographic_error(X)
     peer_qe, peer_te = peer.quantization_error(X), peer.topographic_error(X)
     rows = [
-        (
-            f"online training, {n_updates:,} updates (s)",
-            our_time,
-            peer_time,
-            peer_time / our_time,
-            ">= 5x MiniSom",
+        time_row(
+            f"online training, {n_updates:,} updates (s)", our_time, peer_time, ">= 5x MiniSom"
         ),
         (
             "  updates per second",
@@ -205,22 +208,15 @@ def compare(X, n_epochs, runs, label):
             "",
         ),
         *batch_rows(X, runs, peer_time, peer_qe, peer_te),
-        (
+        time_row(
             "transform to winner index vs NumPy dist+argmin (s)",
             transform_time,
             numpy_time,
-            numpy_time / transform_time,
             ">= 0.50",
         ),
-        (
-            "transform to activations (n x 900) (s)",
-            activation_time,
-            numpy_time,
-            numpy_time / activation_time,
-            "(info)",
-        ),
-        ("quantization error, online, equal settings", qe, peer_qe, qe / peer_qe, "<= 1.05"),
-        ("topographic error, online, equal settings", te, peer_te, te / peer_te, "<= 1.05"),
+        time_row("transform to activations (n x 900) (s)", activation_time, numpy_time, "(info)"),
+        error_row("quantization error, online, equal settings", qe, peer_qe, "<= 1.05"),
+        error_row("topographic error, online, equal settings", te, peer_te, "<= 1.05"),
     ]
     return [(label, *row) for row in rows]
 

@@ -8,7 +8,7 @@ once and never see the container the user chose.
 
 import numpy as np
 from sklearn.base import BaseEstimator, TransformerMixin, _fit_context
-from sklearn.utils.validation import check_is_fitted, validate_data
+from sklearn.utils.validation import _check_feature_names_in, check_is_fitted, validate_data
 
 from .skeleton import get_layout
 from .utils import (
@@ -367,13 +367,35 @@ class PerFrameMixin:
 class BaseSequenceEncoder(_BaseSequenceFitTransform):
     """Base class of transformers that turn each sequence into one fixed-length vector.
 
-    Subclasses implement ``_fit(batch, y)`` (optional) and ``_encode(batch)``,
-    which returns an array ``(n_sequences, n_features_out)``. The output is a
-    2D table whatever the input container, ready for any sklearn estimator.
+    Subclasses implement ``_fit(batch, y)`` (optional), ``_encode(batch)``,
+    which returns an array ``(n_sequences, n_features_out)``, and
+    ``_feature_names(names)``, the output names in the order of ``_encode``'s
+    columns from the names of an input frame's features. The output is a 2D
+    table whatever the input container, ready for any sklearn estimator.
     """
 
     def _output(self, batch):
         return self._encode(batch)
 
     def _encode(self, batch):
+        raise NotImplementedError
+
+    def get_feature_names_out(self, input_features=None):
+        """Names of the output features, built from those of an input frame.
+
+        Parameters
+        ----------
+        input_features : array-like of str, default=None
+            Names of the flattened input frame's features; ``x0, x1, ...`` by default.
+
+        Returns
+        -------
+        feature_names_out : ndarray of str
+            One name per output column, in the pattern the class documents.
+        """
+        check_is_fitted(self)
+        names = _check_feature_names_in(self, input_features)
+        return np.array(self._feature_names(names), dtype=object)
+
+    def _feature_names(self, names):
         raise NotImplementedError

@@ -1,5 +1,7 @@
 """Renamed parameters keep working for one release, with a FutureWarning naming the new one."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -90,3 +92,22 @@ def test_a_pipeline_built_with_old_names_fits_the_maps_it_was_asked_for():
     with pytest.warns(FutureWarning):
         pipe = make_action_pipeline(first_shape=(4, 3), first_epochs=1, random_state=0)
     assert pipe.fit(data.sequences, data.target).named_steps["first"].weights_.shape[0] == 12
+
+
+def _assert_points_at_this_file(caught):
+    assert caught, "no FutureWarning"
+    assert {Path(w.filename).resolve() for w in caught} == {Path(__file__).resolve()}
+
+
+def test_the_warning_of_a_function_points_at_the_users_call():
+    with pytest.warns(FutureWarning) as caught:
+        make_action_pipeline(first_shape=(5, 6), first_epochs=3)
+    _assert_points_at_this_file(caught)
+
+
+def test_the_warning_of_an_estimator_resolved_in_fit_points_at_the_users_call():
+    X, Y = make_object_actions(n_subjects=2, n_repetitions=1, random_state=0, return_X_y=True)
+    classifier = ActorObjectClassifier(make_svm_baseline(), object_rows=3, random_state=0)
+    with pytest.warns(FutureWarning) as caught:
+        classifier.fit(X, Y)
+    _assert_points_at_this_file(caught)

@@ -9,9 +9,10 @@ tracking.
 """
 
 from collections import namedtuple
-from numbers import Integral
+from numbers import Integral, Real
 
 import numpy as np
+from sklearn.utils._param_validation import Interval
 
 from ..utils import offsets_from_lengths
 from ._actions import ACTIONS, activity
@@ -19,6 +20,18 @@ from ._body import CHANNELS, LAYOUT, LEFT_COUNTERPART, forward_kinematics, sampl
 from ._msr import ACTION_SUBSETS
 
 MIN_FRAMES = 5
+# The parameters every generator built on this engine takes, as validate_params checks them.
+GENERATOR_CONSTRAINTS = {
+    "n_subjects": [Interval(Integral, 1, None, closed="left")],
+    "n_repetitions": [Interval(Integral, 1, None, closed="left")],
+    "frame_rate": [Interval(Real, 0, None, closed="neither")],
+    "noise": [Interval(Real, 0, None, closed="left")],
+    "lost_tracking": [Interval(Real, 0, 1, closed="both")],
+    "variation": [Interval(Real, 0, None, closed="left")],
+    "camera": ["boolean"],
+    "random_state": ["random_state"],
+    "return_X_y": ["boolean"],
+}
 _CANONICAL_CAMERA = {"yaw": 0.0, "lateral": 0.0, "floor": -1.0, "distance": 2.7}
 
 # Rest posture of every subject (degrees), before its personal offsets: arms a

@@ -1,15 +1,20 @@
 """The built-in dataset: a kinematic body performing MSR-Action3D's actions."""
 
-from numbers import Integral, Real
-
 import numpy as np
 from sklearn.utils import Bunch, check_random_state
-from sklearn.utils._param_validation import Interval, validate_params
+from sklearn.utils._param_validation import validate_params
 
 from ..utils import offsets_from_lengths
 from ._actions import ACTIONS
 from ._body import LAYOUT
-from ._engine import design, observe, perform, resolve_actions, sequence_ids
+from ._engine import (
+    GENERATOR_CONSTRAINTS,
+    design,
+    observe,
+    perform,
+    resolve_actions,
+    sequence_ids,
+)
 
 __all__ = ["make_skeleton_actions"]
 
@@ -21,18 +26,7 @@ _AMPLITUDE_SPREAD = 0.08
 
 
 @validate_params(
-    {
-        "n_subjects": [Interval(Integral, 1, None, closed="left")],
-        "n_repetitions": [Interval(Integral, 1, None, closed="left")],
-        "actions": ["array-like", str, None],
-        "frame_rate": [Interval(Real, 0, None, closed="neither")],
-        "noise": [Interval(Real, 0, None, closed="left")],
-        "lost_tracking": [Interval(Real, 0, 1, closed="both")],
-        "variation": [Interval(Real, 0, None, closed="left")],
-        "camera": ["boolean"],
-        "random_state": ["random_state"],
-        "return_X_y": ["boolean"],
-    },
+    {**GENERATOR_CONSTRAINTS, "actions": ["array-like", str, None]},
     prefer_skip_nested_validation=True,
 )
 def make_skeleton_actions(

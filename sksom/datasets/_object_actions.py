@@ -9,7 +9,15 @@ from sklearn.utils._param_validation import Interval, validate_params
 from ..utils import offsets_from_lengths
 from ._actions import ACTIONS, Action, _keyed
 from ._body import LAYOUT
-from ._engine import design, observe, perform, resolve_actions, sample_bursts, sequence_ids
+from ._engine import (
+    GENERATOR_CONSTRAINTS,
+    design,
+    observe,
+    perform,
+    resolve_actions,
+    sample_bursts,
+    sequence_ids,
+)
 
 __all__ = ["OBJECT_ACTIONS", "make_object_actions"]
 
@@ -31,50 +39,31 @@ _PLACEMENT_TRIES = 200
 _HANDS = [LAYOUT.index("left_hand"), LAYOUT.index("right_hand")]
 
 
+def _left_arm(times, elevation, flexion, lean=None):
+    """The left arm's elevation and flexion keyed at ``times`` (degrees).
+
+    ``lean``: keys of a forward lean of the hips and legs together, for the
+    actions that move an object along the table.
+    """
+    channels = {"left_arm__elevation": elevation, "left_arm__flexion": flexion}
+    if lean is not None:
+        channels.update(hip_centre__pitch=lean, legs__elevation=lean)
+    return _keyed(times, **channels)
+
+
+# name, key times, the left arm's elevation and flexion, lean, duration (s), contact phases
+_OBJECT_LIBRARY = [
+    ("reach", [0, 0.4, 0.6, 1], [0, 30, 30, 0], [0, 30, 30, 0], None, 2.4, (0.5, 0.5)),
+    ("push", [0, 0.3, 0.7, 1], [0, 30, 70, 0], [0, 30, 5, 0], [0, 0, 30, 0], 2.6, (0.3, 0.7)),
+    ("pull", [0, 0.3, 0.7, 1], [0, 70, 30, 0], [0, 5, 30, 0], [0, 30, 0, 0], 2.6, (0.3, 0.7)),
+    ("lift", [0, 0.35, 0.75, 1], [0, 30, 40, 40], [0, 30, 65, 65], None, 2.4, (0.35, 1.0)),
+    ("put down", [0, 0.25, 0.65, 1], [40, 40, 30, 0], [65, 65, 30, 0], None, 2.4, (0.0, 0.65)),
+]  # fmt: skip
+
 OBJECT_ACTIONS = {
-    "reach": Action(
-        "reach",
-        _keyed(
-            [0, 0.4, 0.6, 1],
-            left_arm__elevation=[0, 30, 30, 0], left_arm__flexion=[0, 30, 30, 0],
-        ),
-        2.4, (0.5, 0.5),
-    ),
-    "push": Action(
-        "push",
-        _keyed(
-            [0, 0.3, 0.7, 1],
-            left_arm__elevation=[0, 30, 70, 0], left_arm__flexion=[0, 30, 5, 0],
-            hip_centre__pitch=[0, 0, 30, 0], legs__elevation=[0, 0, 30, 0],
-        ),
-        2.6, (0.3, 0.7),
-    ),
-    "pull": Action(
-        "pull",
-        _keyed(
-            [0, 0.3, 0.7, 1],
-            left_arm__elevation=[0, 70, 30, 0], left_arm__flexion=[0, 5, 30, 0],
-            hip_centre__pitch=[0, 30, 0, 0], legs__elevation=[0, 30, 0, 0],
-        ),
-        2.6, (0.3, 0.7),
-    ),
-    "lift": Action(
-        "lift",
-        _keyed(
-            [0, 0.35, 0.75, 1],
-            left_arm__elevation=[0, 30, 40, 40], left_arm__flexion=[0, 30, 65, 65],
-        ),
-        2.4, (0.35, 1.0),
-    ),
-    "put down": Action(
-        "put down",
-        _keyed(
-            [0, 0.25, 0.65, 1],
-            left_arm__elevation=[40, 40, 30, 0], left_arm__flexion=[65, 65, 30, 0],
-        ),
-        2.4, (0.0, 0.65),
-    ),
-}  # fmt: skip
+    name: Action(name, _left_arm(times, elevation, flexion, lean), duration, contact)
+    for name, times, elevation, flexion, lean, duration, contact in _OBJECT_LIBRARY
+}
 """The actions on objects, by name: arm trajectory, duration (s), contact phases."""
 
 
@@ -202,20 +191,12 @@ def _sample_missing(lengths, n_objects, rng, probability):
 
 @validate_params(
     {
-        "n_subjects": [Interval(Integral, 1, None, closed="left")],
-        "n_repetitions": [Interval(Integral, 1, None, closed="left")],
+        **GENERATOR_CONSTRAINTS,
         "n_objects": [Interval(Integral, 1, None, closed="left"), tuple],
         "object_actions": ["array-like", None],
         "manner_actions": ["array-like"],
-        "frame_rate": [Interval(Real, 0, None, closed="neither")],
-        "noise": [Interval(Real, 0, None, closed="left")],
         "object_noise": [Interval(Real, 0, None, closed="left")],
-        "lost_tracking": [Interval(Real, 0, 1, closed="both")],
         "missing_objects": [Interval(Real, 0, 1, closed="both")],
-        "variation": [Interval(Real, 0, None, closed="left")],
-        "camera": ["boolean"],
-        "random_state": ["random_state"],
-        "return_X_y": ["boolean"],
     },
     prefer_skip_nested_validation=True,
 )

@@ -4,7 +4,6 @@ from numbers import Integral
 
 import numpy as np
 from sklearn.utils._param_validation import Interval
-from sklearn.utils.validation import _check_feature_names_in, check_is_fitted
 
 from ..base import BaseSequenceEncoder
 from ..utils._search_space import Int
@@ -77,30 +76,15 @@ class FourierTemporalPyramid(BaseSequenceEncoder):
         ]
         return np.concatenate(features, axis=1).astype(batch.frames.dtype, copy=False)
 
-    def get_feature_names_out(self, input_features=None):
-        """Output names ``l{level}s{segment}_f{frequency}_{input feature}``.
-
-        Parameters
-        ----------
-        input_features : array-like of str, default=None
-            Names of the flattened input frame's features; ``x0, x1, ...`` by default.
-
-        Returns
-        -------
-        feature_names_out : ndarray of str
-        """
-        check_is_fitted(self)
-        names = _check_feature_names_in(self, input_features)
-        return np.array(
-            [
-                f"l{level}s{segment}_f{k}_{name}"
-                for level in range(self.levels)
-                for segment in range(2**level)
-                for name in names
-                for k in range(self.n_coefficients)
-            ],
-            dtype=object,
-        )
+    def _feature_names(self, names):
+        """``l{level}s{segment}_f{frequency}_{input feature}``."""
+        return [
+            f"l{level}s{segment}_f{k}_{name}"
+            for level in range(self.levels)
+            for segment in range(2**level)
+            for name in names
+            for k in range(self.n_coefficients)
+        ]
 
 
 def _slot_centres(batch, n_grid):

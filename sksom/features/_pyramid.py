@@ -4,7 +4,6 @@ from numbers import Integral
 
 import numpy as np
 from sklearn.utils._param_validation import Interval
-from sklearn.utils.validation import _check_feature_names_in, check_is_fitted
 
 from ..base import BaseSequenceEncoder
 from ..utils._search_space import Int
@@ -76,31 +75,16 @@ class TemporalPyramid(BaseSequenceEncoder):
         ]
         return np.concatenate(features, axis=1).astype(batch.frames.dtype, copy=False)
 
-    def get_feature_names_out(self, input_features=None):
-        """Output names ``l{level}s{segment}_{mean|vel}_{input feature}``.
-
-        Parameters
-        ----------
-        input_features : array-like of str, default=None
-            Names of the flattened input frame's features; ``x0, x1, ...`` by default.
-
-        Returns
-        -------
-        feature_names_out : ndarray of str
-        """
-        check_is_fitted(self)
-        names = _check_feature_names_in(self, input_features)
+    def _feature_names(self, names):
+        """``l{level}s{segment}_{mean|vel}_{input feature}``."""
         statistics = ("mean", "vel") if self.velocity else ("mean",)
-        return np.array(
-            [
-                f"l{level}s{segment}_{statistic}_{name}"
-                for level in range(self.levels)
-                for segment in range(2**level)
-                for statistic in statistics
-                for name in names
-            ],
-            dtype=object,
-        )
+        return [
+            f"l{level}s{segment}_{statistic}_{name}"
+            for level in range(self.levels)
+            for segment in range(2**level)
+            for statistic in statistics
+            for name in names
+        ]
 
 
 def _segment_means(statistics, n_segments):

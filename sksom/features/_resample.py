@@ -4,7 +4,6 @@ from numbers import Integral
 
 import numpy as np
 from sklearn.utils._param_validation import Interval
-from sklearn.utils.validation import _check_feature_names_in, check_is_fitted
 
 from ..base import BaseSequenceEncoder
 from ..utils._search_space import Int
@@ -80,21 +79,6 @@ class TemporalResampler(BaseSequenceEncoder):
         resampled = resample_sequences(batch, self.n_frames)
         return resampled.reshape(batch.n_sequences, -1).astype(batch.frames.dtype, copy=False)
 
-    def get_feature_names_out(self, input_features=None):
-        """Output feature names ``t{k}_{input feature}``.
-
-        Parameters
-        ----------
-        input_features : array-like of str, default=None
-            Names of the flattened input frame's features; ``x0, x1, ...`` by
-            default.
-
-        Returns
-        -------
-        feature_names_out : ndarray of str
-        """
-        check_is_fitted(self)
-        names = _check_feature_names_in(self, input_features)
-        return np.array(
-            [f"t{k}_{name}" for k in range(self.n_frames) for name in names], dtype=object
-        )
+    def _feature_names(self, names):
+        """``t{k}_{input feature}``."""
+        return [f"t{k}_{name}" for k in range(self.n_frames) for name in names]

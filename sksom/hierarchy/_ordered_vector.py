@@ -4,7 +4,6 @@ from numbers import Integral
 
 import numpy as np
 from sklearn.utils._param_validation import Interval, StrOptions
-from sklearn.utils.validation import _check_feature_names_in, check_is_fitted
 
 from ..base import BaseSequenceEncoder
 from ..utils import SequenceBatch, offsets_from_lengths
@@ -149,20 +148,6 @@ class OrderedVectorEncoder(BaseSequenceEncoder):
         points = resample_by_arc_length(key_activations(batch), self.length_)
         return points.reshape(batch.n_sequences, -1).astype(batch.frames.dtype, copy=False)
 
-    def get_feature_names_out(self, input_features=None):
-        """Output feature names ``k{point}_{input feature}``.
-
-        Parameters
-        ----------
-        input_features : array-like of str, default=None
-            Names of a trajectory point's coordinates; ``x0, x1, ...`` by default.
-
-        Returns
-        -------
-        feature_names_out : ndarray of str
-        """
-        check_is_fitted(self)
-        names = _check_feature_names_in(self, input_features)
-        return np.array(
-            [f"k{k}_{name}" for k in range(self.length_) for name in names], dtype=object
-        )
+    def _feature_names(self, names):
+        """``k{point}_{input feature}``."""
+        return [f"k{k}_{name}" for k in range(self.length_) for name in names]

@@ -129,7 +129,35 @@ def dynamics_feature_names(names, orders):
     return np.concatenate([rename(names, order) for order in orders], axis=-1).ravel()
 
 
-class DynamicsAugmenter(SkeletonMixin, BaseSequenceTransformer):
+class DynamicsFeatureNamesMixin:
+    """``get_feature_names_out`` of steps that output a pose and its derivatives.
+
+    A subclass's ``_output_orders()`` names the derivative orders of its output
+    blocks, in their order (0: the pose itself).
+    """
+
+    def get_feature_names_out(self, input_features=None):
+        """Names of the output features, e.g. ``left_hand_x``, ``left_hand_vx``.
+
+        The velocity and acceleration of ``name_q`` are ``name_vq`` and
+        ``name_aq``; a name without ``_`` gets the prefix (``x0`` -> ``vx0``).
+
+        Parameters
+        ----------
+        input_features : array-like of str, default=None
+            Input feature names; by default from the fitted layout for skeleton
+            frames, else those seen in ``fit`` or ``x0, x1, ...``.
+
+        Returns
+        -------
+        feature_names_out : ndarray of str
+        """
+        check_is_fitted(self)
+        names = frame_feature_names(self, input_features)
+        return dynamics_feature_names(names, self._output_orders())
+
+
+class DynamicsAugmenter(DynamicsFeatureNamesMixin, SkeletonMixin, BaseSequenceTransformer):
     """Append velocities and accelerations to the positions of every frame.
 
     The thesis feeds its maps positions plus their 1st and 2nd order
@@ -290,22 +318,5 @@ class DynamicsAugmenter(SkeletonMixin, BaseSequenceTransformer):
             quantity *= frames.dtype.type(self.frame_rate**order)
         return quantity
 
-    def get_feature_names_out(self, input_features=None):
-        """Names of the output features, e.g. ``left_hand_x``, ``left_hand_vx``.
-
-        The velocity and acceleration of ``name_q`` are ``name_vq`` and
-        ``name_aq``; a name without ``_`` gets the prefix (``x0`` -> ``vx0``).
-
-        Parameters
-        ----------
-        input_features : array-like of str, default=None
-            Input feature names; by default from the fitted layout for skeleton
-            frames, else those seen in ``fit`` or ``x0, x1, ...``.
-
-        Returns
-        -------
-        feature_names_out : ndarray of str
-        """
-        check_is_fitted(self)
-        names = frame_feature_names(self, input_features)
-        return dynamics_feature_names(names, self._checked_orders())
+    def _output_orders(self):
+        return self._checked_orders()

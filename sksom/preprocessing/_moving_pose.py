@@ -4,11 +4,10 @@ from numbers import Integral, Real
 
 import numpy as np
 from sklearn.utils._param_validation import Interval
-from sklearn.utils.validation import check_is_fitted
 
 from ..base import BaseSequenceTransformer, SkeletonMixin
-from ._common import LAYOUT_CONSTRAINT, frame_feature_names
-from ._dynamics import dynamics_feature_names, sequence_derivative
+from ._common import LAYOUT_CONSTRAINT
+from ._dynamics import DynamicsFeatureNamesMixin, sequence_derivative
 
 __all__ = ["MovingPoseDescriptor", "gaussian_smooth_sequences"]
 
@@ -74,7 +73,7 @@ def _unit_frames(values, norms, floor):
     return values * scale.reshape(-1, *(1,) * (values.ndim - 1))
 
 
-class MovingPoseDescriptor(SkeletonMixin, BaseSequenceTransformer):
+class MovingPoseDescriptor(DynamicsFeatureNamesMixin, SkeletonMixin, BaseSequenceTransformer):
     """The moving pose of Zanfir, Leordeanu and Sminchisescu (ICCV 2013).
 
     Each frame becomes ``[P, alpha * dP, beta * d2P]``: the pose ``P``
@@ -232,19 +231,6 @@ class MovingPoseDescriptor(SkeletonMixin, BaseSequenceTransformer):
             return frames - frames.mean(axis=1, keepdims=True)
         return frames - frames[:, [self.origin_]]
 
-    def get_feature_names_out(self, input_features=None):
-        """Names of the output features: ``name``, ``name`` velocity, ``name`` acceleration.
-
-        Parameters
-        ----------
-        input_features : array-like of str, default=None
-            Input feature names; by default from the fitted layout for skeleton
-            frames, else those seen in ``fit`` or ``x0, x1, ...``.
-
-        Returns
-        -------
-        feature_names_out : ndarray of str
-        """
-        check_is_fitted(self)
-        names = frame_feature_names(self, input_features)
-        return dynamics_feature_names(names, (0, 1, 2))
+    def _output_orders(self):
+        # The pose, its velocity and its acceleration, as _transform concatenates them.
+        return (0, 1, 2)

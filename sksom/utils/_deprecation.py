@@ -7,7 +7,9 @@ a function takes the old name as a keyword defaulting to :data:`DEPRECATED`
 and resolves it the same way.
 """
 
+import sys
 import warnings
+from pathlib import Path
 
 __all__ = ["DEPRECATED", "REMOVED_IN", "renamed_parameter"]
 
@@ -18,12 +20,38 @@ REMOVED_IN = "0.2"
 """The release in which the old names go."""
 
 
+_PACKAGE = Path(__file__).resolve().parents[1]
+
+
+def _is_library_frame(frame):
+    """Whether a frame runs sksom's own code, or the fit wrapper sklearn puts around it."""
+    path = Path(frame.f_code.co_filename).resolve()
+    in_sksom = path.is_relative_to(_PACKAGE) and "tests" not in path.relative_to(_PACKAGE).parts
+    fit_wrapper = frame.f_code.co_name == "wrapper" and frame.f_globals.get("__name__") == (
+        "sklearn.base"
+    )
+    return in_sksom or fit_wrapper
+
+
+def _user_stack_level():
+    """``stacklevel`` that points a warning raised by :func:`_warn` at the user's call.
+
+    An old name reaches :func:`_warn` through different depths of sksom (a function's
+    helper, an estimator's ``fit`` under sklearn's ``_fit_context``), so no fixed level
+    names the line of the user's code that passed it.
+    """
+    frame, level = sys._getframe(1), 1  # _warn's frame, the level warnings.warn calls 1
+    while frame.f_back is not None and _is_library_frame(frame):
+        frame, level = frame.f_back, level + 1
+    return level
+
+
 def _warn(owner, old, new):
     warnings.warn(
         f"{owner}: {old!r} was renamed {new!r} in sksom 0.1 and will be removed in "
         f"{REMOVED_IN}; use {new} instead.",
         FutureWarning,
-        stacklevel=4,
+        stacklevel=_user_stack_level(),
     )
 
 

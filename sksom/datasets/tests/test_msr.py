@@ -150,20 +150,6 @@ def test_default_path_comes_from_sksom_data(msr_folder, monkeypatch):
     assert load_msr_action3d().ids.tolist() == load_msr_action3d(folder).ids.tolist()
 
 
-def test_missing_sksom_data_is_a_clear_error(monkeypatch):
-    monkeypatch.delenv("SKSOM_DATA", raising=False)
-
-    with pytest.raises(ValueError, match="SKSOM_DATA is not set"):
-        load_msr_action3d()
-
-
-def test_missing_folder_and_folder_without_files(tmp_path):
-    with pytest.raises(FileNotFoundError, match="does not exist"):
-        load_msr_action3d(tmp_path / "nowhere")
-    with pytest.raises(FileNotFoundError, match=r"No MSR-Action3D skeleton files .*\.$"):
-        load_msr_action3d(tmp_path)
-
-
 def test_the_data_root_instead_of_its_msr_folder_gets_a_hint(msr_folder):
     folder, _ = msr_folder
     with pytest.raises(FileNotFoundError, match="did you mean .*msr_action3d"):

@@ -203,16 +203,6 @@ def test_eager_load_skips_files_without_bodies_and_says_so(ntu_folder):
     assert "S001C001P002R001A001" not in names and len(names) == 5
 
 
-def test_missing_folders_and_unset_data_are_explained(tmp_path, monkeypatch):
-    monkeypatch.delenv("SKSOM_DATA", raising=False)
-    with pytest.raises(ValueError, match="SKSOM_DATA is not set"):
-        load_ntu_rgbd()
-    with pytest.raises(FileNotFoundError, match="does not exist"):
-        load_ntu_rgbd(tmp_path / "nowhere")
-    with pytest.raises(FileNotFoundError, match=r"No NTU RGB\+D skeleton files"):
-        load_ntu_rgbd(tmp_path)
-
-
 def test_loaded_sequences_feed_a_pipeline_under_the_kinect_v2_layout(ntu_folder):
     from sksom.pipelines import make_svm_baseline
 

@@ -25,8 +25,17 @@ def _random_sequences(lengths, frame_shape, seed=0):
     return [rng.normal(size=(t, *frame_shape)) for t in lengths]
 
 
-@settings(max_examples=40, deadline=None)
-@given(lengths=lengths_strategy, frame_shape=frame_shapes)
+def _on_random_shapes(max_examples):
+    """Run a hypothesis test on ``max_examples`` drawn ``lengths`` and ``frame_shape``."""
+
+    def decorate(test):
+        drawn = given(lengths=lengths_strategy, frame_shape=frame_shapes)(test)
+        return settings(max_examples=max_examples, deadline=None)(drawn)
+
+    return decorate
+
+
+@_on_random_shapes(40)
 def test_pack_unpack_round_trip(lengths, frame_shape):
     seqs = _random_sequences(lengths, frame_shape)
     frames, offsets = pack_sequences(seqs)
@@ -36,8 +45,7 @@ def test_pack_unpack_round_trip(lengths, frame_shape):
         np.testing.assert_array_equal(original, back)
 
 
-@settings(max_examples=40, deadline=None)
-@given(lengths=lengths_strategy, frame_shape=frame_shapes)
+@_on_random_shapes(40)
 def test_pad_unpad_round_trip(lengths, frame_shape):
     seqs = _random_sequences(lengths, frame_shape)
     padded = pad_sequences(seqs)
@@ -46,8 +54,7 @@ def test_pad_unpad_round_trip(lengths, frame_shape):
         np.testing.assert_array_equal(original, back)
 
 
-@settings(max_examples=30, deadline=None)
-@given(lengths=lengths_strategy, frame_shape=frame_shapes)
+@_on_random_shapes(30)
 def test_list_and_padded_input_give_the_same_batch(lengths, frame_shape):
     seqs = _random_sequences(lengths, frame_shape)
     from_list = as_sequence_batch(seqs)
