@@ -25,8 +25,14 @@ _PACKAGE = Path(__file__).resolve().parents[1]
 
 def _is_library_frame(frame):
     """Whether a frame runs sksom's own code, or the fit wrapper sklearn puts around it."""
-    path = Path(frame.f_code.co_filename).resolve()
-    in_sksom = path.is_relative_to(_PACKAGE) and "tests" not in path.relative_to(_PACKAGE).parts
+    filename = frame.f_code.co_filename
+    # "<stdin>", "<doctest ...>": the user's code, whatever the working directory.
+    path = None if filename.startswith("<") else Path(filename).resolve()
+    in_sksom = (
+        path is not None
+        and path.is_relative_to(_PACKAGE)
+        and "tests" not in path.relative_to(_PACKAGE).parts
+    )
     fit_wrapper = frame.f_code.co_name == "wrapper" and frame.f_globals.get("__name__") == (
         "sklearn.base"
     )
