@@ -65,6 +65,12 @@ QUICK_INSTANCES = {
     "FrameVoteClassifier": lambda c: [c(), c(3, weighting="uniform", time_weight=1.0)],
     "JointSelector": lambda c: [c(), c(n_joints=5), c(joints="arms")],
     "OptunaSearchCV": lambda c: [c(LogisticRegression(), n_trials=2, cv=2, storage=None)],
+    "SequencePipeline": lambda c: [
+        c([("first", sksom.maps.SOMTransformer(3, 4, n_epochs=2, algorithm="batch",
+                                               random_state=0)),
+           ("pool", sksom.features.TemporalPyramid(levels=2)),
+           ("label", sksom.hierarchy.MapLabelClassifier("softmax"))], chunk_frames=7),
+    ],
 }  # fmt: skip
 
 
@@ -131,8 +137,19 @@ _STREAM_RECOGNIZER_CHECKS = (
 )  # fmt: skip
 
 
+_PIPELINE_FITS_ITS_STEPS = (
+    "a Pipeline fits the estimators of its `steps` parameter in place (scikit-learn marks the "
+    "same check as an expected failure of its own Pipeline)"
+)
+
+
 def _expected_failures(estimator):
     name = type(estimator).__name__
+    if name == "SequencePipeline":
+        return {
+            "check_estimators_overwrite_params": _PIPELINE_FITS_ITS_STEPS,
+            "check_classifiers_classes": _UNLABELLED_MARKER,
+        }
     if name == "StreamRecognizer":
         return dict.fromkeys(_STREAM_RECOGNIZER_CHECKS, _NEEDS_ACTION_SEQUENCES)
     if getattr(estimator, "_frame_ndim", None) == 2:

@@ -3,11 +3,11 @@
 from numbers import Integral
 
 import numpy as np
+from scipy.sparse import csr_matrix
 from sklearn.utils._param_validation import Interval
 
 from ..base import BaseSequenceEncoder
 from ..utils._search_space import Int
-from ._resample import resample_sequences
 
 __all__ = ["TemporalPyramid"]
 
@@ -61,19 +61,20 @@ class TemporalPyramid(BaseSequenceEncoder):
         return {"levels": Int(1, 4)}
 
     def _encode(self, batch):
-        n_segments = 2 ** (self.levels - 1)
-        n_samples = n_segments * _SAMPLES_PER_SEGMENT + 1
-        grid = resample_sequences(batch, n_samples).reshape(batch.n_sequences, n_samples, -1)
-        # Midpoints of the grid's intervals carry the finest segments' means exactly
-        # for piecewise-linear motion; their differences are the velocities.
-        midpoints = 0.5 * (grid[:, 1:] + grid[:, :-1])
-        velocity = np.diff(grid, axis=1) * (n_samples - 1)
-        statistics = (midpoints, velocity) if self.velocity else (midpoints,)
+        n_fine = 2 ** (self.levels - 1)
+        # The finest segments' statistics are linear in the frames: one sparse
+        # matrix (a few dozen weights per sequence) times the frames, instead of
+        # resampling every feature — for a map's activity, hundreds per frame.
+        weights = _finest_segment_weights(batch, n_fine, self.velocity)
+        finest = np.asarray(weights @ batch.flat_frames)
+        finest = finest.reshape(batch.n_sequences, n_fine, -1)  # statistics side by side
+        # A coarser segment is the mean of the finest segments it covers (of equal length).
         features = [
-            _segment_means(statistics, 2**level).reshape(batch.n_sequences, -1)
+            finest.reshape(batch.n_sequences, 2**level, -1, finest.shape[-1]).mean(axis=2)
             for level in range(self.levels)
         ]
-        return np.concatenate(features, axis=1).astype(batch.frames.dtype, copy=False)
+        rows = np.concatenate([f.reshape(batch.n_sequences, -1) for f in features], axis=1)
+        return rows.astype(batch.frames.dtype, copy=False)
 
     def _feature_names(self, names):
         """``l{level}s{segment}_{mean|vel}_{input feature}``."""
@@ -87,10 +88,47 @@ class TemporalPyramid(BaseSequenceEncoder):
         ]
 
 
-def _segment_means(statistics, n_segments):
-    """Per segment, the mean of each statistic, side by side: ``(n, n_segments, k * F)``."""
-    means = [
-        values.reshape(values.shape[0], n_segments, -1, values.shape[-1]).mean(axis=2)
-        for values in statistics
-    ]
-    return np.concatenate(means, axis=2)
+def _finest_segment_weights(batch, n_fine, velocity):
+    """Sparse ``(n_sequences * n_fine * k, n_frames)`` weights of the finest statistics.
+
+    Row ``(i, s, q)``: the mean (``q = 0``) or mean velocity (``q = 1``) over the
+    finest segment ``s`` of sequence ``i`` of its linear interpolation on the
+    common grid of ``_SAMPLES_PER_SEGMENT`` intervals per segment — the mean of
+    the intervals' midpoints, and the rate of change across the segment per
+    unit of normalised time.
+    """
+    per_segment = _SAMPLES_PER_SEGMENT
+    n_samples = n_fine * per_segment + 1
+    # Weights of the grid samples in every statistic: (n_fine * k, n_samples).
+    on_grid = []
+    for segment in range(n_fine):
+        first, last = segment * per_segment, (segment + 1) * per_segment
+        mean = np.zeros(n_samples)
+        mean[first : last + 1] = 1.0 / per_segment
+        mean[[first, last]] = 0.5 / per_segment
+        on_grid.append(mean)
+        if velocity:
+            rate = np.zeros(n_samples)
+            rate[[first, last]] = np.array([-1.0, 1.0]) * (n_samples - 1) / per_segment
+            on_grid.append(rate)
+    rows, samples = np.nonzero(np.array(on_grid))
+    coefficients = np.array(on_grid)[rows, samples]
+    # Each grid sample interpolates two frames of its sequence (resample_sequences).
+    lengths = batch.lengths
+    position = np.linspace(0.0, 1.0, n_samples)[None, :] * (lengths[:, None] - 1)
+    before = np.floor(position).astype(np.int64)
+    after = np.minimum(before + 1, lengths[:, None] - 1)
+    weight = position - before
+    start = batch.offsets[:-1, None]
+    n_rows = len(on_grid)
+    row = (np.arange(batch.n_sequences)[:, None] * n_rows + rows[None, :]).ravel()
+    columns = np.concatenate(
+        [(start + before)[:, samples].ravel(), (start + after)[:, samples].ravel()]
+    )
+    values = np.concatenate([
+        (coefficients * (1.0 - weight[:, samples])).ravel(),
+        (coefficients * weight[:, samples]).ravel(),
+    ])  # fmt: skip
+    shape = (batch.n_sequences * n_rows, batch.n_frames)
+    matrix = csr_matrix((values, (np.concatenate([row, row]), columns)), shape=shape)
+    return matrix.astype(batch.frames.dtype)

@@ -31,10 +31,13 @@ def resample_sequences(batch, n_frames):
     position = np.linspace(0.0, 1.0, n_frames)[None, :] * (lengths[:, None] - 1)
     before = np.floor(position).astype(np.int64)
     after = np.minimum(before + 1, lengths[:, None] - 1)
-    weight = (position - before).reshape(*position.shape, *(1,) * len(batch.frame_shape))
-    start = batch.offsets[:-1, None]
     frames = batch.frames
-    return (1.0 - weight) * frames[start + before] + weight * frames[start + after]
+    # In the frames' dtype: float32 frames (a float32 map's activity) need no float64
+    # temporaries, which for n_units features per sample are the bulk of the memory.
+    weight = (position - before).astype(frames.dtype)
+    weight = weight.reshape(*position.shape, *(1,) * len(batch.frame_shape))
+    start = batch.offsets[:-1, None]
+    return (1 - weight) * frames[start + before] + weight * frames[start + after]
 
 
 class TemporalResampler(BaseSequenceEncoder):

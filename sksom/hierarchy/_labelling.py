@@ -11,6 +11,7 @@ from sklearn.utils._available_if import available_if
 from sklearn.utils._param_validation import Interval, StrOptions
 from sklearn.utils.multiclass import check_classification_targets
 from sklearn.utils.validation import check_is_fitted, validate_data
+from threadpoolctl import threadpool_limits
 
 from ..utils import check_targets
 from ..utils._search_space import Float, Int
@@ -244,7 +245,10 @@ class MapLabelClassifier(ClassScoresMixin, ClassifierMixin, BaseEstimator):
         self : MapLabelClassifier
         """
         check_targets(y)
-        X, y = self._labelled(*validate_data(self, X, y, reset=True, dtype=np.float64))
+        # float32 is kept: a float32 map's pooled activity, the largest array of a
+        # hierarchy's fit, gets no float64 copy.
+        X, y = validate_data(self, X, y, reset=True, dtype=[np.float64, np.float32])
+        X, y = self._labelled(X, y)
         self.classes_ = np.unique(y)
         self._rng = check_random_state(self.random_state)
         if self.method == "vote":
@@ -265,7 +269,11 @@ class MapLabelClassifier(ClassScoresMixin, ClassifierMixin, BaseEstimator):
             self.intercept_ = np.zeros(1)
             self.n_iter_ = 0
             return
-        network = LogisticRegression(C=self.C, max_iter=self.max_iter).fit(X, y)
+        # L-BFGS makes many small BLAS calls on vectors of n_classes x n_features:
+        # threaded BLAS only adds synchronisation (about 10x slower on 2 shared
+        # cores, benchmarks/scale.py), as in scikit-learn's own KMeans.
+        with threadpool_limits(limits=1, user_api="blas"):
+            network = LogisticRegression(C=self.C, max_iter=self.max_iter).fit(X, y)
         if len(self.classes_) == 2:  # sklearn keeps one row for two classes
             self.coef_ = np.vstack([-network.coef_, network.coef_]) / 2
             self.intercept_ = np.concatenate([-network.intercept_, network.intercept_]) / 2
@@ -313,6 +321,8 @@ class MapLabelClassifier(ClassScoresMixin, ClassifierMixin, BaseEstimator):
         keep = _labelled_part(y)
         if not keep.any():
             raise ValueError("All samples are unlabelled (-1); at least one label is needed.")
+        if keep.all():
+            return X, y
         return X[keep], y[keep]
 
     def _run_delta_rule(self, X, y, epochs):

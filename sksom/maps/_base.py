@@ -15,6 +15,7 @@ from sklearn.base import ClassNamePrefixFeaturesOutMixin
 from sklearn.utils import gen_batches
 from sklearn.utils._param_validation import Interval, StrOptions
 from sklearn.utils.validation import _check_feature_names_in, check_is_fitted
+from threadpoolctl import threadpool_limits
 
 from ..base import BaseSequenceTransformer, PerFrameMixin, last_frames
 from ._kernels import _MATCH_BLOCK, nearest_units, squared_distances_by_products, train_online_epoch
@@ -24,6 +25,9 @@ __all__ = ["BaseMap", "PreparedMap", "decay_schedule", "grid_coordinates"]
 # Rows of a hexagonal grid are sqrt(3)/2 apart so that all six neighbours of
 # a unit are at distance 1.
 _HEX_ROW_STEP = np.sqrt(3.0) / 2.0
+# Frames per block of the scatter matrix of init="pca": large enough for BLAS
+# to run at full speed on F x F products, a few MB of temporaries.
+_SCATTER_BLOCK = 16384
 # Grid distances are exact small numbers; the slack only absorbs rounding of
 # the hexagonal coordinates.
 _ADJACENT = 1.0 + 1e-9
@@ -273,11 +277,11 @@ class BaseMap(ClassNamePrefixFeaturesOutMixin, PerFrameMixin, BaseSequenceTransf
         batch = self._validate_sequences(X, reset=False)
         return _as_dtype(batch.flat_frames, self.weights_.dtype), batch
 
-    def _nearest(self, frames):
-        """Winner, its squared distance and the runner-up of every frame."""
+    def _nearest(self, frames, runner_up=False):
+        """Winner and its squared distance of every frame, and the runner-up if asked."""
         n = frames.shape[0]
-        first, second = np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)
-        first_d2 = np.empty(n, dtype=np.float64)
+        first, first_d2 = np.empty(n, dtype=np.int64), np.empty(n, dtype=np.float64)
+        second = np.empty(n, dtype=np.int64) if runner_up else None
         nearest_units(frames, self.weights_, first, first_d2, second)
         return first, first_d2, second
 
@@ -438,7 +442,7 @@ class BaseMap(ClassNamePrefixFeaturesOutMixin, PerFrameMixin, BaseSequenceTransf
         error : float
         """
         frames, _ = self._frames(X)
-        first, _, second = self._nearest(frames)
+        first, _, second = self._nearest(frames, runner_up=True)
         if self.n_units_ == 1:
             return 0.0
         gaps = self.unit_coordinates_[first] - self.unit_coordinates_[second]
@@ -589,9 +593,14 @@ def scatter_matrix(frames, mean):
     than a block, and a cluster no gathering of frames.
     """
     scatter = np.zeros((frames.shape[1], frames.shape[1]))
-    for rows in gen_batches(frames.shape[0], _MATCH_BLOCK):
-        centred = frames[rows] - mean
-        scatter += centred.T @ centred
+    # Blocks are centred and multiplied in the frames' dtype (float32 BLAS for
+    # float32 frames) and summed in float64. Products with a small F x F result
+    # run faster on one BLAS thread than on several (only synchronisation).
+    centre = mean.astype(frames.dtype)
+    with threadpool_limits(limits=1, user_api="blas"):
+        for rows in gen_batches(frames.shape[0], _SCATTER_BLOCK):
+            centred = frames[rows] - centre
+            scatter += centred.T @ centred
     return scatter
 
 
@@ -604,7 +613,8 @@ def pca_plane(mean, scatter, n_frames, n_rows, n_columns):
     loading positive) so that the same frames give the same grid however
     they were summed, locally or on a cluster.
     """
-    variances, vectors = np.linalg.eigh(scatter / (n_frames - 1))
+    with threadpool_limits(limits=1, user_api="blas"):  # an F x F problem
+        variances, vectors = np.linalg.eigh(scatter / (n_frames - 1))
     order = np.argsort(variances)[::-1][:2]
     spread = np.sqrt(np.maximum(variances[order], 0.0))
     components = vectors[:, order].T

@@ -16,7 +16,7 @@ import numpy as np
 from sklearn.base import clone
 from sklearn.utils.validation import check_is_fitted
 
-from ._base import _as_dtype, column_sums, pca_plane, scatter_matrix
+from ._base import column_sums, pca_plane, scatter_matrix
 from ._som import SOMTransformer, batch_statistics
 
 __all__ = ["fit_distributed", "transform_distributed"]
@@ -248,7 +248,7 @@ def _validated_frames(template, part):
     """A partition's frames as the contiguous table training uses, and what fit records."""
     estimator = clone(template)
     batch = estimator._validate_sequences(part, reset=True)
-    frames = _as_dtype(batch.flat_frames, estimator.dtype)
+    frames = estimator._training_frames(batch)
     info = {
         "n_frames": frames.shape[0],
         "frame_shape": estimator.frame_shape_in_,

@@ -60,15 +60,16 @@ def _squared_distances_to(x, weights_t, out):
 _MATCH_BLOCK = 2048
 
 
-def nearest_units(X, weights, first, first_d2, second):
-    """Best and second-best matching unit of every row of ``X``.
+def nearest_units(X, weights, first, first_d2, second=None):
+    """Best (and second-best) matching unit of every row of ``X``.
 
     Writes the winners into ``first``, their squared distances into
-    ``first_d2`` and the runners-up into ``second`` (all of length ``len(X)``).
-    Units are ranked by ``||w||² - 2 x·w`` (``||x - w||²`` without the
-    frame's own constant term), the products coming from BLAS block by
-    block — many times faster than a distance loop; the winner's squared
-    distance is then computed directly, so it carries no cancellation error.
+    ``first_d2`` and, when ``second`` is given, the runners-up into it (all
+    of length ``len(X)``). Units are ranked by ``||w||² - 2 x·w``
+    (``||x - w||²`` without the frame's own constant term), the products
+    coming from BLAS block by block — many times faster than a distance
+    loop; the winner's squared distance is then computed directly, so it
+    carries no cancellation error.
     """
     weights_t = np.ascontiguousarray(weights.T)
     unit_norms = np.einsum("uf,uf->u", weights, weights)
@@ -76,8 +77,17 @@ def nearest_units(X, weights, first, first_d2, second):
     for start in range(0, X.shape[0], _MATCH_BLOCK):
         rows = slice(start, start + _MATCH_BLOCK)
         block = X[rows]
-        np.matmul(block, weights_t, out=products[: block.shape[0]])
-        _two_best(block, weights, products, unit_norms, first[rows], first_d2[rows], second[rows])
+        scores = products[: block.shape[0]]
+        np.matmul(block, weights_t, out=scores)
+        if second is None:
+            # The winner alone (training): numpy's vectorised argmin of the scores.
+            scores *= -2
+            scores += unit_norms
+            first[rows] = np.argmin(scores, axis=1)
+            gaps = block - weights[first[rows]]
+            first_d2[rows] = np.einsum("nf,nf->n", gaps, gaps)
+        else:
+            _two_best(block, weights, scores, unit_norms, first[rows], first_d2[rows], second[rows])
 
 
 @njit(cache=True, parallel=True)

@@ -47,6 +47,12 @@ class SOMTransformer(BaseMap):
         neighbourhood-weighted mean of the frames (no learning rate).
     n_epochs : int, default=10
         Passes over the training frames.
+    frame_stride : int, default=1
+        Train on every ``frame_stride``-th frame of each sequence (its
+        first, then every ``frame_stride`` frames): consecutive frames at
+        15–30 frames per second are nearly identical, so a stride of a few
+        frames trains on nearly the same distribution in a fraction of the
+        time (measured in ``docs/maps.md``). ``partial_fit`` uses every frame.
     learning_rate, learning_rate_final : float, default=0.5, 0.01
         Start and floor of ``alpha`` (online training only).
     sigma : float, default=None
@@ -155,6 +161,7 @@ class SOMTransformer(BaseMap):
         "topology": [StrOptions({"rectangular", "hexagonal"})],
         "algorithm": [StrOptions({"online", "batch"})],
         "n_epochs": [Interval(Integral, 1, None, closed="left")],
+        "frame_stride": [Interval(Integral, 1, None, closed="left")],
         "learning_rate": [Interval(Real, 0, 1, closed="right")],
         "learning_rate_final": [Interval(Real, 0, 1, closed="left")],
         "sigma": [Interval(Real, 0, None, closed="neither"), None],
@@ -173,6 +180,7 @@ class SOMTransformer(BaseMap):
         topology="rectangular",
         algorithm="online",
         n_epochs=10,
+        frame_stride=1,
         learning_rate=0.5,
         learning_rate_final=0.01,
         sigma=None,
@@ -195,6 +203,7 @@ class SOMTransformer(BaseMap):
         self.topology = topology
         self.algorithm = algorithm
         self.n_epochs = n_epochs
+        self.frame_stride = frame_stride
         self.learning_rate = learning_rate
         self.learning_rate_final = learning_rate_final
         self.sigma = sigma
@@ -219,7 +228,7 @@ class SOMTransformer(BaseMap):
         return space
 
     def _fit(self, batch, y):
-        X = _as_dtype(batch.flat_frames, self.dtype)
+        X = self._training_frames(batch)
         self._start(X)
         if self.algorithm == "batch":
             self._fit_batch(X)
@@ -255,6 +264,14 @@ class SOMTransformer(BaseMap):
         return self
 
     # -- training ------------------------------------------------------------
+
+    def _training_frames(self, batch):
+        """The frames ``fit`` trains on: every ``frame_stride``-th of each sequence."""
+        frames = batch.flat_frames
+        if self.frame_stride > 1:
+            position = np.arange(batch.n_frames) - np.repeat(batch.offsets[:-1], batch.lengths)
+            frames = frames[position % self.frame_stride == 0]
+        return _as_dtype(frames, self.dtype)
 
     def _start(self, X):
         self._begin(X.shape[0])
@@ -390,7 +407,7 @@ def batch_statistics(X, weights, distances=None):
         chunk = X[start : start + _BATCH_CHUNK]
         n = chunk.shape[0]
         winners, winner_d2 = np.empty(n, dtype=np.int64), np.empty(n)
-        nearest_units(chunk, weights, winners, winner_d2, np.empty(n, dtype=np.int64))
+        nearest_units(chunk, weights, winners, winner_d2)
         add_by_unit(chunk, winners, sums, counts)
         np.sqrt(winner_d2, out=winner_d2)
         if distances is not None:

@@ -3,13 +3,13 @@
 import numbers
 
 from sklearn.decomposition import PCA
-from sklearn.pipeline import Pipeline
 
 from ..features import TemporalPyramid
 from ..hierarchy import MapLabelClassifier, MapLikelihoodClassifier, OrderedVectorEncoder
 from ..maps import GrowingGridTransformer, SOMTransformer
 from ..preprocessing import FrameWise
 from ..utils._deprecation import DEPRECATED, renamed_parameter
+from ._chunked import SequencePipeline
 from ._preprocessing import make_preprocessing
 
 __all__ = ["ENCODINGS", "MAP_KINDS", "VARIANTS", "make_action_pipeline"]
@@ -70,7 +70,7 @@ def _renamed_shape(step, shape, given):
         ) from None
 
 
-def _make_map(kind, size, output, n_epochs, random_state, **activation):
+def _make_map(kind, size, output, n_epochs, random_state, **options):
     if kind not in MAP_KINDS:
         raise ValueError(f"Unknown map kind {kind!r}; choose one of {', '.join(MAP_KINDS)}.")
     n_rows, n_columns = size
@@ -80,7 +80,7 @@ def _make_map(kind, size, output, n_epochs, random_state, **activation):
         # (docs/growing_grid.md) in a tenth of the time.
         return GrowingGridTransformer(
             max_units=n_rows * n_columns, growth_steps=3, fine_tuning_steps=10,
-            output=output, random_state=random_state, **activation,
+            output=output, random_state=random_state, **options,
         )  # fmt: skip
     return SOMTransformer(
         n_rows,
@@ -90,7 +90,7 @@ def _make_map(kind, size, output, n_epochs, random_state, **activation):
         init="pca",
         output=output,
         random_state=random_state,
-        **activation,
+        **options,
     )
 
 
@@ -235,7 +235,12 @@ def make_action_pipeline(
 
     Returns
     -------
-    pipeline : sklearn.pipeline.Pipeline
+    pipeline : SequencePipeline
+        A :class:`~sklearn.pipeline.Pipeline` whose per-frame steps run chunk
+        by chunk of sequences (``chunk_frames``) when a step encodes each
+        sequence as one row (``"pyramid"``, ``"ordered"``, ``"thesis"``), so
+        that the first map's per-frame activity is never held for all frames
+        at once.
 
     Examples
     --------
@@ -279,15 +284,19 @@ def make_action_pipeline(
     first_size = _check_grid_size("first", options)
     if activity:
         # Every frame excites its winner and, less and less, the units nearly as close.
-        contrast = {
+        map_options = {
             "activation_normalize": True,
             "activation_contrast": options["activation_contrast"],
         }
+        if variant == "pyramid" and first == "som":
+            # float32 halves the memory and a third of the fit time at the accuracy of
+            # float64 (leave-one-training-subject-out within 1 point, benchmarks/scale.py).
+            map_options["dtype"] = "float32"
         steps.append(
-            ("first", _make_map(first, first_size, "activation", first_n_epochs, random_state, **contrast))
+            ("first", _make_map(first, first_size, "activation", first_n_epochs, random_state, **map_options))
         )  # fmt: skip
     if variant == "likelihood":
-        return Pipeline([*steps, ("label", MapLikelihoodClassifier())])
+        return SequencePipeline([*steps, ("label", MapLikelihoodClassifier())])
     labeller = MapLabelClassifier(
         options["labelling"], learning_rate=0.02, max_iter=300, C=options["C"],
         random_state=random_state,
@@ -297,7 +306,7 @@ def make_action_pipeline(
             ("pool", TemporalPyramid(levels=options["levels"], velocity=False)),
             ("label", labeller),
         ]
-        return Pipeline(steps)
+        return SequencePipeline(steps)
     second_size = _check_grid_size("second", options)
     steps += _first_layer(
         first,
@@ -319,7 +328,7 @@ def make_action_pipeline(
         ("second", second_map),
         ("label", labeller),
     ]
-    return Pipeline(steps)
+    return SequencePipeline(steps)
 
 
 def _variant_options(variant, given):

@@ -1,9 +1,14 @@
 """Rescaling of the skeleton's links (bones) to standard lengths."""
 
 import numpy as np
+from sklearn.utils import gen_batches
 
 from ..base import BaseSequenceTransformer, PerFrameMixin, SkeletonMixin
 from ._common import LAYOUT_CONSTRAINT, SameFeatureNamesMixin, row_norms
+
+# Frames per block of the bone-length measurement in fit (about 30 MB of bone vectors
+# for 20 joints), instead of bone vectors as large as all the frames.
+_FIT_BLOCK = 65536
 
 __all__ = ["LinkScaler"]
 
@@ -89,9 +94,11 @@ class LinkScaler(SameFeatureNamesMixin, SkeletonMixin, PerFrameMixin, BaseSequen
         layout = batch.layout
         n_bones = len(layout.bones)
         if self.lengths is None:
-            measured = row_norms(_bone_vectors(batch.frames, layout.bones))
-            counted = (measured > 0).sum(axis=0)
-            total = measured.sum(axis=0, dtype=np.float64)
+            total, counted = np.zeros(n_bones), np.zeros(n_bones, dtype=np.int64)
+            for rows in gen_batches(batch.n_frames, _FIT_BLOCK):
+                measured = row_norms(_bone_vectors(batch.frames[rows], layout.bones))
+                counted += (measured > 0).sum(axis=0)
+                total += measured.sum(axis=0, dtype=np.float64)
             self.lengths_ = np.divide(total, counted, out=np.zeros(n_bones), where=counted > 0)
         else:
             lengths = np.asarray(self.lengths, dtype=np.float64)

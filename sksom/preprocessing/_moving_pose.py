@@ -169,6 +169,10 @@ class MovingPoseDescriptor(DynamicsFeatureNamesMixin, SkeletonMixin, BaseSequenc
         self.origin = origin
         self.layout = layout
 
+    # fit resolves the origin from the layout and the frames' shape only: a
+    # SequencePipeline may fit it on a chunk of the training sequences.
+    _fit_reads_frames = False
+
     def _fit(self, batch, y):
         self.origin_ = (
             self._resolve_origin(batch.layout, batch.frame_shape)

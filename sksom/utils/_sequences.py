@@ -261,7 +261,7 @@ def carried_layout(X):
     -------
     layout : SkeletonLayout or None
     """
-    if isinstance(X, (SkeletonSequences, SkeletonArray)):
+    if isinstance(X, (SkeletonSequences, SkeletonArray, SequenceBatch)):
         return X.layout
     return None
 
@@ -297,6 +297,8 @@ def sequence_kind(X):
             f"X must be a collection of sequences: a list of arrays (n_frames, ...), a "
             f"padded array (n, T_max, ...) or a 2D table; got {type(X).__name__}."
         )
+    if isinstance(X, SequenceBatch):
+        return "list"  # already stacked: sequences one after the other
     if isinstance(X, Iterator):
         raise TypeError(
             f"X is an iterator ({type(X).__name__}); sksom reads a collection more than once "
@@ -716,8 +718,9 @@ def as_sequence_batch(
 
     Parameters
     ----------
-    X : list of array-like, ndarray of shape (n, T_max, ...) or (n, F)
-        The collection, in any form of the sequence contract.
+    X : list of array-like, ndarray of shape (n, T_max, ...) or (n, F), or SequenceBatch
+        The collection, in any form of the sequence contract, or already
+        stacked (it is checked and passed on without a copy).
     dtype : dtype or tuple of dtypes, default=(np.float64, np.float32)
         Result dtype; with a tuple the input's dtype is kept when it is one of
         them, otherwise the first is used.
@@ -756,6 +759,9 @@ def as_sequence_batch(
     ...
     ValueError: Sequence 1 has frames of shape (4,), but sequence 0 has (3,); all frames must have the same shape.
     """
+    if isinstance(X, SequenceBatch):
+        return _checked_batch(X, dtype, frame_shape, min_frames, ensure_frame_ndim,
+                              ensure_finite, max_abs, limit_reason)  # fmt: skip
     kind = sequence_kind(X)
     collected = _collect_sequences(X, kind, dtype)
     if kind == "table":
@@ -789,6 +795,16 @@ def as_sequence_batch(
         return batch
     _check_frames(collected, frame_shape, min_frames, ensure_frame_ndim)
     batch = SequenceBatch(*pack_sequences(collected), kind)
+    _check_values(batch, ensure_finite, max_abs, limit_reason)
+    return batch
+
+
+def _checked_batch(batch, dtype, frame_shape, min_frames, ensure_frame_ndim, ensure_finite,
+                   max_abs, limit_reason):  # fmt: skip
+    """A stacked batch passed on (between the steps of a pipeline), checked, not copied."""
+    frames = batch.frames.astype(_result_dtype([batch.frames], dtype), copy=False)
+    batch = SequenceBatch(frames, batch.offsets, "list", batch.layout)
+    _check_frames(batch.to_list(), frame_shape, min_frames, ensure_frame_ndim)
     _check_values(batch, ensure_finite, max_abs, limit_reason)
     return batch
 

@@ -88,7 +88,9 @@ def test_moment_pca_is_the_local_pca_plane(client):
 
 @pytest.mark.parametrize("dtype", ["float64", "float32"])
 def test_pca_fit_on_the_cluster_equals_the_local_fit(client, sequences, dtype):
-    params = {"algorithm": "batch", "init": "pca", "dtype": dtype, "random_state": 0}
+    params = {
+        "algorithm": "batch", "init": "pca", "dtype": dtype, "frame_stride": 2, "random_state": 0,
+    }  # fmt: skip
     on_cluster = fit_distributed(SOMTransformer(6, 5, **params), _parts(sequences), client=client)
     local = SOMTransformer(6, 5, **params).fit(sequences)
     rtol = 1e-10 if dtype == "float64" else 1e-4

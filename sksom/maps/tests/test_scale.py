@@ -83,3 +83,13 @@ def test_batch_statistics_of_parts_add_up_to_the_whole(monkeypatch):
     assert_allclose(sums, sum_by_unit(X, winners, 7)[0])
     assert_allclose(distances, np.linalg.norm(X - weights[winners], axis=1))
     assert distance_sum == pytest.approx(distances.sum())
+
+
+@pytest.mark.parametrize("algorithm", ["batch", "online"])
+def test_frame_stride_trains_on_every_kth_frame_of_each_sequence(sequences, algorithm):
+    params = {"algorithm": algorithm, "init": "pca", "n_epochs": 3, "random_state": 0}
+    strided = SOMTransformer(5, 4, frame_stride=3, **params).fit(sequences)
+    by_hand = SOMTransformer(5, 4, **params).fit([s[::3] for s in sequences])
+    assert_array_equal(strided.weights_, by_hand.weights_)
+    # The map is still fitted to (and answers for) every frame.
+    assert sum(len(p) for p in strided.predict(sequences)) == sum(len(s) for s in sequences)

@@ -1,0 +1,296 @@
+"""A Pipeline that runs its per-frame steps chunk by chunk of sequences."""
+
+from numbers import Integral
+
+import numpy as np
+from sklearn.pipeline import Pipeline, _final_estimator_has
+from sklearn.utils._available_if import available_if
+from sklearn.utils._param_validation import Interval
+from sklearn.utils._user_interface import _print_elapsed_time
+from sklearn.utils.validation import check_is_fitted
+
+from ..base import BaseSequenceEncoder, BaseSequenceTransformer, SequenceEstimatorMixin
+from ..utils import SequenceBatch, as_sequence_batch, sequence_kind, unpad_sequences
+
+__all__ = ["SequencePipeline"]
+
+
+class SequencePipeline(Pipeline):
+    """A :class:`~sklearn.pipeline.Pipeline` whose per-frame steps stream chunks of sequences.
+
+    The steps before the first encoder (the step that turns every sequence
+    into one row, such as :class:`~sksom.features.TemporalPyramid`) work
+    frame by frame; their outputs — for a map's activity ``n_units`` values
+    per frame — are by far the largest arrays of a hierarchy, although only
+    the encoder's per-sequence rows are needed. This pipeline runs those
+    steps on chunks of consecutive sequences of about ``chunk_frames``
+    frames and keeps only the encoder's rows, so that memory is bounded by
+    the input and the per-sequence outputs, not by frames × units. The
+    results equal those of a plain ``Pipeline`` with the same steps.
+
+    ``fit`` does the same for every step that learns nothing from the
+    frames but their shape (:class:`~sksom.preprocessing.FrameFlattener`,
+    the Moving Pose descriptor, a temporal pyramid, ...: fitted on the first
+    chunk). A step that learns from the frames (link scaling, a map) is
+    fitted on its whole input, computed chunk by chunk into one array — for
+    a map in the map's ``dtype`` — and the chunks after it start from that
+    array. Steps after the encoder get the rows as in a ``Pipeline``.
+    Without an encoder, with fit parameters or with ``memory`` it is a
+    plain ``Pipeline``. The steps, their names and ``set_params`` are those
+    of ``Pipeline``.
+
+    Parameters
+    ----------
+    steps : list of (str, estimator)
+        As for :class:`~sklearn.pipeline.Pipeline`.
+    chunk_frames : int, default=8192
+        Frames per chunk (whole sequences, at least one per chunk): for a
+        900-unit map's activity in float32 about 30 MB per chunk.
+    transform_input, memory, verbose
+        As for :class:`~sklearn.pipeline.Pipeline`.
+
+    Attributes
+    ----------
+    named_steps : Bunch
+        The steps by name, as for ``Pipeline``.
+
+    Examples
+    --------
+    >>> from sksom.datasets import make_skeleton_actions
+    >>> from sksom.pipelines import make_action_pipeline
+    >>> data = make_skeleton_actions(n_subjects=2, n_repetitions=1, random_state=0)
+    >>> pipe = make_action_pipeline(variant="pyramid", first_n_rows=6, first_n_columns=6, random_state=0)
+    >>> type(pipe).__name__, pipe.chunk_frames
+    ('SequencePipeline', 8192)
+    >>> small = pipe.set_params(chunk_frames=200).fit(data.sequences, data.target)
+    >>> small.predict(data.sequences[:3]).shape
+    (3,)
+    """
+
+    _parameter_constraints: dict = {
+        **Pipeline._parameter_constraints,
+        "chunk_frames": [Interval(Integral, 1, None, closed="left")],
+    }
+
+    def __init__(
+        self, steps, *, chunk_frames=8192, transform_input=None, memory=None, verbose=False
+    ):
+        super().__init__(steps, transform_input=transform_input, memory=memory, verbose=verbose)
+        self.chunk_frames = chunk_frames
+
+    # -- fit ---------------------------------------------------------------
+
+    def fit(self, X, y=None, **params):
+        """Fit all steps, the per-frame ones chunk by chunk of sequences.
+
+        Parameters
+        ----------
+        X : list of array-like of shape (T_i, ...), or ndarray
+            Training sequences (any form of the sequence contract).
+        y : array-like of shape (n_sequences,), default=None
+            Targets, for the steps after the encoder.
+        **params
+            Fit parameters of the steps (``step__param``); with any, the
+            pipeline fits as a plain ``Pipeline``.
+
+        Returns
+        -------
+        self : SequencePipeline
+        """
+        if not self._streams(params) or self.memory is not None:
+            return super().fit(X, y, **params)
+        self._validate_params()
+        self._validate_steps()
+        encoder = self._encoder_index()
+        fitted = []
+        for index, step in self._frame_steps():
+            with _print_elapsed_time("Pipeline", self._log_message(index)):
+                if _learns_only_shapes(step):
+                    first_chunk = _through(_first_chunk(X, self.chunk_frames), fitted)
+                    step.fit(_input_of(step, first_chunk))
+                else:
+                    # Its whole input, in the dtype it computes in; dropped once it is
+                    # fitted (later chunks start again from X: no two stacked inputs).
+                    stacked = self._stacked(X, fitted, getattr(step, "dtype", None))
+                    step.fit(_input_of(step, stacked), y)
+                    del stacked
+            fitted.append(step)
+        rows = self._rows(X, fitted)
+        for index in range(encoder + 1, len(self.steps)):
+            step = self.steps[index][1]
+            if step is None or step == "passthrough":
+                continue
+            with _print_elapsed_time("Pipeline", self._log_message(index)):
+                if index < len(self.steps) - 1:
+                    rows = step.fit_transform(rows, y)
+                else:
+                    step.fit(rows, y)
+        return self
+
+    def _stacked(self, X, steps, dtype):
+        """``steps`` applied to all of ``X``, chunk by chunk, into one SequenceBatch."""
+        if not steps:
+            return X
+        frames, offsets, start = None, [np.zeros(1, dtype=np.int64)], 0
+        for chunk in _chunks(X, self.chunk_frames):
+            part = as_sequence_batch(_through(chunk, steps), ensure_finite=False)
+            if frames is None:
+                # Per-frame steps keep the frames' count, so the first chunk sizes the whole.
+                dtype = part.frames.dtype if dtype is None else np.dtype(dtype)
+                frames = np.empty((_n_frames(X), *part.frame_shape), dtype=dtype)
+            frames[start : start + part.n_frames] = part.frames
+            offsets.append(part.offsets[1:] + start)
+            start += part.n_frames
+        return SequenceBatch(frames, np.concatenate(offsets), "list", part.layout)
+
+    # -- the per-sequence rows -----------------------------------------------
+
+    def _encoder_index(self):
+        """Position of the first step that encodes each sequence as one row, or None."""
+        for index, (_, step) in enumerate(self.steps):
+            if isinstance(step, BaseSequenceEncoder):
+                return index
+        return None
+
+    def _frame_steps(self):
+        """``(index, step)`` of the steps up to the encoder, without passthrough steps."""
+        steps = self.steps[: self._encoder_index() + 1]
+        return [(i, step) for i, (_, step) in enumerate(steps) if step not in (None, "passthrough")]
+
+    def _rows(self, X, steps):
+        """The last of ``steps`` (an encoder)'s rows of ``X``, chunk by chunk, into one array."""
+        rows, start = None, 0
+        for chunk in _chunks(X, self.chunk_frames):
+            part = _through(chunk, steps)
+            if rows is None:  # written in place: no list of parts beside the whole
+                rows = np.empty((_n_sequences(X, part), *part.shape[1:]), dtype=part.dtype)
+            rows[start : start + len(part)] = part
+            start += len(part)
+        return rows
+
+    def _after_encoder(self, X):
+        """``X`` through every step but the last: the per-frame ones chunk by chunk."""
+        check_is_fitted(self)
+        rows = self._rows(X, [step for _, step in self._frame_steps()])
+        for _, step in self.steps[self._encoder_index() + 1 : -1]:
+            if step is not None and step != "passthrough":
+                rows = step.transform(rows)
+        return rows
+
+    def _streams(self, params):
+        """Whether to stream: an encoder before the final step, and no routed parameters."""
+        encoder = self._encoder_index()
+        return encoder is not None and encoder < len(self.steps) - 1 and not params
+
+    def _final(self, method, X, params):
+        """The final estimator's ``method`` on the streamed rows (else Pipeline's own)."""
+        if not self._streams(params):
+            return getattr(super(), method)(X, **params)
+        return getattr(self.steps[-1][1], method)(self._after_encoder(X))
+
+    @available_if(_final_estimator_has("predict"))
+    def predict(self, X, **params):
+        """Predict with the final estimator; see :meth:`sklearn.pipeline.Pipeline.predict`."""
+        return self._final("predict", X, params)
+
+    @available_if(_final_estimator_has("predict_proba"))
+    def predict_proba(self, X, **params):
+        """Class probabilities; see :meth:`sklearn.pipeline.Pipeline.predict_proba`."""
+        return self._final("predict_proba", X, params)
+
+    @available_if(_final_estimator_has("decision_function"))
+    def decision_function(self, X, **params):
+        """Class scores; see :meth:`sklearn.pipeline.Pipeline.decision_function`."""
+        return self._final("decision_function", X, params)
+
+    @available_if(_final_estimator_has("score"))
+    def score(self, X, y=None, sample_weight=None, **params):
+        """Score of the final estimator; see :meth:`sklearn.pipeline.Pipeline.score`."""
+        if not self._streams(params) or sample_weight is not None:
+            return super().score(X, y, sample_weight=sample_weight, **params)
+        return self.steps[-1][1].score(self._after_encoder(X), y)
+
+
+def _learns_only_shapes(step):
+    """Whether ``fit`` learns nothing from the frames but their shape (then a chunk will do)."""
+    stateless = (BaseSequenceTransformer._fit, BaseSequenceEncoder._fit)
+    return type(step)._fit in stateless or not getattr(step, "_fit_reads_frames", True)
+
+
+def _lengths(X):
+    """Frames of every sequence of ``X`` (for a padded array, at most ``T_max``)."""
+    if isinstance(X, SequenceBatch):
+        return X.lengths
+    if sequence_kind(X) == "list":
+        return np.array([len(sequence) for sequence in X])
+    return np.full(len(X), np.shape(X)[1])
+
+
+def _n_sequences(X, first_part):
+    """Sequences of ``X``; a table (any array-like, one chunk) has its first part's rows."""
+    if isinstance(X, SequenceBatch):
+        return X.n_sequences
+    return len(first_part) if sequence_kind(X) == "table" else len(X)
+
+
+def _n_frames(X):
+    kind = "list" if isinstance(X, SequenceBatch) else sequence_kind(X)
+    if kind == "table":
+        return len(X)
+    if kind == "padded":  # without the padding
+        return sum(len(sequence) for sequence in unpad_sequences(np.asarray(X)))
+    return int(_lengths(X).sum())
+
+
+def _chunks(X, chunk_frames):
+    """Consecutive sequences of ``X`` of about ``chunk_frames`` frames, in the form of ``X``.
+
+    A 2D table (one frame a sequence, any array-like or DataFrame) is one chunk.
+    """
+    if not isinstance(X, SequenceBatch) and sequence_kind(X) == "table":
+        yield X
+        return
+    ends = np.cumsum(_lengths(X))
+    start = 0
+    while start < len(ends):
+        reached = (ends[start - 1] if start else 0) + chunk_frames
+        stop = max(start + 1, int(np.searchsorted(ends, reached, side="right")))
+        yield _sequences(X, start, stop)
+        start = stop
+
+
+def _first_chunk(X, chunk_frames):
+    return next(_chunks(X, chunk_frames))
+
+
+def _sequences(X, start, stop):
+    if isinstance(X, SequenceBatch):
+        offsets = X.offsets[start : stop + 1]
+        frames = X.frames[offsets[0] : offsets[-1]]
+        return SequenceBatch(frames, offsets - offsets[0], "list", X.layout)
+    return X[start:stop]
+
+
+def _input_of(step, data):
+    """``data`` as ``step`` takes it: sksom's steps take stacked batches as they are."""
+    if isinstance(data, SequenceBatch) and not isinstance(step, SequenceEstimatorMixin):
+        return data.to_container()
+    return data
+
+
+def _through(chunk, steps):
+    """A chunk through fitted per-frame steps: a SequenceBatch, or an encoder's rows.
+
+    The first sksom step validates the chunk; the next ones take the batch it
+    made as it is, without checking or converting it again.
+    """
+    data, checked = chunk, False
+    for step in steps:
+        if not isinstance(step, SequenceEstimatorMixin):
+            data, checked = step.transform(_input_of(step, data)), False
+            continue
+        batch = data if checked else step._validate_sequences(data, reset=False)
+        if isinstance(step, BaseSequenceEncoder):
+            return step._encode(batch)
+        data, checked = step._transform(batch), True
+    return data

@@ -1,0 +1,82 @@
+"""SequencePipeline: chunk by chunk, the same model and answers as a plain Pipeline."""
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose, assert_array_equal
+from sklearn.pipeline import Pipeline
+
+from sksom.datasets import make_skeleton_actions
+from sksom.pipelines import SequencePipeline, make_action_pipeline
+from sksom.utils import pad_sequences
+
+
+@pytest.fixture(scope="module")
+def data():
+    return make_skeleton_actions(n_subjects=3, n_repetitions=1, random_state=0)
+
+
+def _float64_model(variant="pyramid"):
+    # float64 maps: then chunks change nothing but BLAS's rounding in float64.
+    return make_action_pipeline(
+        variant=variant, first_n_rows=6, first_n_columns=6, random_state=0
+    ).set_params(first__dtype="float64")
+
+
+def _pair(variant, chunk_frames):
+    chunked = _float64_model(variant=variant).set_params(chunk_frames=chunk_frames)
+    plain = Pipeline(_float64_model(variant=variant).steps)
+    return chunked, plain
+
+
+# "ordered" in one chunk: its second map's training turns the rounding of BLAS on
+# other blocks of frames into other winner decisions, hence another (equally good) map.
+@pytest.mark.parametrize(("variant", "chunk_frames"), [("pyramid", 150), ("ordered", 10**6)])
+def test_chunked_fit_and_predict_equal_the_plain_pipeline(data, variant, chunk_frames):
+    X, y = data.sequences, data.target
+    chunked, plain = _pair(variant, chunk_frames)
+    assert isinstance(chunked, SequencePipeline) and isinstance(chunked, Pipeline)
+    chunked.fit(X, y)
+    plain.fit(X, y)
+    assert_array_equal(chunked.named_steps["first"].weights_, plain.named_steps["first"].weights_)
+    # BLAS rounds a block of frames differently from the whole: equal to rounding.
+    assert_allclose(chunked.predict_proba(X), plain.predict_proba(X), rtol=1e-9, atol=1e-12)
+    assert_array_equal(chunked.predict(X), plain.predict(X))
+    assert chunked.score(X, y) == pytest.approx(plain.score(X, y))
+
+
+def test_chunk_size_does_not_change_the_model(data):
+    X, y = data.sequences, data.target
+    fits = [_float64_model().set_params(chunk_frames=n).fit(X, y) for n in (1, 97, 10**6)]
+    for other in fits[1:]:
+        assert_array_equal(
+            other.named_steps["first"].weights_, fits[0].named_steps["first"].weights_
+        )
+        assert_allclose(other.decision_function(X), fits[0].decision_function(X), rtol=1e-9)
+
+
+def test_float32_map_gives_the_float64_answers_to_rounding(data):
+    X, y = data.sequences, data.target
+    model64 = _float64_model().fit(X, y)
+    model32 = make_action_pipeline(
+        variant="pyramid", first_n_rows=6, first_n_columns=6, random_state=0
+    ).fit(X, y)  # the default
+    assert model32.named_steps["first"].weights_.dtype == np.float32
+    assert_allclose(model32.named_steps["first"].weights_, model64.named_steps["first"].weights_,
+                    rtol=1e-3, atol=1e-3)  # fmt: skip
+    assert np.mean(model32.predict(X) == model64.predict(X)) >= 0.95
+
+
+def test_padded_input_and_no_input_modified(data):
+    X, y = data.sequences, data.target
+    copies = [s.copy() for s in X]
+    model = make_action_pipeline(
+        variant="pyramid", first_n_rows=6, first_n_columns=6, random_state=0
+    ).set_params(chunk_frames=100)
+    model.fit(X, y)
+    assert all(np.array_equal(a, b) for a, b in zip(X, copies))
+    assert_allclose(model.predict_proba(pad_sequences(X)), model.predict_proba(X), rtol=1e-9)
+
+
+def test_chunk_frames_is_validated(data):
+    with pytest.raises(ValueError, match="chunk_frames"):
+        make_action_pipeline().set_params(chunk_frames=0).fit(data.sequences, data.target)
