@@ -155,7 +155,7 @@ def _run_size(cache, n_frames, option):
 
 def _sizes_table(cache, sizes, options, output):
     print(
-        "Default pipeline on generated skeletons (10 subjects); accuracy on 4 other subjects; "
+        "Pyramid hierarchy on generated skeletons (10 subjects); accuracy on 4 other subjects; "
         "peak RSS of the fit (fresh process per row, interpreter included)\n"
     )
     print(
@@ -165,6 +165,8 @@ def _sizes_table(cache, sizes, options, output):
     print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     rows = []
     for n_frames in sizes:
+        # Generated (and cached) here, so that the measured processes only read the data.
+        _generated(cache, n_frames)
         for option in options:
             out = subprocess.run(
                 [sys.executable, __file__, "--cache", cache, "--one", str(n_frames), option],
