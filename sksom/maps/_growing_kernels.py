@@ -8,7 +8,7 @@ terms like the SOM's, so it has its own sequential update loop.
 import numpy as np
 from numba import njit
 
-from ._kernels import _best_unit
+from ._kernels import _count_win
 
 
 @njit(cache=True)
@@ -28,9 +28,8 @@ def train_city_block(weights, n_columns, X, order, alphas, sigma, reach, wins):
     error_sum = 0.0
     for t in range(order.shape[0]):
         x = X[order[t]]
-        winner, winner_d2 = _best_unit(x, weights)
-        wins[winner] += 1
-        error_sum += np.sqrt(winner_d2)
+        winner, distance = _count_win(x, weights, wins)
+        error_sum += distance
         row0, col0 = winner // n_columns, winner % n_columns
         for row in range(max(0, row0 - reach), min(n_rows, row0 + reach + 1)):
             left = reach - abs(row - row0)

@@ -40,6 +40,14 @@ def _best_unit(x, weights):
 
 
 @njit(cache=True)
+def _count_win(x, weights, wins):
+    """The unit nearest ``x`` and its distance, with one more win counted for it."""
+    winner, winner_d2 = _best_unit(x, weights)
+    wins[winner] += 1
+    return winner, np.sqrt(winner_d2)
+
+
+@njit(cache=True)
 def _squared_distances_to(x, weights_t, out):
     """``out[u] = ||x - w_u||²`` for weights stored feature-major ``(F, U)``.
 
@@ -170,9 +178,8 @@ def train_online_epoch(
     error_sum = 0.0
     for t in range(order.shape[0]):
         x = X[order[t]]
-        winner, winner_d2 = _best_unit(x, weights)
-        wins[winner] += 1
-        error_sum += np.sqrt(winner_d2)
+        winner, distance = _count_win(x, weights, wins)
+        error_sum += distance
         alpha, sigma = alphas[t], sigmas[t]
         radius2 = (truncate * sigma) ** 2
         scale = -1.0 / (2.0 * sigma * sigma)
