@@ -16,6 +16,7 @@ from .utils import (
     as_sequence_batch,
     carried_layout,
     check_targets,
+    offsets_from_lengths,
     sequence_kind,
 )
 
@@ -47,7 +48,7 @@ def last_frames(batch, n_frames):
     if lengths.max(initial=0) <= n_frames:
         return batch
     lengths = np.minimum(lengths, n_frames)
-    offsets = np.concatenate([[0], np.cumsum(lengths)])
+    offsets = offsets_from_lengths(lengths)
     rows = window_rows(batch.offsets[1:] - lengths, lengths)
     return batch.with_frames(batch.frames[rows], offsets)
 
@@ -63,7 +64,7 @@ def window_rows(starts, lengths):
     -------
     rows : ndarray of int, shape (lengths.sum(),)
     """
-    offsets = np.concatenate([[0], np.cumsum(lengths)])
+    offsets = offsets_from_lengths(lengths)
     return np.arange(offsets[-1]) - np.repeat(offsets[:-1] - starts, lengths)
 
 

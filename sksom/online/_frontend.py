@@ -38,7 +38,7 @@ import numpy as np
 from sklearn.utils.validation import check_is_fitted
 
 from ..base import BaseSequenceEncoder, BaseSequenceTransformer, last_frames, window_rows
-from ..utils import MAX_FEATURE_MAGNITUDE, SequenceBatch
+from ..utils import MAX_FEATURE_MAGNITUDE, SequenceBatch, offsets_from_lengths
 
 __all__ = ["CausalFrontEnd", "forward_fill_lost", "key_mask", "lost_frames", "single_threaded"]
 
@@ -218,7 +218,7 @@ class CausalFrontEnd:
         """Output of the last frame of every window, from its last ``lookback`` frames."""
         starts = np.maximum(window_starts, positions - self.lookback + 1)
         lengths = positions - starts + 1
-        offsets = np.concatenate([[0], np.cumsum(lengths)])
+        offsets = offsets_from_lengths(lengths)
         batch = SequenceBatch(prepared[window_rows(starts, lengths)], offsets)
         for step, n_frames in zip(self._on_windows, self._frames_out):
             batch = step.transform_last(batch, n_frames)
@@ -233,7 +233,7 @@ class CausalFrontEnd:
     def predict_proba(self, key_windows):
         """Class probabilities of windows of key activations (one per window)."""
         lengths = np.array([len(keys) for keys in key_windows])
-        offsets = np.concatenate([[0], np.cumsum(lengths)])
+        offsets = offsets_from_lengths(lengths)
         batch = SequenceBatch(np.concatenate(key_windows), offsets)
         return self._classify(self.encoder._encode(batch))
 
@@ -258,7 +258,7 @@ class CausalFrontEnd:
             good frame have none).
         """
         lengths = np.array([len(s) for s in sequences])
-        offsets = np.concatenate([[0], np.cumsum(lengths)])
+        offsets = offsets_from_lengths(lengths)
         stream = np.repeat(np.arange(len(sequences)), lengths)
         repaired, observed = forward_fill_lost(np.concatenate(sequences), offsets[stream])
         # Unobserved frames only ever lead a stream: the observed ones of a stream

@@ -7,6 +7,12 @@ import numpy as np
 __all__ = ["LabelSegmenter", "Segment"]
 
 
+def runs(codes):
+    """Starts, lengths and codes of the runs of equal consecutive codes (``codes`` non-empty)."""
+    starts = np.concatenate([[0], np.flatnonzero(codes[1:] != codes[:-1]) + 1])
+    return starts, np.diff(np.append(starts, len(codes))), codes[starts]
+
+
 class Segment(NamedTuple):
     """One recognised action: frames ``start_frame`` to ``end_frame``, both included.
 
@@ -75,10 +81,9 @@ class LabelSegmenter:
         shown = np.empty(n, dtype=np.int64)
         if n == 0:
             return shown
-        starts = np.concatenate([[0], np.flatnonzero(codes[1:] != codes[:-1]) + 1])
-        ends = np.append(starts[1:], n)
+        starts, lengths, run_codes = runs(codes)
         totals = np.add.reduceat(confidences, starts)
-        for begin, end, code, total in zip(starts, ends, codes[starts], totals):
+        for begin, end, code, total in zip(starts, starts + lengths, run_codes, totals):
             self._extend_run(int(code), first_frame + begin, end - begin, float(total))
             if code == self.code:
                 shown[begin:end] = code

@@ -24,7 +24,7 @@ from ._decoder import DurationViterbi
 from ._evidence import FrameNeighbours, WindowEvidence
 from ._frontend import CausalFrontEnd, forward_fill_lost, single_threaded
 from ._recognizer import check_int, checked_frame, checked_frames
-from ._segmenter import LabelSegmenter
+from ._segmenter import LabelSegmenter, runs
 from ._streams import make_action_stream
 
 __all__ = ["StreamRecognizer", "make_stream_front_end"]
@@ -43,12 +43,6 @@ _ACTIONS_PER_STREAM = 20
 # The head is fitted on every n-th frame of the training streams: neighbouring frames'
 # windows nearly coincide, and a third of them fit as well in a third of the time.
 _FRAME_STRIDE = 3
-
-
-def _runs(codes):
-    """Starts, lengths and codes of the runs of equal codes."""
-    starts = np.concatenate([[0], np.flatnonzero(codes[1:] != codes[:-1]) + 1])
-    return starts, np.diff(np.append(starts, len(codes))), codes[starts]
 
 
 def make_stream_front_end(
@@ -388,7 +382,7 @@ class StreamRecognizer(BaseEstimator):
         durations = [[] for _ in range(n)]
         switches, starts = np.ones((n, n)), np.ones(n)  # add-one: unseen stays possible
         for stream in codes:
-            _, lengths, classes = _runs(stream)
+            _, lengths, classes = runs(stream)
             for code, length in zip(classes, lengths):
                 durations[code].append(length)
             np.add.at(switches, (classes[:-1], classes[1:]), 1)
