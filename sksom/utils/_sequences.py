@@ -379,14 +379,26 @@ def _one_sequence_hint(n_sequences, frame_shape, ensure_frame_ndim):
     )
 
 
-_FINITE_CHECK_CHUNK = 65536  # frames per block: bounds the boolean temporary
+_FINITE_CHECK_CHUNK = 65536  # frames per block: bounds the temporary of the exact check
 
 
 def _block_fails(block, ensure_finite, max_abs):
-    if ensure_finite and not np.isfinite(block).all():
-        return True
-    # inf exceeds any limit: when it is allowed, the per-sequence pass looks closer.
-    return max_abs is not None and bool((np.abs(block) > max_abs).any())
+    """Whether a block may hold a bad value (then the per-sequence pass names it).
+
+    The smallest and the largest value tell it in two SIMD passes without a
+    temporary, as NaN propagates through both and inf is the largest or the
+    smallest: checking a map's activity (10⁸ values) costs a read of it, not
+    the boolean arrays of ``isfinite`` and ``abs > max_abs``.
+    """
+    if block.size == 0:
+        return False
+    low, high = float(block.min()), float(block.max())
+    if np.isfinite(low) and np.isfinite(high):
+        return max_abs is not None and max(-low, high) > max_abs
+    if ensure_finite or max_abs is None:
+        return ensure_finite
+    # NaN or inf is allowed here but hides the finite values beside it from min and max.
+    return bool((np.abs(block[np.isfinite(block)]) > max_abs).any())
 
 
 def _check_values(batch, ensure_finite, max_abs, limit_reason):

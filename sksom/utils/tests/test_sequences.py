@@ -286,3 +286,18 @@ def test_an_object_array_of_sequences_is_a_list():
     ragged[0], ragged[1] = np.zeros((2, 3)), np.ones((4, 3))
     assert sequence_kind(ragged) == "list"
     assert as_sequence_batch(ragged).lengths.tolist() == [2, 4]
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+@pytest.mark.parametrize(
+    ("value", "problem"),
+    [(np.nan, "contains NaN"), (-np.inf, "contains inf"), (-1e30, r"has values beyond \+-1e\+20")],
+)
+def test_one_bad_value_in_many_blocks_is_found_and_named(dtype, value, problem):
+    # 150,000 frames: the value check runs over several blocks of frames.
+    sequences = [np.ones((5000, 6), dtype) for _ in range(30)]
+    sequences[23][4321, 5] = value
+    with pytest.raises(ValueError, match=rf"Sequence 23 {problem}.*frame 4321"):
+        as_sequence_batch(sequences, max_abs=1e20)
+    sequences[23][4321, 5] = 1.0
+    assert as_sequence_batch(sequences, max_abs=1e20).n_frames == 150_000
