@@ -107,19 +107,38 @@ class MapLikelihoodClassifier(
         check_targets(y, batch.n_sequences)
         y = column_or_1d(y, warn=True)
         check_classification_targets(y)
+        self._set_classes(y)
+        self._fit_from_statistics(self._fit_statistics(batch, y))
+        return self
+
+    def _set_classes(self, y):
+        """``classes_`` from all training labels (before any :meth:`_fit_statistics`)."""
         labelled = _labelled_part(y)
         if not labelled.any():
             raise ValueError("All samples are unlabelled (-1); at least one label is needed.")
         self.classes_ = np.unique(y[labelled])
+
+    def _fit_statistics(self, batch, y):
+        """Every class's summed assignments over ``batch``'s frames, shape (n_classes, n_units).
+
+        Counts of disjoint parts of the training sequences add up to those of
+        the whole, so a cluster can reduce them part by part
+        (:func:`~sksom.pipelines.fit_pipeline_distributed`); ``classes_``
+        must be set from all labels first.
+        """
+        y = np.asarray(y)
+        labelled = _labelled_part(y)
         sequence_classes = np.full(batch.n_sequences, -1)
         sequence_classes[labelled] = np.searchsorted(self.classes_, y[labelled])
         frame_classes = sequence_classes[batch.sequence_index]
         # Every class's summed assignments, as one matrix product over the frames.
         membership = frame_classes[None, :] == np.arange(len(self.classes_))[:, None]
-        counts = membership.astype(np.float64) @ self._assignments(batch)
-        counts += self.alpha
+        return (membership.astype(np.float64) @ self._assignments(batch),)
+
+    def _fit_from_statistics(self, statistics):
+        """``unit_probabilities_`` from summed :meth:`_fit_statistics`."""
+        counts = statistics[0] + self.alpha
         self.unit_probabilities_ = counts / counts.sum(axis=1, keepdims=True)
-        return self
 
     def _assignments(self, batch):
         """Every frame's activity divided by its sum; all-zero frames stay zero."""

@@ -91,14 +91,30 @@ class LinkScaler(SameFeatureNamesMixin, SkeletonMixin, PerFrameMixin, BaseSequen
         self.lengths = lengths
 
     def _fit(self, batch, y):
-        layout = batch.layout
-        n_bones = len(layout.bones)
+        self._fit_from_statistics(self._fit_statistics(batch, y))
+
+    def _fit_statistics(self, batch, y=None):
+        """Summed lengths and counts of the non-zero bones over ``batch``'s frames.
+
+        Statistics of disjoint parts of the training frames add up to those
+        of the whole, so a cluster can reduce them part by part
+        (:func:`~sksom.pipelines.fit_pipeline_distributed`).
+        """
+        n_bones = len(batch.layout.bones)
+        total, counted = np.zeros(n_bones), np.zeros(n_bones, dtype=np.int64)
         if self.lengths is None:
-            total, counted = np.zeros(n_bones), np.zeros(n_bones, dtype=np.int64)
             for rows in gen_batches(batch.n_frames, _FIT_BLOCK):
-                measured = row_norms(_bone_vectors(batch.frames[rows], layout.bones))
+                measured = row_norms(_bone_vectors(batch.frames[rows], batch.layout.bones))
                 counted += (measured > 0).sum(axis=0)
                 total += measured.sum(axis=0, dtype=np.float64)
+        return total, counted
+
+    def _fit_from_statistics(self, statistics):
+        """Set the fitted attributes from summed :meth:`_fit_statistics` (after validation)."""
+        layout = self.layout_in_
+        n_bones = len(layout.bones)
+        if self.lengths is None:
+            total, counted = statistics
             self.lengths_ = np.divide(total, counted, out=np.zeros(n_bones), where=counted > 0)
         else:
             lengths = np.asarray(self.lengths, dtype=np.float64)
