@@ -260,3 +260,82 @@ def neighborhood_means(coords, sums, counts, sigma, truncate, weights):
         if denominator > 0.0:
             for f in range(n_features):
                 weights[u, f] = numerator[f] / denominator
+
+
+def rectangular_neighborhood_means(n_rows, n_columns, sums, counts, sigma, truncate, weights):
+    """:func:`neighborhood_means` on a rectangular grid, in two one-dimensional passes.
+
+    The same weighted means to rounding: the Gaussian of the grid distance is
+    a product of a row and a column Gaussian, so the neighbourhood sums are a
+    pass along the columns and one along the rows — about
+    ``(n_rows + n_columns)`` terms per unit instead of ``n_rows * n_columns``.
+    The disc of the truncation (``d <= truncate * sigma``) is kept exactly:
+    each row offset ``dy`` reaches the columns ``|dx| <= w(dy)``.
+    """
+    n_features = sums.shape[1]
+    # The counts ride along as one more feature: one pass gives both sums.
+    stats = np.empty((n_rows, n_columns, n_features + 1))
+    stats[..., :n_features] = sums.reshape(n_rows, n_columns, n_features)
+    stats[..., n_features] = counts.reshape(n_rows, n_columns)
+    widths = _disc_half_widths((truncate * sigma) ** 2, n_rows, n_columns)
+    offsets = np.arange(max(n_rows, n_columns), dtype=np.float64)
+    gauss = np.exp(-(offsets**2) / (2.0 * sigma * sigma))
+    smoothed = _disc_sums(stats, widths, gauss).reshape(n_rows * n_columns, n_features + 1)
+    denominator = smoothed[:, n_features]
+    reached = denominator > 0.0
+    weights[reached] = smoothed[reached, :n_features] / denominator[reached, np.newaxis]
+
+
+def _disc_half_widths(radius2, n_rows, n_columns):
+    """Per row offset ``dy`` in reach, the largest column offset with ``dy² + dx² <= radius2``.
+
+    Integer offsets compared in float64 as :func:`neighborhood_means` compares
+    them, capped at the grid; only offsets with ``dy² <= radius2`` are listed.
+    """
+    widths = []
+    for dy in range(n_rows):
+        if dy * dy > radius2:
+            break
+        dx = 0
+        while dx + 1 < n_columns and dy * dy + (dx + 1) * (dx + 1) <= radius2:
+            dx += 1
+        widths.append(dx)
+    return np.array(widths, dtype=np.int64)
+
+
+@njit(cache=True, parallel=True)
+def _disc_sums(stats, widths, gauss):
+    """``out[i, j] = Σ g(dy) g(dx) stats[i + dy, j + dx]`` over ``|dx| <= widths[|dy|]``.
+
+    Row offsets are taken from the farthest (the narrowest reach) in: the
+    column sums ``columns`` widen step by step to each offset's reach, and
+    every offset adds them, shifted by ``±dy`` rows, to the output. Each
+    output row is written by one thread in a fixed order.
+    """
+    n_rows, n_columns, n_stats = stats.shape
+    columns = stats * gauss[0]
+    out = np.zeros_like(stats)
+    width = 0
+    for dy in range(widths.shape[0] - 1, -1, -1):
+        while width < widths[dy]:
+            width += 1
+            g = gauss[width]
+            for i in prange(n_rows):
+                for j in range(n_columns):
+                    if j >= width:
+                        for k in range(n_stats):
+                            columns[i, j, k] += g * stats[i, j - width, k]
+                    if j + width < n_columns:
+                        for k in range(n_stats):
+                            columns[i, j, k] += g * stats[i, j + width, k]
+        g = gauss[dy]
+        for i in prange(n_rows):
+            if i + dy < n_rows:
+                for j in range(n_columns):
+                    for k in range(n_stats):
+                        out[i, j, k] += g * columns[i + dy, j, k]
+            if dy > 0 and i >= dy:
+                for j in range(n_columns):
+                    for k in range(n_stats):
+                        out[i, j, k] += g * columns[i - dy, j, k]
+    return out

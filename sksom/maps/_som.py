@@ -9,7 +9,12 @@ from sklearn.utils._param_validation import Interval, StrOptions
 
 from ..utils._search_space import Float, Int
 from ._base import BaseMap, _as_dtype, decay_schedule
-from ._kernels import add_by_unit, nearest_units, neighborhood_means
+from ._kernels import (
+    add_by_unit,
+    nearest_units,
+    neighborhood_means,
+    rectangular_neighborhood_means,
+)
 
 # Frames per chunk of a batch epoch: the per-chunk temporaries (winners and
 # their distances, 24 bytes a frame) stay at a few MB, and the per-chunk
@@ -349,14 +354,20 @@ class SOMTransformer(BaseMap):
 
     def _batch_step(self, sums, counts, sigma):
         """Kohonen's batch update of ``weights_`` from the per-unit statistics."""
-        neighborhood_means(
-            self.unit_coordinates_,
-            sums,
-            counts,
-            sigma,
-            self.neighborhood_truncate,
-            self.weights_,
-        )
+        if self.topology == "rectangular":
+            # The Gaussian factorises on a rectangular grid: two 1-D passes, the same means.
+            rectangular_neighborhood_means(
+                *self.grid_shape_, sums, counts, sigma, self.neighborhood_truncate, self.weights_
+            )
+        else:
+            neighborhood_means(
+                self.unit_coordinates_,
+                sums,
+                counts,
+                sigma,
+                self.neighborhood_truncate,
+                self.weights_,
+            )
 
     def _finish_epoch(self, error, n_frames):
         self.quantization_error_ = np.append(self.quantization_error_, error)

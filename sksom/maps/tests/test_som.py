@@ -1,11 +1,18 @@
 import numba
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from numpy.testing import assert_allclose, assert_array_equal
 
 from sksom.maps import SOMTransformer, decay_schedule, grid_coordinates
 from sksom.maps._base import BaseMap
-from sksom.maps._kernels import neighborhood_means, sum_by_unit, train_online_epoch
+from sksom.maps._kernels import (
+    neighborhood_means,
+    rectangular_neighborhood_means,
+    sum_by_unit,
+    train_online_epoch,
+)
 from sksom.utils import pad_sequences
 
 
@@ -115,6 +122,60 @@ def test_batch_step_keeps_units_without_samples_in_reach():
     sums, counts = sum_by_unit(X, np.zeros(4, dtype=np.int64), 3)
     neighborhood_means(grid_coordinates(1, 3), sums, counts, 0.1, 4.0, weights)
     assert_allclose(weights, [[1, 1], [7, 7], [7, 7]])
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    n_rows=st.integers(1, 12),
+    n_columns=st.integers(1, 12),
+    sigma=st.floats(0.05, 20.0),
+    truncate=st.floats(0.3, 8.0),
+    seed=st.integers(0, 2**16),
+)
+def test_rectangular_batch_step_equals_the_unit_by_unit_sums(
+    n_rows, n_columns, sigma, truncate, seed
+):
+    # The two 1-D passes keep the disc of the truncation: the same terms as summing
+    # over every pair of units, so the same means to rounding, units out of reach kept.
+    rng = np.random.default_rng(seed)
+    n_units = n_rows * n_columns
+    counts = rng.integers(0, 3, size=n_units) * rng.integers(0, 2, size=n_units)
+    sums = rng.normal(size=(n_units, 3)) * counts[:, None]
+    start = rng.normal(size=(n_units, 3))
+    expected, separable = start.copy(), start.copy()
+    coordinates = grid_coordinates(n_rows, n_columns)
+    neighborhood_means(coordinates, sums, counts.astype(float), sigma, truncate, expected)
+    rectangular_neighborhood_means(
+        n_rows, n_columns, sums, counts.astype(float), sigma, truncate, separable
+    )
+    assert_allclose(separable, expected, rtol=1e-12, atol=1e-12)
+
+
+def test_rectangular_batch_step_cuts_the_neighbourhood_at_a_disc():
+    # On a 9 x 9 grid with one sample in the centre (4, 4) and a cut at radius 3, the
+    # corners of the 7 x 7 box around it are out of reach and keep their weights.
+    sums, counts = np.zeros((81, 1)), np.zeros(81)
+    sums[40], counts[40] = 5.0, 1.0
+    weights = np.full((81, 1), -1.0)
+    rectangular_neighborhood_means(9, 9, sums, counts, 1.0, 3.0, weights)
+    distance = np.hypot(*(grid_coordinates(9, 9) - [4, 4]).T)
+    assert_allclose(weights[distance <= 3, 0], 5.0)
+    assert_array_equal(weights[distance > 3, 0], -1.0)
+    assert weights[1 * 9 + 1, 0] == -1.0 and weights[1 * 9 + 4, 0] == pytest.approx(5.0)
+
+
+@pytest.mark.parametrize("topology", ["rectangular", "hexagonal"])
+def test_batch_fit_equals_the_unit_by_unit_batch_step(square, topology, monkeypatch):
+    som = SOMTransformer(6, 5, algorithm="batch", topology=topology, init="pca", n_epochs=6)
+    fitted = som.fit(square).weights_
+    monkeypatch.setattr(
+        SOMTransformer,
+        "_batch_step",
+        lambda self, sums, counts, sigma: neighborhood_means(
+            self.unit_coordinates_, sums, counts, sigma, self.neighborhood_truncate, self.weights_
+        ),
+    )
+    assert_allclose(som.fit(square).weights_, fitted, rtol=1e-10, atol=1e-12)
 
 
 @pytest.mark.parametrize("kind", ["exponential", "linear", "inverse"])
