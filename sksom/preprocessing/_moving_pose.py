@@ -4,8 +4,10 @@ from numbers import Integral, Real
 
 import numpy as np
 from sklearn.utils._param_validation import Interval
+from sklearn.utils.validation import check_is_fitted
 
-from ..base import BaseSequenceTransformer, SkeletonMixin
+from ..base import BaseSequenceTransformer, SkeletonMixin, last_frames, window_rows
+from ..utils import offsets_from_lengths
 from ._common import LAYOUT_CONSTRAINT
 from ._dynamics import DynamicsFeatureNamesMixin, sequence_derivative
 
@@ -210,23 +212,49 @@ class MovingPoseDescriptor(DynamicsFeatureNamesMixin, SkeletonMixin, BaseSequenc
         return _DIFFERENCE_FRAMES + (self.radius if self.sigma is not None else 0)
 
     def _transform(self, batch):
-        pose = self._centred(batch.frames)
+        parts = self._linear_parts(self._centred(batch.frames), batch.offsets)
+        return batch.with_frames(self._combined(parts))
+
+    def _linear_parts(self, pose, offsets):
+        """The smoothed pose and twice and four times its first and second derivatives."""
         if self.sigma is not None:
-            pose = gaussian_smooth_sequences(pose, batch.offsets, self.sigma, self.radius)
-        parts = [
+            pose = gaussian_smooth_sequences(pose, offsets, self.sigma, self.radius)
+        return [
             pose,
-            2 * sequence_derivative(pose, batch.offsets, 1),
-            4 * sequence_derivative(pose, batch.offsets, 2),
+            2 * sequence_derivative(pose, offsets, 1),
+            4 * sequence_derivative(pose, offsets, 2),
         ]
+
+    def _combined(self, parts):
+        """The output frames from the linear parts: normalised, weighted, concatenated."""
         if self.normalize:
             # Differences at the level of rounding errors (a still pose) are no motion,
             # not a direction: they stay zero instead of being blown up to unit length.
-            floor = np.sqrt(np.finfo(pose.dtype).eps) * _frame_norms(pose)
+            floor = np.sqrt(np.finfo(parts[0].dtype).eps) * _frame_norms(parts[0])
             parts = [_unit_frames(part, _frame_norms(part), floor) for part in parts]
-        scale = pose.dtype.type
+        scale = parts[0].dtype.type
         parts[1] *= scale(self.alpha)
         parts[2] *= scale(self.beta)
-        return batch.with_frames(np.concatenate(parts, axis=-1))
+        return np.concatenate(parts, axis=-1)
+
+    def prepared(self):
+        """This fitted step for many short windows: their last frames as weighted sums.
+
+        The smoothing and the differences are linear in the centred frames,
+        so the last ``n_frames`` of their output on a window of ``n_frames +
+        look_back() - 1`` frames are fixed weighted sums of its frames. The
+        prepared step computes the weights once (the same smoothing and
+        differences applied to the unit vectors), and a window that long costs
+        a few sums instead of the smoothing and differences of every frame;
+        shorter windows (a stream's first frames) run through
+        :meth:`transform_last`.
+
+        Returns
+        -------
+        prepared : object with ``look_back`` and ``transform_last``
+        """
+        check_is_fitted(self)
+        return _PreparedMovingPose(self)
 
     def _centred(self, frames):
         if self.origin_ is None:
@@ -238,3 +266,61 @@ class MovingPoseDescriptor(DynamicsFeatureNamesMixin, SkeletonMixin, BaseSequenc
     def _output_orders(self):
         # The pose, its velocity and its acceleration, as _transform concatenates them.
         return (0, 1, 2)
+
+
+class _PreparedMovingPose:
+    """A fitted moving pose's last frames of full windows as weighted sums of their frames."""
+
+    def __init__(self, step):
+        self.step = step
+        self._weights = {}
+
+    def look_back(self):
+        return self.step.look_back()
+
+    def transform_last(self, batch, n_frames=1):
+        window = n_frames + self.look_back() - 1
+        batch = last_frames(batch, window)
+        lengths = batch.lengths
+        full = lengths == window
+        if not full.any():
+            return self.step.transform_last(batch, n_frames)
+        out_lengths = np.minimum(lengths, n_frames)
+        out_offsets = offsets_from_lengths(out_lengths)
+        frames = batch.frames
+        if not full.all():
+            frames = frames[window_rows(batch.offsets[:-1][full], lengths[full])]
+        tail = self._full_windows(frames, n_frames)
+        if full.all():
+            return batch.with_frames(tail, out_offsets)
+        short = ~full
+        rows = window_rows(batch.offsets[:-1][short], lengths[short])
+        start = batch.with_frames(batch.frames[rows], offsets_from_lengths(lengths[short]))
+        out = np.empty((out_offsets[-1], *tail.shape[1:]), dtype=tail.dtype)
+        out[window_rows(out_offsets[:-1][full], out_lengths[full])] = tail
+        beginning = self.step.transform_last(start, n_frames).frames
+        out[window_rows(out_offsets[:-1][short], out_lengths[short])] = beginning
+        return batch.with_frames(out, out_offsets)
+
+    def _full_windows(self, frames, n_frames):
+        """The last ``n_frames`` output frames of consecutive windows of ``window`` frames."""
+        weights = self._tail_weights(n_frames).astype(frames.dtype, copy=False)
+        n_parts, _, window = weights.shape
+        centred = self.step._centred(frames)
+        values = centred.reshape(-1, window, int(np.prod(frames.shape[1:])))
+        # One weighted frame at a time: every output value is the same sum in the same
+        # order whatever the number of windows, so a stream gives the same values frame
+        # by frame and in chunks.
+        total = 0
+        for k in range(window):
+            total = total + weights[:, None, :, k, None] * values[None, :, None, k, :]
+        parts = [part.reshape(-1, *frames.shape[1:]) for part in total]
+        return self.step._combined(parts)
+
+    def _tail_weights(self, n_frames):
+        """Weights ``(3, n_frames, window)`` of the window's frames in each linear part."""
+        if n_frames not in self._weights:
+            window = n_frames + self.look_back() - 1
+            parts = self.step._linear_parts(np.eye(window), np.array([0, window]))
+            self._weights[n_frames] = np.stack([part[-n_frames:] for part in parts])
+        return self._weights[n_frames]

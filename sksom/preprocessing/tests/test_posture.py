@@ -12,6 +12,7 @@ from sksom.preprocessing import (
     gaussian_smooth_sequences,
 )
 from sksom.skeleton import SkeletonLayout
+from sksom.utils import as_sequence_batch
 
 from ._bodies import MSR, moved, random_rigid_motion, waving_sequences
 
@@ -151,3 +152,18 @@ def test_moving_pose_after_link_scaling_sees_standard_limbs(sequences):
     np.testing.assert_allclose(
         np.linalg.norm(pose[:, bones[:, 1]] - pose[:, bones[:, 0]], axis=-1), 1.0
     )
+
+
+@pytest.mark.parametrize("n_frames", [1, 2])
+def test_prepared_moving_pose_gives_a_window_the_same_values_in_any_batch(sequences, n_frames):
+    """The weighted sums of the prepared step do not depend on the other windows.
+
+    So an online stream gets the same features frame by frame and in chunks; the
+    batch mixes windows long enough for the sums with shorter ones.
+    """
+    prepared = MovingPoseDescriptor(layout=MSR).fit(sequences).prepared()
+    windows = [s[-length:] for s in sequences for length in (1, 4, 6, len(s))]
+    together = prepared.transform_last(as_sequence_batch(windows), n_frames)
+    alone = [prepared.transform_last(as_sequence_batch([w]), n_frames).frames for w in windows]
+    np.testing.assert_array_equal(together.frames, np.concatenate(alone))
+    np.testing.assert_array_equal(together.lengths, [min(len(w), n_frames) for w in windows])
