@@ -1,5 +1,6 @@
 """Datasets: the real MSR-Action3D and NTU RGB+D loaders, skeleton file readers and the built-in generators."""
 
+from ._files import load_sequences, save_sequences
 from ._generator import make_skeleton_actions
 from ._msr import ACTION_SUBSETS, MSR_ACTION_NAMES, load_msr_action3d
 from ._ntu import (
@@ -27,6 +28,7 @@ __all__ = [
     "iter_ntu_rgbd",
     "load_msr_action3d",
     "load_ntu_rgbd",
+    "load_sequences",
     "make_object_actions",
     "make_skeleton_actions",
     "parse_ntu_name",
@@ -34,6 +36,7 @@ __all__ = [
     "read_ntu_skeleton",
     "read_segments",
     "read_skeleton_file",
+    "save_sequences",
     "summarize_dataset",
     "write_ntu_skeleton",
 ]

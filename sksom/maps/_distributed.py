@@ -1,16 +1,23 @@
-"""Batch SOM training and matching on a Dask cluster, with the data kept on the workers.
+"""Batch SOM training and matching on a Dask cluster, the data on the workers or on disk.
 
 A batch epoch only needs per-unit sums, counts and the summed winner
 distance, and statistics of disjoint parts of the frames add up to those of
 the whole (:func:`~sksom.maps.batch_statistics`). So every epoch sends the
-weights to the workers, each worker reduces its own partitions to these
+weights to the workers, each worker reduces its partitions to these
 statistics, and the client adds them and takes the batch step. The
 initialisations need no frames either: the bounding box (``"random"``), the
 number of frames and the chosen rows (``"sample"``) or the mean and scatter
-matrix (``"pca"``). Scheduling, transfer and fault tolerance are Dask's.
+matrix (``"pca"``). Partitions given as data or futures stay in the
+workers' memory; partitions given as ``dask.delayed`` objects (readers of
+files) are computed again by every pass and dropped, so that a worker holds
+one partition at a time. Scheduling, transfer and fault tolerance are Dask's.
 """
 
 import operator
+import os
+import shutil
+import tempfile
+from contextlib import contextmanager
 
 import numpy as np
 from sklearn.base import clone
@@ -22,15 +29,24 @@ from ._som import SOMTransformer, batch_statistics
 __all__ = ["fit_distributed", "transform_distributed"]
 
 
-def fit_distributed(estimator, partitions, *, client=None):
+def fit_distributed(estimator, partitions, *, client=None, scratch=None):
     """Fit a batch :class:`SOMTransformer` on sequences partitioned over a Dask cluster.
 
-    Every partition stays on the worker that holds (or reads) it; each epoch
-    only the weights go out and the per-unit statistics come back. The
-    result equals ``estimator.fit`` on all partitions' sequences in order,
-    with the same ``random_state``, up to the rounding of the sums (the
-    partitions are summed separately), ``init="pca"`` included (both fix
-    the principal axes' directions the same way).
+    Each epoch only the weights go out to the workers and the per-unit
+    statistics come back. The result equals ``estimator.fit`` on all
+    partitions' sequences in order, with the same ``random_state``, up to
+    the rounding of the sums (the partitions are summed separately),
+    ``init="pca"`` included (both fix the principal axes' directions the
+    same way).
+
+    Partitions given as data or futures are validated once and kept in the
+    workers' memory for all epochs. Partitions given as ``dask.delayed``
+    objects (e.g. a reader of a file on shared storage) are *out of core*:
+    every pass over the data (the initialisation's and every epoch's)
+    computes them again on a worker and drops them after use, so that a
+    worker's memory depends on the size of a partition, not of the data.
+    With ``scratch``, their validated training frames are written to disk
+    once instead, and every later pass reads them back.
 
     Parameters
     ----------
@@ -39,13 +55,20 @@ def fit_distributed(estimator, partitions, *, client=None):
         sequential update per frame, with nothing to distribute). It is
         fitted in place.
     partitions : sequence of Future, dask.delayed or sequence collections
-        The training sequences in parts: futures or delayed objects that
-        resolve (on the workers) to a collection of sequences, e.g. one per
-        file read from shared storage, or local collections, which are
-        scattered. Every part is anything ``estimator.fit`` accepts.
+        The training sequences in parts: futures or local collections
+        (scattered) that are kept on the workers, or delayed objects that
+        are computed again for every pass (see above). Every part is
+        anything ``estimator.fit`` accepts.
     client : distributed.Client, default=None
         The cluster's client; by default the current one
         (``distributed.get_client()``).
+    scratch : str or path-like, default=None
+        A directory that every worker can read and write (shared storage on
+        a multi-machine cluster). The training frames of the delayed
+        partitions (strided and in the map's ``dtype``) are kept there
+        between passes, one ``.npy`` file per partition in a fresh
+        sub-directory that is removed when the fit ends. ``None`` computes
+        the delayed partitions again for every pass.
 
     Returns
     -------
@@ -55,6 +78,7 @@ def fit_distributed(estimator, partitions, *, client=None):
     See Also
     --------
     transform_distributed : ``transform`` or ``predict`` over partitions.
+    sksom.pipelines.fit_pipeline_distributed : The whole hierarchy on a cluster.
 
     Examples
     --------
@@ -80,35 +104,29 @@ def fit_distributed(estimator, partitions, *, client=None):
             "online training updates the map frame after frame, which does not distribute."
         )
     client = _client(client)
-    parts = _submitted(client, partitions)
-    template = clone(estimator)
-    validated = [client.submit(_validated_frames, template, part, pure=False) for part in parts]
-    frames = [client.submit(operator.getitem, v, 0, pure=False) for v in validated]
-    infos = client.gather([client.submit(operator.getitem, v, 1, pure=False) for v in validated])
-    del validated
-    _record_input(estimator, infos)
-    sizes = np.array([info["n_frames"] for info in infos])
-    n_frames = int(sizes.sum())
-
-    estimator._begin(n_frames)
-    estimator.weights_ = _distributed_initial_weights(estimator, client, frames, sizes)
-    for sigma in estimator._batch_sigmas():
-        weights = client.scatter(estimator.weights_, broadcast=True, hash=False)
-        statistics = client.gather(
-            [client.submit(_statistics, part, weights, pure=False) for part in frames]
-        )
-        sums, counts, distance_sum = statistics[0]
-        for part_sums, part_counts, part_distance_sum in statistics[1:]:
-            sums += part_sums
-            counts += part_counts
-            distance_sum += part_distance_sum
-        estimator._batch_step(sums, counts, sigma)
-        estimator._finish_epoch(distance_sum / n_frames, n_frames)
+    parts = partition_sources(client, partitions)
+    with _scratch_directory(scratch) as directory:
+        frames, infos = _training_sources(client, clone(estimator), parts, directory)
+        _record_input(estimator, infos)
+        sizes = np.array([info["n_frames"] for info in infos])
+        n_frames = int(sizes.sum())
+        estimator._begin(n_frames)
+        estimator.weights_ = _distributed_initial_weights(estimator, client, frames, sizes)
+        for sigma in estimator._batch_sigmas():
+            weights = client.scatter(estimator.weights_, broadcast=True, hash=False)
+            statistics = map_partitions(client, _statistics, frames, weights)
+            sums, counts, distance_sum = statistics[0]
+            for part_sums, part_counts, part_distance_sum in statistics[1:]:
+                sums += part_sums
+                counts += part_counts
+                distance_sum += part_distance_sum
+            estimator._batch_step(sums, counts, sigma)
+            estimator._finish_epoch(distance_sum / n_frames, n_frames)
     return estimator
 
 
 def transform_distributed(estimator, partitions, *, method="transform", client=None):
-    """Apply a fitted map to every partition on the worker that holds it.
+    """Apply a fitted map to every partition on a worker.
 
     Parameters
     ----------
@@ -116,7 +134,8 @@ def transform_distributed(estimator, partitions, *, method="transform", client=N
         A fitted map (any :class:`~sksom.maps._base.BaseMap`); it is sent to
         the workers once.
     partitions : sequence of Future, dask.delayed or sequence collections
-        As for :func:`fit_distributed`.
+        As for :func:`fit_distributed`; a delayed partition is computed on
+        the worker that applies the map to it.
     method : {"transform", "predict"}, default="transform"
         The estimator's method to apply.
     client : distributed.Client, default=None
@@ -132,9 +151,9 @@ def transform_distributed(estimator, partitions, *, method="transform", client=N
         raise ValueError(f"method must be 'transform' or 'predict', got {method!r}.")
     check_is_fitted(estimator)
     client = _client(client)
-    parts = _submitted(client, partitions)
+    parts = partition_sources(client, partitions)
     remote = client.scatter(estimator, broadcast=True, hash=False)
-    return [client.submit(_apply, remote, part, method, pure=False) for part in parts]
+    return submit_partitions(client, _apply, parts, remote, method)
 
 
 # -- on the client -----------------------------------------------------------
@@ -153,24 +172,86 @@ def _client(client):
         ) from error
 
 
-def _submitted(client, partitions):
-    """The partitions as futures: futures kept, dask objects computed, local data scattered."""
+def partition_sources(client, partitions):
+    """The partitions as futures (kept on the workers) or delayed objects (out of core)."""
     from dask import is_dask_collection
     from distributed import Future
 
     partitions = list(partitions)
     if not partitions:
         raise ValueError("partitions is empty: there is nothing to train on.")
-    futures = []
+    sources = []
     for part in partitions:
-        if isinstance(part, Future):
-            futures.append(part)
-        elif is_dask_collection(part):
-            futures.append(client.compute(part))
+        if isinstance(part, Future) or is_dask_collection(part):
+            sources.append(part)
         else:
             # Wrapped, so that a list of sequences becomes one future, not one per sequence.
-            futures.append(client.scatter([part], hash=False)[0])
-    return futures
+            sources.append(client.scatter([part], hash=False)[0])
+    return sources
+
+
+def submit_partitions(client, function, sources, *args):
+    """Futures of ``function(part, *args)``, one task per source, each computed on a worker.
+
+    A delayed source is computed anew for its task (a fresh key every call),
+    so that nothing of it stays on the workers once the task's result is
+    released.
+    """
+    from dask import delayed
+
+    return client.compute([delayed(function, pure=False)(part, *args) for part in sources])
+
+
+def map_partitions(client, function, sources, *args):
+    """``function(part, *args)`` of every source, gathered in order."""
+    return client.gather(submit_partitions(client, function, sources, *args))
+
+
+@contextmanager
+def _scratch_directory(scratch):
+    """A fresh sub-directory of ``scratch`` for one fit, removed afterwards (None: none)."""
+    if scratch is None:
+        yield None
+        return
+    directory = tempfile.mkdtemp(prefix="sksom-fit-", dir=scratch)
+    try:
+        yield directory
+    finally:
+        shutil.rmtree(directory, ignore_errors=True)
+
+
+def _training_sources(client, template, parts, directory):
+    """Every partition's training frames as a source, and what ``fit`` records of it.
+
+    Kept partitions keep their validated frames on the workers; delayed
+    ones are validated again by every pass, or written once to ``directory``
+    and read back.
+    """
+    from dask import delayed
+    from distributed import Future
+
+    kept = [isinstance(part, Future) for part in parts]
+    paths = [
+        None if directory is None or keep else os.path.join(directory, f"part-{index}.npy")
+        for index, (part, keep) in enumerate(zip(parts, kept))
+    ]
+    validated = client.compute(
+        [
+            delayed(_validated_frames, pure=False)(template, part, keep, path)
+            for part, keep, path in zip(parts, kept, paths)
+        ]
+    )
+    infos = client.gather([client.submit(operator.getitem, v, 1, pure=False) for v in validated])
+    frames = []
+    for part, keep, path, result in zip(parts, kept, paths, validated):
+        if keep:
+            frames.append(client.submit(operator.getitem, result, 0, pure=False))
+        elif path is not None:
+            frames.append(delayed(np.load, pure=False)(path))
+        else:
+            frames.append(delayed(_training_frames, pure=False)(template, part))
+    del validated  # the frames of the delayed partitions are dropped here
+    return frames, infos
 
 
 def _record_input(estimator, infos):
@@ -205,7 +286,7 @@ def _distributed_initial_weights(estimator, client, frames, sizes):
     if not isinstance(init, str):
         return estimator._initial_weights(np.empty((0, n_features), dtype), n_rows, n_columns)
     if init == "random":
-        bounds = client.gather([client.submit(_bounds, part, pure=False) for part in filled])
+        bounds = map_partitions(client, _bounds, filled)
         low = np.minimum.reduce([b[0] for b in bounds])
         high = np.maximum.reduce([b[1] for b in bounds])
         return estimator._box_weights(low, high, n_units).astype(dtype, copy=False)
@@ -217,7 +298,7 @@ def _distributed_initial_weights(estimator, client, frames, sizes):
         owners = np.unique(owner)
         rows = client.gather(
             [
-                client.submit(_rows, frames[p], chosen[owner == p] - starts[p], pure=False)
+                submit_partitions(client, _rows, [frames[p]], chosen[owner == p] - starts[p])[0]
                 for p in owners
             ]
         )
@@ -233,19 +314,17 @@ def _moment_pca_plane(client, frames, n_frames, n_rows, n_columns):
     """``init="pca"`` from the summed mean and scatter matrix of the partitions."""
     if n_frames < 2:
         raise ValueError(f"init='pca' needs at least 2 frames, got n_samples = {n_frames}.")
-    sums = client.gather([client.submit(column_sums, part, pure=False) for part in frames])
+    sums = map_partitions(client, column_sums, frames)
     mean = np.sum(sums, axis=0) / n_frames
-    scatters = client.gather(
-        [client.submit(scatter_matrix, part, mean, pure=False) for part in frames]
-    )
+    scatters = map_partitions(client, scatter_matrix, frames, mean)
     return pca_plane(mean, np.sum(scatters, axis=0), n_frames, n_rows, n_columns)
 
 
 # -- on the workers ----------------------------------------------------------
 
 
-def _validated_frames(template, part):
-    """A partition's frames as the contiguous table training uses, and what fit records."""
+def _validated_frames(template, part, keep, path):
+    """A partition's training frames (kept, written to ``path``, or none) and what fit records."""
     estimator = clone(template)
     batch = estimator._validate_sequences(part, reset=True)
     frames = estimator._training_frames(batch)
@@ -255,7 +334,15 @@ def _validated_frames(template, part):
         "n_features": estimator.n_features_in_,
         "feature_names": getattr(estimator, "feature_names_in_", None),
     }
-    return frames, info
+    if path is not None:
+        np.save(path, frames)
+    return (frames if keep else None), info
+
+
+def _training_frames(template, part):
+    """A partition's frames as the contiguous table training uses (validated again)."""
+    estimator = clone(template)
+    return estimator._training_frames(estimator._validate_sequences(part, reset=True))
 
 
 def _statistics(frames, weights):
@@ -270,5 +357,5 @@ def _rows(frames, indices):
     return frames[indices]
 
 
-def _apply(estimator, part, method):
+def _apply(part, estimator, method):
     return getattr(estimator, method)(part)

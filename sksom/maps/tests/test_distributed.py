@@ -1,10 +1,13 @@
 """Batch SOM fits and matching on a LocalCluster of two worker processes."""
 
+import os
+from pathlib import Path
+
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose, assert_array_equal
 
-from sksom.datasets import make_skeleton_actions
+from sksom.datasets import load_sequences, make_skeleton_actions, save_sequences
 from sksom.maps import (
     GrowingGridTransformer,
     SOMTransformer,
@@ -125,3 +128,45 @@ def test_bad_input_errors(client, sequences):
     som = SOMTransformer(3, 3, algorithm="batch", random_state=0).fit(sequences)
     with pytest.raises(ValueError, match="method must be"):
         transform_distributed(som, _parts(sequences), method="score", client=client)
+
+
+def _read_counted(path, log):
+    """A file reader that notes every call (in a file: the workers are other processes)."""
+    with open(log, "a") as calls:
+        calls.write(f"{path}\n")
+    return load_sequences(path).sequences
+
+
+def _files(tmp_path, sequences):
+    paths = []
+    for index, part in enumerate(_parts(sequences)):
+        paths.append(str(tmp_path / f"part{index}.npz"))
+        save_sequences(paths[-1], part, dtype="float64")
+    return paths
+
+
+def _worker_keys(client):
+    return sum(client.run(lambda dask_worker: len(dask_worker.data)).values())
+
+
+@pytest.mark.parametrize("scratch", [False, True])
+def test_delayed_files_are_read_every_pass_and_dropped(client, sequences, tmp_path, scratch):
+    from dask import delayed
+
+    paths, log = _files(tmp_path, sequences), str(tmp_path / "reads.log")
+    readers = [delayed(_read_counted, pure=False)(p, log) for p in paths]
+    params = {"algorithm": "batch", "init": "pca", "n_epochs": 4, "random_state": 0}
+    on_cluster = fit_distributed(
+        SOMTransformer(4, 4, **params), readers, client=client,
+        scratch=str(tmp_path) if scratch else None,
+    )  # fmt: skip
+    local = SOMTransformer(4, 4, **params).fit(sequences)
+    assert_allclose(on_cluster.weights_, local.weights_, rtol=1e-10, atol=1e-12)
+    reads = Path(log).read_text().splitlines()
+    # Validation, the two moments of init="pca" and every epoch read each file again;
+    # with scratch, only the validation reads it (the training frames come from disk).
+    passes = 1 if scratch else 1 + 2 + 4
+    assert sorted(reads) == sorted(paths * passes)
+    assert _worker_keys(client) == 0  # nothing of the data is kept on the workers
+    left = sorted([os.path.basename(p) for p in paths] + ["reads.log"])
+    assert sorted(os.listdir(tmp_path)) == left  # the scratch files are removed

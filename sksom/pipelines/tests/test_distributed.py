@@ -1,0 +1,128 @@
+"""The default hierarchy fitted and applied on a LocalCluster of two worker processes."""
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose, assert_array_equal
+
+from sksom.datasets import load_sequences, make_skeleton_actions, save_sequences
+from sksom.maps import SOMTransformer
+from sksom.pipelines import (
+    fit_pipeline_distributed,
+    make_action_pipeline,
+    make_svm_baseline,
+    predict_pipeline_distributed,
+)
+
+distributed = pytest.importorskip(
+    "distributed", reason="the 'distributed' extra (dask[distributed]) is not installed"
+)
+
+
+@pytest.fixture(scope="module")
+def client():
+    with (
+        distributed.LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
+        yield client
+
+
+@pytest.fixture(scope="module")
+def data():
+    return make_skeleton_actions(n_subjects=3, n_repetitions=1, random_state=0)
+
+
+def _default(**params):
+    """The default hierarchy on a small map, with chunks of a few sequences."""
+    pipe = make_action_pipeline(first_n_rows=6, first_n_columns=5, random_state=0)
+    return pipe.set_params(chunk_frames=300, **params)
+
+
+def _split(values, ends=(15, 40)):
+    return [values[: ends[0]], values[ends[0] : ends[1]], values[ends[1] :]]
+
+
+def _assert_same_fit(on_cluster, local, rtol):
+    for name, attribute in [
+        ("links", "lengths_"), ("first", "weights_"), ("label", "unit_probabilities_"),
+    ]:  # fmt: skip
+        assert_allclose(
+            getattr(on_cluster.named_steps[name], attribute),
+            getattr(local.named_steps[name], attribute),
+            rtol=rtol, atol=rtol, err_msg=name,
+        )  # fmt: skip
+    assert_array_equal(
+        on_cluster.named_steps["label"].classes_, local.named_steps["label"].classes_
+    )
+
+
+@pytest.mark.parametrize("dtype", ["float64", "float32"])
+def test_default_hierarchy_on_the_cluster_equals_the_local_fit(client, data, dtype):
+    params = {"first__dtype": dtype, "first__frame_stride": 2}
+    on_cluster = fit_pipeline_distributed(
+        _default(**params), _split(data.sequences), _split(data.target), client=client
+    )
+    local = _default(**params).fit(data.sequences, data.target)
+    _assert_same_fit(on_cluster, local, rtol=1e-10 if dtype == "float64" else 1e-4)
+    for method in ("predict", "predict_proba"):
+        futures = predict_pipeline_distributed(
+            on_cluster, _split(data.sequences), method=method, client=client
+        )
+        assert_allclose(
+            np.concatenate(client.gather(futures)), getattr(local, method)(data.sequences)
+        )
+
+
+def _read_sequences(path):
+    return load_sequences(path).sequences
+
+
+def test_files_read_by_the_workers_out_of_core(client, data, tmp_path):
+    from dask import delayed
+
+    paths = [str(tmp_path / f"part{i}.npz") for i in range(3)]
+    for path, sequences, target in zip(paths, _split(data.sequences), _split(data.target)):
+        save_sequences(path, sequences, target, dtype="float64")
+    readers = [delayed(_read_sequences, pure=False)(path) for path in paths]
+    targets = [load_sequences(path).target for path in paths]
+    on_cluster = fit_pipeline_distributed(
+        _default(), readers, targets, client=client, scratch=str(tmp_path)
+    )
+    _assert_same_fit(on_cluster, _default().fit(data.sequences, data.target), rtol=1e-10)
+    assert sum(client.run(lambda dask_worker: len(dask_worker.data)).values()) == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["part0.npz", "part1.npz", "part2.npz"]
+
+
+def test_bad_input_errors(client, data):
+    parts, targets = _split(data.sequences), _split(data.target)
+    with pytest.raises(ValueError, match="2 label arrays for 3 partitions"):
+        fit_pipeline_distributed(_default(), parts, targets[:2], client=client)
+    with pytest.raises(ValueError, match="Partition 1 has 25 sequences but 24 labels"):
+        fit_pipeline_distributed(
+            _default(), parts, [targets[0], targets[1][:-1], targets[2]], client=client
+        )
+    with pytest.raises(ValueError, match="needs y"):
+        fit_pipeline_distributed(_default(), parts, client=client)
+    with pytest.raises(TypeError, match="Step 'scale' .* has no distributed fit"):
+        fit_pipeline_distributed(make_svm_baseline(), parts, targets, client=client)
+    with pytest.raises(TypeError, match="fits a Pipeline"):
+        fit_pipeline_distributed(SOMTransformer(algorithm="batch"), parts, client=client)
+    with pytest.raises(ValueError, match="method must be one of"):
+        predict_pipeline_distributed(_default(), parts, method="score", client=client)
+
+
+def test_sequences_round_trip_through_a_file(data, tmp_path):
+    path = tmp_path / "part.npz"
+    save_sequences(path, data.sequences, data.target, subject=data.subject)
+    back = load_sequences(path)
+    assert [len(s) for s in back.sequences] == [len(s) for s in data.sequences]
+    assert back.sequences[3].dtype == np.float32
+    assert_allclose(back.sequences[3], data.sequences[3], rtol=1e-6)
+    assert_array_equal(back.target, data.target)
+    assert_array_equal(back.subject, data.subject)
+    with pytest.raises(ValueError, match="target must have one value per sequence"):
+        save_sequences(path, data.sequences, data.target[:-1])
+    save_sequences(path, data.sequences[:2])
+    assert load_sequences(path).target is None
