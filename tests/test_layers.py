@@ -26,7 +26,7 @@ ALLOWED = {
     "evaluation": set(),
     "pipelines": _GROUND | _ESTIMATORS,
     "online": _GROUND | _ESTIMATORS | {"pipelines"},
-    "objects": _GROUND | _ESTIMATORS | {"pipelines"},
+    "objects": _GROUND | _ESTIMATORS | {"pipelines", "online"},
     "_persistence": {"skeleton", "__version__"},
     "cli": _GROUND | _ESTIMATORS | {"datasets", "model_selection", "evaluation", "pipelines",
                                     "online", "objects", "_persistence", "__version__"},

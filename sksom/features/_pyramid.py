@@ -61,20 +61,45 @@ class TemporalPyramid(BaseSequenceEncoder):
         return {"levels": Int(1, 4)}
 
     def _encode(self, batch):
-        n_fine = 2 ** (self.levels - 1)
+        return self.encode_windows(batch.flat_frames, batch.offsets[:-1], batch.lengths)
+
+    def encode_windows(self, frames, starts, lengths):
+        """The pyramid of every window ``frames[start : start + length]``, without validation.
+
+        Windows may overlap, e.g. every prefix of a stream received so far: a
+        window's row reads about ``2 ** levels * 8`` of its frames whatever
+        its length, so an online caller gets the pyramid of a growing
+        sequence at a constant cost per frame. The frames are not checked:
+        this is for a caller that validated them once.
+
+        Parameters
+        ----------
+        frames : ndarray of shape (n_frames, n_features)
+            Feature frames, as the fitted encoder's input (flattened).
+        starts, lengths : ndarray of int, shape (n_windows,)
+            First frame and number of frames (at least 1) of every window.
+
+        Returns
+        -------
+        features : ndarray of shape (n_windows, n_features_out)
+        """
+        n_fine, n_windows = 2 ** (self.levels - 1), len(starts)
         # The finest segments' statistics are linear in the frames: one sparse
-        # matrix (a few dozen weights per sequence) times the frames, instead of
+        # matrix (a few dozen weights per window) times the frames, instead of
         # resampling every feature — for a map's activity, hundreds per frame.
-        weights = _finest_segment_weights(batch, n_fine, self.velocity)
-        finest = np.asarray(weights @ batch.flat_frames)
-        finest = finest.reshape(batch.n_sequences, n_fine, -1)  # statistics side by side
+        weights = _finest_segment_weights(
+            np.asarray(starts), np.asarray(lengths), len(frames), frames.dtype, n_fine,
+            self.velocity,
+        )  # fmt: skip
+        finest = np.asarray(weights @ frames)
+        finest = finest.reshape(n_windows, n_fine, -1)  # statistics side by side
         # A coarser segment is the mean of the finest segments it covers (of equal length).
         features = [
-            finest.reshape(batch.n_sequences, 2**level, -1, finest.shape[-1]).mean(axis=2)
+            finest.reshape(n_windows, 2**level, -1, finest.shape[-1]).mean(axis=2)
             for level in range(self.levels)
         ]
-        rows = np.concatenate([f.reshape(batch.n_sequences, -1) for f in features], axis=1)
-        return rows.astype(batch.frames.dtype, copy=False)
+        rows = np.concatenate([f.reshape(n_windows, -1) for f in features], axis=1)
+        return rows.astype(frames.dtype, copy=False)
 
     def _feature_names(self, names):
         """``l{level}s{segment}_{mean|vel}_{input feature}``."""
@@ -88,11 +113,11 @@ class TemporalPyramid(BaseSequenceEncoder):
         ]
 
 
-def _finest_segment_weights(batch, n_fine, velocity):
-    """Sparse ``(n_sequences * n_fine * k, n_frames)`` weights of the finest statistics.
+def _finest_segment_weights(starts, lengths, n_frames, dtype, n_fine, velocity):
+    """Sparse ``(n_windows * n_fine * k, n_frames)`` weights of the finest statistics.
 
     Row ``(i, s, q)``: the mean (``q = 0``) or mean velocity (``q = 1``) over the
-    finest segment ``s`` of sequence ``i`` of its linear interpolation on the
+    finest segment ``s`` of window ``i`` of its linear interpolation on the
     common grid of ``_SAMPLES_PER_SEGMENT`` intervals per segment — the mean of
     the intervals' midpoints, and the rate of change across the segment per
     unit of normalised time.
@@ -114,14 +139,13 @@ def _finest_segment_weights(batch, n_fine, velocity):
     rows, samples = np.nonzero(np.array(on_grid))
     coefficients = np.array(on_grid)[rows, samples]
     # Each grid sample interpolates two frames of its sequence (resample_sequences).
-    lengths = batch.lengths
     position = np.linspace(0.0, 1.0, n_samples)[None, :] * (lengths[:, None] - 1)
     before = np.floor(position).astype(np.int64)
     after = np.minimum(before + 1, lengths[:, None] - 1)
     weight = position - before
-    start = batch.offsets[:-1, None]
+    start = starts[:, None]
     n_rows = len(on_grid)
-    row = (np.arange(batch.n_sequences)[:, None] * n_rows + rows[None, :]).ravel()
+    row = (np.arange(len(starts))[:, None] * n_rows + rows[None, :]).ravel()
     columns = np.concatenate(
         [(start + before)[:, samples].ravel(), (start + after)[:, samples].ravel()]
     )
@@ -129,6 +153,6 @@ def _finest_segment_weights(batch, n_fine, velocity):
         (coefficients * (1.0 - weight[:, samples])).ravel(),
         (coefficients * weight[:, samples]).ravel(),
     ])  # fmt: skip
-    shape = (batch.n_sequences * n_rows, batch.n_frames)
+    shape = (len(starts) * n_rows, n_frames)
     matrix = csr_matrix((values, (np.concatenate([row, row]), columns)), shape=shape)
-    return matrix.astype(batch.frames.dtype)
+    return matrix.astype(dtype)

@@ -133,16 +133,17 @@ class MapLikelihoodClassifier(
         frame_classes = sequence_classes[batch.sequence_index]
         # Every class's summed assignments, as one matrix product over the frames.
         membership = frame_classes[None, :] == np.arange(len(self.classes_))[:, None]
-        return (membership.astype(np.float64) @ self._assignments(batch),)
+        return (membership.astype(np.float64) @ self._assignments(batch.flat_frames),)
 
     def _fit_from_statistics(self, statistics):
         """``unit_probabilities_`` from summed :meth:`_fit_statistics`."""
         counts = statistics[0] + self.alpha
         self.unit_probabilities_ = counts / counts.sum(axis=1, keepdims=True)
 
-    def _assignments(self, batch):
+    @staticmethod
+    def _assignments(activity):
         """Every frame's activity divided by its sum; all-zero frames stay zero."""
-        activity = batch.flat_frames.astype(np.float64)
+        activity = np.asarray(activity, dtype=np.float64)
         if np.any(activity < 0):
             raise ValueError(
                 "Negative values in data passed to MapLikelihoodClassifier, which needs "
@@ -155,16 +156,59 @@ class MapLikelihoodClassifier(
         """Mean log-likelihood of every sequence's frames (those with activity) per class."""
         check_is_fitted(self)
         batch = self._validate_sequences(X, reset=False)
-        assignments = self._assignments(batch)
-        evidence = assignments.sum(axis=1) > 0
-        frame_scores = np.zeros((batch.n_frames, len(self.classes_)))
-        frame_scores[evidence] = np.log(assignments[evidence] @ self.unit_probabilities_.T)
+        frame_scores, evidence = self.frame_scores(batch.flat_frames)
         scores = np.zeros((batch.n_sequences, len(self.classes_)))
         np.add.at(scores, batch.sequence_index, frame_scores)
         # The mean, not the sum: neighbouring frames repeat much of each other's evidence,
         # so that a product over all frames would be far too sure of itself.
         n_evidence = np.bincount(batch.sequence_index[evidence], minlength=batch.n_sequences)
         return scores / np.maximum(n_evidence, 1)[:, None]
+
+    # -- the online interface: evidence frame by frame, without validation -----
+
+    def frame_scores(self, activity):
+        """Every frame's log-likelihood under every class: the evidence a sequence sums.
+
+        A sequence's class scores (:meth:`decision_function`) are the mean of
+        its frames' rows over the frames that carry evidence, so a caller that
+        receives frames one at a time keeps a running sum and count (as
+        :class:`~sksom.objects.ActorObjectStream` does) and turns their
+        quotient into probabilities with :meth:`proba_from_scores`. The
+        activity is not validated: this is for a caller that checked it once.
+
+        Parameters
+        ----------
+        activity : ndarray of shape (n_frames, n_units)
+            Non-negative map activity of frames, as the fitted layer's input.
+
+        Returns
+        -------
+        scores : ndarray of shape (n_frames, n_classes)
+            Log-likelihood of every frame under every class (0 for frames
+            without evidence).
+        evidence : ndarray of bool, shape (n_frames,)
+            Frames whose activity is not zero everywhere.
+        """
+        check_is_fitted(self)
+        assignments = self._assignments(activity)
+        evidence = assignments.sum(axis=1) > 0
+        scores = np.zeros((len(assignments), len(self.classes_)))
+        scores[evidence] = np.log(assignments[evidence] @ self.unit_probabilities_.T)
+        return scores, evidence
+
+    def proba_from_scores(self, scores):
+        """Class probabilities from class scores, as :meth:`predict_proba` makes them.
+
+        Parameters
+        ----------
+        scores : ndarray of shape (n_samples, n_classes)
+            Mean frame log-likelihoods (see :meth:`frame_scores`).
+
+        Returns
+        -------
+        proba : ndarray of shape (n_samples, n_classes)
+        """
+        return self._probabilities(scores)
 
     def _probabilities(self, scores):
         # The posterior of one typical frame (the mean log-likelihood's softmax).

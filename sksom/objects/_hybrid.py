@@ -17,8 +17,9 @@ from ..maps import SOMTransformer
 from ..skeleton import SkeletonLayout, get_layout
 from ..utils._deprecation import DEPRECATED, renamed_parameter
 from ..utils._search_space import Float, Int
-from ._relations import RELATION_FEATURES, candidate_relations
+from ._relations import DISPLACEMENT, DISTANCE, candidate_relations
 from ._scenes import check_scenes
+from ._stream import ActorObjectStream
 
 __all__ = ["ActorObjectClassifier"]
 
@@ -26,8 +27,10 @@ NO_OBJECT = -1
 # Floor of the probabilities whose logarithms are fused, so that one path's
 # certainty cannot veto the other's completely.
 _PROBABILITY_FLOOR = 1e-6
-_DISTANCE = RELATION_FEATURES.index("distance")
-_DISPLACEMENT = [RELATION_FEATURES.index(f"displacement_{c}") for c in "xyz"]
+# The pools of a candidate's frames: its map activity's means over the whole and each half,
+# and the pyramid of its relations (pure functions of the frames: never fitted).
+_ACTIVITY_MEANS = TemporalPyramid(levels=2, velocity=False)
+_RELATION_PYRAMID = TemporalPyramid(levels=2)
 # Parameters renamed in 0.1 (docs/index.md, "Names"): old name, new name.
 _RENAMED = (
     ("object_rows", "object_n_rows"),
@@ -346,18 +349,29 @@ class ActorObjectClassifier(ClassifierMixin, BaseEstimator):
         """
         relations = candidates.relations
         starts = relations.offsets[:-1]
-        scaled = self.relation_scaler_.transform(relations.frames)
-        activity = self.object_map_.transform(scaled)
-        means = TemporalPyramid(levels=2, velocity=False).fit_transform(
-            relations.with_frames(activity).to_list()
-        )
+        scaled, activity = self._frame_features(relations.frames)
         peaks = np.maximum.reduceat(activity, starts, axis=0)
-        pyramid = TemporalPyramid(levels=2).fit_transform(relations.with_frames(scaled).to_list())
-        closest = np.minimum.reduceat(relations.frames[:, _DISTANCE], starts)
+        closest = np.minimum.reduceat(relations.frames[:, DISTANCE], starts)
         moved = np.maximum.reduceat(
-            np.linalg.norm(relations.frames[:, _DISPLACEMENT], axis=1), starts
+            np.linalg.norm(relations.frames[:, DISPLACEMENT], axis=1), starts
         )
-        return np.column_stack([means, pyramid, peaks, closest, moved])
+        return self._pooled(scaled, activity, starts, relations.lengths, (peaks, closest, moved))
+
+    def _frame_features(self, relations):
+        """Standardised relation frames and their activity on the object map."""
+        scaled = self.relation_scaler_.transform(relations)
+        return scaled, self.object_map_.transform(scaled)
+
+    @staticmethod
+    def _pooled(scaled, activity, starts, lengths, extremes):
+        """Descriptors of the windows ``[start, start + length)`` of the frames' features.
+
+        ``extremes`` holds every window's peak activity, closest approach and
+        largest displacement (running over the frames, or over the whole).
+        """
+        means = _ACTIVITY_MEANS.encode_windows(activity, starts, lengths)
+        pyramid = _RELATION_PYRAMID.encode_windows(scaled, starts, lengths)
+        return np.column_stack([means, pyramid, *extremes])
 
     def _n_identity_features(self):
         return self.object_map_.n_units_ + 2
@@ -380,18 +394,22 @@ class ActorObjectClassifier(ClassifierMixin, BaseEstimator):
         sharing ``1 - q``.
         """
         candidates = candidate_relations(skeletons, objects, self.layout, self.hands)
-        n_scenes, actions = len(skeletons), self.classes_[0]
+        descriptors = self._descriptors(candidates) if len(candidates.scene) else None
+        return self._object_decision(
+            descriptors, candidates.scene, candidates.object, len(skeletons)
+        )
+
+    def _object_decision(self, descriptors, scene, candidate, n_scenes):
+        """The object path's decision from the descriptors of the candidates of every scene."""
+        actions = self.classes_[0]
         best = np.full(n_scenes, -1, dtype=np.int64)
         acted_on = np.zeros(n_scenes)
         action_proba = np.zeros((n_scenes, len(actions)))
-        if len(candidates.scene):
-            descriptors = self._descriptors(candidates)
-            chance = self.object_identifier_.predict_proba(
-                self._identity(descriptors, candidates.scene)
-            )[:, 1]
-            winner = _best_per_scene(chance, candidates.scene, n_scenes)
+        if len(scene):
+            chance = self.object_identifier_.predict_proba(self._identity(descriptors, scene))[:, 1]
+            winner = _best_per_scene(chance, scene, n_scenes)
             seen = winner >= 0
-            best[seen] = candidates.object[winner[seen]]
+            best[seen] = candidate[winner[seen]]
             acted_on[seen] = chance[winner[seen]]
             columns = np.searchsorted(actions, self.object_action_.classes_)
             action_proba[np.ix_(seen, columns)] = self.object_action_.predict_proba(
@@ -417,11 +435,24 @@ class ActorObjectClassifier(ClassifierMixin, BaseEstimator):
         else:
             predicted = actor.predict(skeletons)
             proba = (predicted[:, None] == actor.classes_[None, :]).astype(np.float64)
-        log_proba = np.full((len(skeletons), len(self.classes_[0])), np.log(_PROBABILITY_FLOOR))
-        log_proba[:, np.searchsorted(self.classes_[0], actor.classes_)] = np.log(
-            np.maximum(proba, _PROBABILITY_FLOOR)
+        return self._action_log_proba(proba)
+
+    def _action_log_proba(self, actor_proba):
+        """The actor's probabilities ``(n, n_actor_classes)`` as log-probabilities of all
+        actions (floored: an action the actor never saw is not ruled out)."""
+        log_proba = np.full((len(actor_proba), len(self.classes_[0])), np.log(_PROBABILITY_FLOOR))
+        log_proba[:, np.searchsorted(self.classes_[0], self.actor_.classes_)] = np.log(
+            np.maximum(actor_proba, _PROBABILITY_FLOOR)
         )
         return log_proba
+
+    def _decisions(self, actor_log_proba, best, object_log_proba):
+        """Action and object of every scene from both paths' evidence."""
+        fused = actor_log_proba + self.object_weight * object_log_proba
+        actions = self.classes_[0][np.argmax(fused, axis=1)]
+        target = np.where(np.isin(actions, self.objectless_actions_), NO_OBJECT, best)
+        dtype = actions.dtype if actions.dtype.kind in "iu" else object
+        return np.column_stack([actions.astype(dtype), target.astype(dtype)])
 
     def predict(self, X):
         """The action and the index of the object acted on, for every scene.
@@ -439,30 +470,40 @@ class ActorObjectClassifier(ClassifierMixin, BaseEstimator):
         check_is_fitted(self)
         skeletons, objects = self._check_scenes(X)
         best, object_log_proba = self._object_path(skeletons, objects)
-        fused = self._actor_log_proba(skeletons) + self.object_weight * object_log_proba
-        actions = self.classes_[0][np.argmax(fused, axis=1)]
-        target = np.where(np.isin(actions, self.objectless_actions_), NO_OBJECT, best)
-        dtype = actions.dtype if actions.dtype.kind in "iu" else object
-        return np.column_stack([actions.astype(dtype), target.astype(dtype)])
+        return self._decisions(self._actor_log_proba(skeletons), best, object_log_proba)
 
-    def predict_stream(self, scene, *, min_frames=3):
-        """Classify a scene online: the decision after every frame of the stream so far.
+    def predict_stream(self, scene, *, min_frames=3, context=40):
+        """Classify a recorded scene online: the decision after every frame.
 
-        Equivalent to :meth:`predict` on every prefix of the scene (the first
-        ``t`` frames, ``t = min_frames .. T``), computed in one call.
+        The decisions of :class:`ActorObjectStream` fed the scene frame by
+        frame, computed in one call: causal (the decision after frame ``t``
+        depends on frames up to ``t`` only) and at a constant cost per frame.
+        They are not :meth:`predict` on every prefix, which smooths,
+        interpolates, turns the body frame and assigns the acting hand with
+        all frames of the prefix (``docs/objects.md`` measures the
+        difference). The actor needs per-frame evidence (the default actor,
+        see :class:`ActorObjectStream`).
 
         Parameters
         ----------
         scene : (skeleton, objects) pair
             The frames observed so far.
         min_frames : int, default=3
-            Length of the first prefix classified.
+            Frames of the first decision returned.
+        context : int, default=40
+            Frames of the trailing window the actor's preprocessing sees.
 
         Returns
         -------
         y : ndarray of shape (T - min_frames + 1, 2)
             Row ``t - min_frames``: action and object after frame ``t``.
+
+        Raises
+        ------
+        TypeError
+            If the actor has no per-frame evidence.
         """
+        check_is_fitted(self)
         skeletons, objects = self._check_scenes([scene])
         n_frames = len(skeletons[0])
         if not 1 <= min_frames <= n_frames:
@@ -470,8 +511,8 @@ class ActorObjectClassifier(ClassifierMixin, BaseEstimator):
                 f"min_frames={min_frames}, but the scene has {n_frames} frames; "
                 "give 1 <= min_frames <= n_frames."
             )
-        prefixes = [(skeletons[0][:t], objects[0][:t]) for t in range(min_frames, n_frames + 1)]
-        return self.predict(prefixes)
+        stream = ActorObjectStream(self, min_frames=min_frames, context=context)
+        return stream.update_many(skeletons[0], objects[0])[min_frames - 1 :]
 
     # -- scores --------------------------------------------------------------
 

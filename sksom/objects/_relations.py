@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..online._frontend import forward_fill_lost
 from ..preprocessing import LostTrackingInterpolator
 from ..skeleton import get_layout
 from ..utils import SequenceBatch, offsets_from_lengths
@@ -33,6 +34,9 @@ RELATION_FEATURES = (
 Vectors are in the body-turned frame: ``x`` lateral, ``y`` up, ``z`` the
 horizontal direction perpendicular to them.
 """
+
+DISTANCE = RELATION_FEATURES.index("distance")
+DISPLACEMENT = [RELATION_FEATURES.index(f"displacement_{c}") for c in "xyz"]
 
 
 @dataclass(frozen=True)
@@ -57,16 +61,28 @@ class Candidates:
     n_scenes: int
 
 
-def _body_turn(skeletons, layout):
-    """Per scene, the unit horizontal lateral direction ``(n, 2)`` (x, z) of the body."""
+def _turn_joints(layout):
+    """Left and right joints whose differences give the body's lateral direction."""
     pairs = [("left_hip", "right_hip"), ("left_shoulder", "right_shoulder")]
-    left = [layout.index(a) for a, _ in pairs]
-    right = [layout.index(b) for _, b in pairs]
-    lateral = np.stack(
-        [(s[:, left] - s[:, right]).sum(axis=1).mean(axis=0)[[0, 2]] for s in skeletons]
-    )
+    return [layout.index(a) for a, _ in pairs], [layout.index(b) for _, b in pairs]
+
+
+def _lateral(frames, joints):
+    """Horizontal lateral vector ``(n, 2)`` (x, z) of every skeleton frame."""
+    left, right = joints
+    return (frames[:, left] - frames[:, right]).sum(axis=1)[:, [0, 2]]
+
+
+def _unit_turn(lateral):
+    """Rows of ``lateral`` ``(n, 2)`` as unit vectors; the camera's x axis where they are 0."""
     norm = np.linalg.norm(lateral, axis=1, keepdims=True)
     return np.divide(lateral, norm, out=np.tile([1.0, 0.0], (len(lateral), 1)), where=norm > 0)
+
+
+def _body_turn(skeletons, layout):
+    """Per scene, the unit horizontal lateral direction ``(n, 2)`` (x, z) of the body."""
+    joints = _turn_joints(layout)
+    return _unit_turn(np.stack([_lateral(s, joints).mean(axis=0) for s in skeletons]))
 
 
 def _turned(vectors, turn):
@@ -126,18 +142,130 @@ def candidate_relations(skeletons, objects, layout, hands):
     acting = np.repeat(np.argmin(closest, axis=1), lengths)
     hand = all_hands[np.arange(len(obj)), acting]
     turn = np.repeat(_body_turn(skeletons, layout)[scene], lengths, axis=0)
+    relations = _relation_frames(
+        obj, hand, _frame_steps(obj, offsets), _frame_steps(hand, offsets),
+        obj - np.repeat(obj[offsets[:-1]], lengths, axis=0), turn,
+    )  # fmt: skip
+    return Candidates(SequenceBatch(relations, offsets), scene, index, len(skeletons))
+
+
+def _relation_frames(obj, hand, obj_step, hand_step, displacement, turn):
+    """:data:`RELATION_FEATURES` rows from positions, steps and displacements ``(n, 3)``."""
     offset = obj - hand
-    relations = np.concatenate(
+    return np.concatenate(
         [
             _turned(offset, turn),
             np.linalg.norm(offset, axis=1, keepdims=True),
-            _turned(_frame_steps(obj, offsets), turn),
-            _turned(_frame_steps(hand, offsets), turn),
-            _turned(obj - np.repeat(obj[offsets[:-1]], lengths, axis=0), turn),
+            _turned(obj_step, turn),
+            _turned(hand_step, turn),
+            _turned(displacement, turn),
         ],
         axis=1,
     )
-    return Candidates(SequenceBatch(relations, offsets), scene, index, len(skeletons))
+
+
+def _held(frames, seen, previous):
+    """Every object's last seen position in every frame.
+
+    ``frames`` ``(n, K, 3)`` where ``seen`` ``(n, K)``, else the last earlier
+    seen one, else ``previous`` ``(K, 3)``, held from before these frames.
+    """
+    index = np.arange(len(frames))[:, None]
+    last = np.maximum.accumulate(np.where(seen, index, -1), axis=0)
+    held = frames[np.maximum(last, 0), np.arange(seen.shape[1])]
+    held[last < 0] = np.broadcast_to(previous, held.shape)[last < 0]
+    return held
+
+
+class RunningRelations:
+    """Relation frames of one scene received frame by frame, each from the frames up to it.
+
+    The causal counterpart of :func:`candidate_relations`: a frame's
+    relations are computed once, when it arrives, and never change. The
+    body turn is the running mean of the lateral direction so far, an
+    object's acting hand the hand that has come closest to it so far, a
+    lost skeleton frame holds the last good one and a missed object frame
+    the object's last seen position. An object becomes a candidate at the
+    first frame where it and a skeleton have been seen; its velocity is 0
+    and its displacement measured from there. The work of a frame does not
+    depend on the frames before it.
+
+    Parameters
+    ----------
+    layout : SkeletonLayout
+    hands : sequence of str
+        Joints that can act.
+    n_objects : int
+        Objects of the scene.
+    """
+
+    def __init__(self, layout, hands, n_objects):
+        self._hand_joints = [layout.index(h) for h in hands]
+        self._turn_joints = _turn_joints(layout)
+        n_hands = len(self._hand_joints)
+        self._skeleton = None  # last good skeleton frame
+        self._hands = np.zeros((n_hands, 3))  # the hands in the previous frame
+        self._lateral = np.zeros(2)  # sum of the lateral directions so far
+        self._objects = np.full((n_objects, 3), np.nan)  # last seen positions
+        self._first = np.full((n_objects, 3), np.nan)  # positions at the candidates' first frame
+        self._closest = np.full((n_objects, n_hands), np.inf)  # closest approach of every hand
+        self._active = np.zeros(n_objects, dtype=bool)  # objects that are candidates
+
+    def update(self, skeleton_frames, object_frames):
+        """Relations of consecutive new frames.
+
+        Parameters
+        ----------
+        skeleton_frames : ndarray of shape (n, n_joints, 3)
+            Checked frames; all zeros for lost tracking.
+        object_frames : ndarray of shape (n, n_objects, 3)
+            Checked positions; NaN where an object was not seen.
+
+        Returns
+        -------
+        relations : ndarray of shape (m, 13)
+            One row per candidate and frame, frame after frame (candidates in
+            order within a frame).
+        frame, candidate : ndarray of int, shape (m,)
+            The new frame (0 .. n - 1) and the object of every row.
+        """
+        n = len(skeleton_frames)
+        skeletons, has_skeleton = forward_fill_lost(
+            skeleton_frames, np.zeros(n, dtype=np.int64), self._skeleton
+        )
+        objects = _held(object_frames, ~np.isnan(object_frames).any(axis=2), self._objects)
+        active = has_skeleton[:, None] & ~np.isnan(objects).any(axis=2)
+        # The turn and the closest approaches so far, frame by frame.
+        lateral = _lateral(np.where(has_skeleton[:, None, None], skeletons, 0.0), self._turn_joints)
+        lateral_sums = self._lateral + np.cumsum(lateral, axis=0)
+        hands = skeletons[:, self._hand_joints]
+        distances = np.linalg.norm(objects[:, :, None] - hands[:, None], axis=3)
+        distances[~active] = np.inf
+        closest = np.minimum(self._closest, np.minimum.accumulate(distances, axis=0))
+        acting = np.argmin(closest, axis=2)
+        # Each frame's acting hand in this frame and in the frame before.
+        before = np.concatenate([self._hands[None], hands[:-1]])
+        frame_index = np.arange(n)[:, None]
+        hand, hand_before = hands[frame_index, acting], before[frame_index, acting]
+        objects_before = np.concatenate([self._objects[None], objects[:-1]])
+        was_active = np.concatenate([self._active[None], active[:-1]])
+        starts = active & ~was_active
+        objects_at_start = objects[np.argmax(starts, axis=0), np.arange(len(self._active))]
+        first = np.where(self._active[:, None], self._first, objects_at_start)
+        frame, candidate = np.nonzero(active)
+        moving = ~starts[frame, candidate, None]
+        relations = _relation_frames(
+            objects[frame, candidate], hand[frame, candidate],
+            np.where(moving, objects[frame, candidate] - objects_before[frame, candidate], 0.0),
+            np.where(moving, hand[frame, candidate] - hand_before[frame, candidate], 0.0),
+            objects[frame, candidate] - first[candidate],
+            _unit_turn(lateral_sums[frame]),
+        )  # fmt: skip
+        if has_skeleton[-1]:
+            self._skeleton, self._hands = skeletons[-1], hands[-1]
+        self._lateral, self._objects, self._closest = lateral_sums[-1], objects[-1], closest[-1]
+        self._first, self._active = first, active[-1]
+        return relations, frame, candidate
 
 
 def hand_object_relations(X, *, layout="msr_action3d", hands=("left_hand", "right_hand")):

@@ -9,10 +9,11 @@ from sklearn.utils import estimator_checks
 
 from sksom.datasets import make_object_actions
 from sksom.model_selection import CrossSubjectSplit, OptunaSearchCV, search_space
-from sksom.objects import ActorObjectClassifier, ActorObjectStream, hand_object_relations
+from sksom.objects import ActorObjectClassifier, hand_object_relations
 from sksom.pipelines import make_action_pipeline, make_svm_baseline
 
-TRAIN_SUBJECTS = (1, 3)
+from .conftest import TRAIN_SUBJECTS
+
 # Object actions that move the object (reach only touches it).
 MOVING = ("push", "pull", "lift", "put down")
 
@@ -21,24 +22,6 @@ def _small(**params):
     return ActorObjectClassifier(
         make_svm_baseline(), object_n_rows=5, object_n_columns=5, random_state=0, **params
     )
-
-
-def _take(scenes, mask):
-    return [scenes[i] for i in np.flatnonzero(mask)]
-
-
-@pytest.fixture(scope="module")
-def data():
-    return make_object_actions(n_subjects=4, n_repetitions=2, n_objects=(2, 4), random_state=0)
-
-
-@pytest.fixture(scope="module")
-def split(data):
-    train = np.isin(data.subject, TRAIN_SUBJECTS)
-    return (
-        _take(data.scenes, train), data.action_object[train],
-        _take(data.scenes, ~train), data.action_object[~train],
-    )  # fmt: skip
 
 
 @pytest.fixture(scope="module")
@@ -140,30 +123,6 @@ def test_input_is_not_modified(fitted, split):
     for (s, o), (s0, o0) in zip(X_test, copies, strict=True):
         assert_array_equal(s, s0)
         assert_array_equal(o, o0)
-
-
-def test_stream_classifies_every_prefix(fitted, split):
-    _, _, X_test, _ = split
-    skeleton, objects = X_test[3]
-    stream = fitted.predict_stream((skeleton, objects), min_frames=4)
-    assert stream.shape == (len(skeleton) - 3, 2)
-    assert_array_equal(stream[-1], fitted.predict([(skeleton, objects)])[0])
-    assert_array_equal(stream[2], fitted.predict([(skeleton[:6], objects[:6])])[0])
-    with pytest.raises(ValueError, match="min_frames=0"):
-        fitted.predict_stream((skeleton, objects), min_frames=0)
-
-
-def test_a_stream_fed_frame_by_frame_agrees_with_the_prefixes(fitted, split):
-    _, _, X_test, _ = split
-    skeleton, objects = X_test[5]
-    stream = ActorObjectStream(fitted, min_frames=4)
-    decisions = [stream.update(s, o) for s, o in zip(skeleton, objects, strict=True)]
-    assert decisions[:3] == [None] * 3
-    assert_array_equal(np.array(decisions[3:]), fitted.predict_stream(X_test[5], min_frames=4))
-    assert stream.n_frames_ == len(skeleton) and stream.reset().n_frames_ == 0
-    stream.update(skeleton[0], objects[0])
-    with pytest.raises(ValueError, match="Frame 1 has objects of shape"):
-        stream.update(skeleton[1], objects[1, :1])
 
 
 def test_the_hierarchy_as_actor_path(split):
