@@ -79,35 +79,35 @@ def nearest_units(X, weights, first, first_d2, second=None):
     loop; the winner's squared distance is then computed directly, so it
     carries no cancellation error.
     """
-    weights_t = np.ascontiguousarray(weights.T)
+    # -2 w instead of w: BLAS gives -2 x·w directly, exactly (a power of two), and the
+    # ranking takes one pass over the products fewer.
+    weights_t = np.multiply(weights.T, weights.dtype.type(-2.0), order="C")
     unit_norms = np.einsum("uf,uf->u", weights, weights)
-    products = np.empty((min(_MATCH_BLOCK, X.shape[0]), weights.shape[0]), dtype=X.dtype)
+    scores = np.empty((min(_MATCH_BLOCK, X.shape[0]), weights.shape[0]), dtype=X.dtype)
     for start in range(0, X.shape[0], _MATCH_BLOCK):
         rows = slice(start, start + _MATCH_BLOCK)
         block = X[rows]
-        scores = products[: block.shape[0]]
-        np.matmul(block, weights_t, out=scores)
+        block_scores = scores[: block.shape[0]]
+        np.matmul(block, weights_t, out=block_scores)
+        block_scores += unit_norms
         if second is None:
             # The winner alone (training): numpy's vectorised argmin of the scores.
-            scores *= -2
-            scores += unit_norms
-            first[rows] = np.argmin(scores, axis=1)
+            first[rows] = np.argmin(block_scores, axis=1)
             gaps = block - weights[first[rows]]
             first_d2[rows] = np.einsum("nf,nf->n", gaps, gaps)
         else:
-            _two_best(block, weights, scores, unit_norms, first[rows], first_d2[rows], second[rows])
+            _two_best(block, weights, block_scores, first[rows], first_d2[rows], second[rows])
 
 
 @njit(cache=True, parallel=True)
-def _two_best(X, weights, products, unit_norms, first, first_d2, second):
-    """The two units of smallest ``unit_norms - 2 products`` per row, see nearest_units."""
+def _two_best(X, weights, scores, first, first_d2, second):
+    """The two units of smallest ``scores`` per row, see nearest_units."""
     n_units = weights.shape[0]
-    two = products.dtype.type(2.0)
     for i in prange(X.shape[0]):
         best, runner = 0, 0
         best_score, runner_score = np.inf, np.inf
         for unit in range(n_units):
-            score = unit_norms[unit] - two * products[i, unit]
+            score = scores[i, unit]
             if score < runner_score:
                 if score < best_score:
                     runner, runner_score = best, best_score

@@ -44,6 +44,28 @@ def test_kernels_specialise_on_float32_instead_of_converting():
     assert any("float32" in str(sig) for sig in _two_best.signatures)
 
 
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_matching_by_products_finds_the_nearest_and_second_nearest_units(dtype, monkeypatch):
+    # Blocks of 7 frames: several blocks and a short last one.
+    monkeypatch.setattr("sksom.maps._kernels._MATCH_BLOCK", 7)
+    rng = np.random.default_rng(3)
+    X, weights = rng.normal(size=(30, 5)).astype(dtype), rng.normal(size=(9, 5)).astype(dtype)
+    before = weights.copy()
+    d2 = ((X[:, None, :].astype(float) - weights[None].astype(float)) ** 2).sum(axis=2)
+    ranked = np.argsort(d2, axis=1)
+    n = len(X)
+    first, first_d2, second = np.empty(n, np.int64), np.empty(n), np.empty(n, np.int64)
+    nearest_units(X, weights, first, first_d2, second)
+    assert_array_equal(first, ranked[:, 0])
+    assert_array_equal(second, ranked[:, 1])
+    assert_allclose(first_d2, d2[np.arange(n), ranked[:, 0]], rtol=1e-5)
+    alone, alone_d2 = np.empty(n, np.int64), np.empty(n)
+    nearest_units(X, weights, alone, alone_d2)
+    assert_array_equal(alone, first)
+    assert_allclose(alone_d2, first_d2, rtol=1e-5)
+    assert_array_equal(weights, before)  # the ranking's -2 w is a copy
+
+
 def test_float32_input_to_a_float64_map_is_matched_in_float64(sequences):
     som = SOMTransformer(4, 4, algorithm="batch", random_state=0).fit(sequences)
     as32 = [s.astype(np.float32) for s in sequences]
