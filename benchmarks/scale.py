@@ -20,10 +20,14 @@ Every number of these tables comes from this script:
    RSS of each worker as the worker process reports it
    (``getrusage``), of the client beside it. The folder is removed after
    each size.
-3. ``--options``: the speed options on MSR-Action3D (``$SKSOM_DATA``):
+3. ``--options``: the speed options on MSR-Action3D (``$SKSOM_DATA``), each
+   from the float64 map trained on every frame for 10 epochs:
    leave-one-subject-out inside the training subjects 1, 3, 5, 7, 9 (what a
-   default is chosen on) and the cross-subject test score (a check), fit
-   time as a ratio to the float64 default in the same run.
+   default is chosen on) and the cross-subject test score (a check), cached
+   in ``--cache``. ``--options --times`` (run it under the timing lock) adds
+   the fit time on the training subjects and the predict time on the test
+   subjects, side by side in one run (the fastest of ``--repeats`` rounds),
+   as ratios to float64.
 4. ``--dtypes``: float32 against float64 for the online SOM, the batch SOM
    and the growing grid on 10^4 generated frames (three seeds; quantization
    and topographic error on the training frames, and how many frames keep
@@ -39,6 +43,7 @@ first). The machine's 2 cores are usually shared: compare rows of one run.
     python benchmarks/scale.py --sizes 10000 --output /tmp/scale
     python benchmarks/scale.py --cluster 10000 100000 1000000 10000000 --option "float32, stride 4"
     python benchmarks/scale.py --options               # table 3 (needs SKSOM_DATA)
+    python benchmarks/scale.py --options --times       # ... with times (under the lock)
     python benchmarks/scale.py --dtypes                # table 4
 
 Generated data are cached under ``$TMPDIR/sksom_scale`` (``--cache``); the
@@ -70,11 +75,32 @@ OPTIONS = {
     "default": {},
     "float64": {"first__dtype": "float64"},
     "float32": {"first__dtype": "float32"},
+    "stride 2": {"first__frame_stride": 2},
+    "stride 3": {"first__frame_stride": 3},
+    "stride 4": {"first__frame_stride": 4},
+    "5 epochs": {"first__n_epochs": 5},
+    "20 components": {"project": 20},
+    "40 components": {"project": 40},
+    "60 components": {"project": 60},
     "float32, stride 2": {"first__dtype": "float32", "first__frame_stride": 2},
     "float32, stride 4": {"first__dtype": "float32", "first__frame_stride": 4},
     "float32, 5 epochs": {"first__dtype": "float32", "first__n_epochs": 5},
+    "float32, 20 components": {"first__dtype": "float32", "project": 20},
     "float32, 40 components": {"first__dtype": "float32", "project": 40},
-}
+    "float32, stride 2, 20 components": {
+        "first__dtype": "float32", "first__frame_stride": 2, "project": 20,
+    },
+    "float32, stride 2, 40 components": {
+        "first__dtype": "float32", "first__frame_stride": 2, "project": 40,
+    },
+    "float32, stride 4, 20 components": {
+        "first__dtype": "float32", "first__frame_stride": 4, "project": 20,
+    },
+}  # fmt: skip
+# The options table measures every option from the float64 map trained on every frame
+# for 10 epochs, whatever the factory's defaults.
+TABLE_BASE = {"first__dtype": "float64", "first__frame_stride": 1, "first__n_epochs": 10}
+TABLE_OPTIONS = [option for option in OPTIONS if option != "default"]
 N_SUBJECTS = 10
 FRAMES_PER_REPETITION = 8000  # about, for 10 subjects x 20 actions
 PART_FRAMES = 100_000  # about, per file of the cluster runs
@@ -82,9 +108,12 @@ LOCAL_LIMIT = 2_000_000  # frames; beyond, a local fit needs more than the 6 GB 
 VARIANT = "likelihood"  # --variant
 
 
-def make_model(option, variant=None):
-    """The hierarchy of ``variant`` (default: --variant) with one speed option."""
-    params = dict(OPTIONS[option])
+def make_model(option, variant=None, base=None):
+    """The hierarchy of ``variant`` (default: --variant) with one speed option.
+
+    ``base``: parameters set first, which the option's override.
+    """
+    params = {**(base or {}), **OPTIONS[option]}
     components = params.pop("project", None)
     model = make_action_pipeline(variant=variant or VARIANT, random_state=0).set_params(**params)
     if components is not None:
@@ -350,38 +379,104 @@ def _figure(output):
     print(f"\nFigure: {path}")
 
 
-# -- table 2: options on MSR-Action3D ---------------------------------------------------
+# -- table 3: options on MSR-Action3D ---------------------------------------------------
 
 
-def _options_table(options):
+def _msr_cross_subject():
+    """MSR-Action3D's training and test sequences of the cross-subject protocol."""
     from sksom.datasets import load_msr_action3d
     from sksom.model_selection import CrossSubjectSplit
 
     data = load_msr_action3d()
-    X, y, groups = data.sequences, data.target, data.subject
-    train, test = next(CrossSubjectSplit().split(X, y, groups))
-    pick = lambda index: [X[i] for i in index]  # noqa: E731
-    make_model("float32").fit(pick(train[:30]), y[train[:30]])  # numba compiles here
-    print(f"MSR-Action3D: speed options of the {VARIANT} hierarchy (one run, side by side)\n")
-    print(
-        "| option | inner LOSO accuracy (training subjects) | cross-subject test | fit s | fit time / float64 |"
+    train = np.isin(data.subject, CrossSubjectSplit().train_subjects)
+    pick = lambda mask: ([data.sequences[i] for i in np.flatnonzero(mask)], data.target[mask])  # noqa: E731
+    return pick(train), pick(~train), np.asarray(data.subject)[train]
+
+
+def _option_model(option):
+    return make_model(option, base=TABLE_BASE)
+
+
+def _accuracy_cache(cache):
+    path = os.path.join(cache, "options_accuracy.json")
+    return path, (json.loads(open(path).read()) if os.path.exists(path) else {})
+
+
+def _model_key(model):
+    # Every parameter of every step: a changed default is scored again.
+    return repr(
+        sorted((k, v) for k, v in model.get_params().items() if not hasattr(v, "get_params"))
     )
-    print("|---|---|---|---|---|")
-    reference = None
+
+
+def _options_accuracy(cache, options):
+    """Inner LOSO and test accuracy of every option, cached by the model's parameters.
+
+    Deterministic (fixed seeds), so this needs no timing lock; the scores are kept in
+    ``cache``/options_accuracy.json for the timed table.
+    """
+    (X, y), (X_test, y_test), groups = _msr_cross_subject()
+    path, scores = _accuracy_cache(cache)
+    print(f"MSR-Action3D: speed options of the {VARIANT} hierarchy\n")
+    print("| option | inner LOSO (training subjects) | cross-subject test |\n|---|---|---|")
     for option in options:
-        inner = []
-        for fold_train, fold_test in LeaveOneGroupOut().split(train, groups=groups[train]):
-            model = make_model(option).fit(pick(train[fold_train]), y[train[fold_train]])
-            inner.append(model.score(pick(train[fold_test]), y[train[fold_test]]))
-        start = time.perf_counter()
-        model = make_model(option).fit(pick(train), y[train])
-        fit_s = time.perf_counter() - start
-        reference = fit_s if reference is None else reference
-        print(
-            f"| {option} | {np.mean(inner):.3f} | {model.score(pick(test), y[test]):.3f} "
-            f"| {fit_s:.1f} | {fit_s / reference:.2f} |",
-            flush=True,
-        )
+        model = _option_model(option)
+        key = _model_key(model)
+        if key not in scores:
+            inner = []
+            for fold_train, fold_test in LeaveOneGroupOut().split(X, y, groups):
+                fitted = clone(model).fit([X[i] for i in fold_train], y[fold_train])
+                inner.append(fitted.score([X[i] for i in fold_test], y[fold_test]))
+            test = clone(model).fit(X, y).score(X_test, y_test)
+            # Read again before writing: another run may have added options meanwhile.
+            scores = {**_accuracy_cache(cache)[1], key: {"inner": inner, "test": test}}
+            os.makedirs(cache, exist_ok=True)
+            with open(path, "w") as file:
+                json.dump(scores, file, indent=1)
+        print(f"| {option} | {_accuracy_cells(scores[key])} |", flush=True)
+
+
+def _accuracy_cells(row):
+    if row is None:
+        return "– | –"
+    return f"{np.mean(row['inner']):.3f} ± {np.std(row['inner']):.3f} | {row['test']:.3f}"
+
+
+def _options_times(cache, options, repeats):
+    """Fit and predict times of the options side by side, beside the cached accuracies."""
+    (X, y), (X_test, _), _ = _msr_cross_subject()
+    reference = "float64"
+    options = [reference, *(option for option in options if option != reference)]
+    for option in options:
+        _option_model(option).fit(X[:30], y[:30])  # numba compiles here
+    fit_s, predict_s = {o: [] for o in options}, {o: [] for o in options}
+    # Rounds of all options in turn, the fastest of each kept: the shared machine's load
+    # changes over minutes, and every option sees the same rounds.
+    for _ in range(repeats):
+        for option in options:
+            model = _option_model(option)
+            start = time.perf_counter()
+            model.fit(X, y)
+            fit_s[option].append(time.perf_counter() - start)
+            start = time.perf_counter()
+            model.predict(X_test)
+            predict_s[option].append(time.perf_counter() - start)
+    frames, test_frames = sum(map(len, X)), sum(map(len, X_test))
+    print(f"MSR-Action3D cross-subject, {VARIANT} hierarchy: fit on the {len(X)} training "
+          f"sequences ({frames:,} frames), predict the {len(X_test)} test sequences "
+          f"({test_frames:,} frames); fastest of {repeats} rounds; load average "
+          f"{os.getloadavg()[0]:.1f}\n")  # fmt: skip
+    print("| option | inner LOSO (training subjects) | cross-subject test | fit s | fit frames/s "
+          "| fit time / float64 | predict frames/s | predict time / float64 |")  # fmt: skip
+    print("|---|---|---|---|---|---|---|---|")
+    _, scores = _accuracy_cache(cache)
+    fit_ref, predict_ref = min(fit_s[reference]), min(predict_s[reference])
+    for option in options:
+        row = scores.get(_model_key(_option_model(option)))
+        fit, predict = min(fit_s[option]), min(predict_s[option])
+        print(f"| {option} | {_accuracy_cells(row)} | {fit:.2f} | {frames / fit:,.0f} "
+              f"| {fit / fit_ref:.2f} | {test_frames / predict:,.0f} "
+              f"| {predict / predict_ref:.2f} |", flush=True)  # fmt: skip
 
 
 # -- table 3: float32 against float64, map by map ----------------------------------------
@@ -428,9 +523,12 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sizes", type=int, nargs="+", default=[10_000, 100_000, 1_000_000])
     parser.add_argument("--cluster", type=int, nargs="+", metavar="FRAMES", help="table 2")
-    parser.add_argument("--option", nargs="+", choices=list(OPTIONS), default=["default"])
+    parser.add_argument("--option", nargs="+", choices=list(OPTIONS), default=None,
+                        help="options of the table (default: 'default'; --options: all)")  # fmt: skip
     parser.add_argument("--variant", default="likelihood", help="of make_action_pipeline")
-    parser.add_argument("--options", action="store_true", help="table 3 (MSR-Action3D)")
+    parser.add_argument("--options", action="store_true", help="table 3: accuracies (MSR)")
+    parser.add_argument("--times", action="store_true", help="table 3 with fit and predict times")
+    parser.add_argument("--repeats", type=int, default=3, help="timing rounds of --times")
     parser.add_argument("--dtypes", action="store_true", help="table 4 (float32, map by map)")
     parser.add_argument("--output", default=os.path.join("sksom-output", "scale"))
     parser.add_argument("--cache", default=os.path.join(tempfile.gettempdir(), "sksom_scale"))
@@ -442,14 +540,16 @@ def main():
         _run_size(args.cache, int(args.one[0]), args.one[1])
     elif args.one_cluster:
         _run_cluster(args.one_cluster[0], int(args.one_cluster[1]), args.one_cluster[2])
+    elif args.options and args.times:
+        _options_times(args.cache, args.option or TABLE_OPTIONS, args.repeats)
     elif args.options:
-        _options_table([option for option in OPTIONS if option != "default"])
+        _options_accuracy(args.cache, args.option or TABLE_OPTIONS)
     elif args.dtypes:
         _dtype_table()
     elif args.cluster:
-        _cluster_table(args.cluster, args.option, args.output)
+        _cluster_table(args.cluster, args.option or ["default"], args.output)
     else:
-        _sizes_table(args.cache, args.sizes, args.option, args.output)
+        _sizes_table(args.cache, args.sizes, args.option or ["default"], args.output)
 
 
 if __name__ == "__main__":
