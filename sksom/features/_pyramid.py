@@ -13,6 +13,8 @@ __all__ = ["TemporalPyramid"]
 
 # Samples per finest segment on the common time grid; enough for smooth segment means.
 _SAMPLES_PER_SEGMENT = 4
+# Windows encoded with a dense matrix on the frames they read rather than a sparse one.
+_FEW_WINDOWS = 8
 
 
 class TemporalPyramid(BaseSequenceEncoder):
@@ -87,11 +89,20 @@ class TemporalPyramid(BaseSequenceEncoder):
         # The finest segments' statistics are linear in the frames: one sparse
         # matrix (a few dozen weights per window) times the frames, instead of
         # resampling every feature — for a map's activity, hundreds per frame.
-        weights = _finest_segment_weights(
-            np.asarray(starts), np.asarray(lengths), len(frames), frames.dtype, n_fine,
-            self.velocity,
-        )  # fmt: skip
-        finest = np.asarray(weights @ frames)
+        rows, columns, values = _finest_segment_weights(
+            np.asarray(starts), np.asarray(lengths), n_fine, self.velocity
+        )
+        n_rows = n_windows * n_fine * (2 if self.velocity else 1)
+        if n_windows <= _FEW_WINDOWS:
+            # A stream's newest windows: a dense matrix on the few frames they read costs
+            # less than building a sparse one.
+            used, column = np.unique(columns, return_inverse=True)
+            weights = np.zeros((n_rows, len(used)))
+            np.add.at(weights, (rows, column), values)
+            finest = weights.astype(frames.dtype) @ frames[used]
+        else:
+            weights = csr_matrix((values, (rows, columns)), shape=(n_rows, len(frames)))
+            finest = np.asarray(weights.astype(frames.dtype) @ frames)
         finest = finest.reshape(n_windows, n_fine, -1)  # statistics side by side
         # A coarser segment is the mean of the finest segments it covers (of equal length).
         features = [
@@ -113,8 +124,11 @@ class TemporalPyramid(BaseSequenceEncoder):
         ]
 
 
-def _finest_segment_weights(starts, lengths, n_frames, dtype, n_fine, velocity):
-    """Sparse ``(n_windows * n_fine * k, n_frames)`` weights of the finest statistics.
+def _finest_segment_weights(starts, lengths, n_fine, velocity):
+    """Weights ``(rows, frames, values)`` of the frames in the finest statistics.
+
+    A sparse ``(n_windows * n_fine * k, n_frames)`` matrix as its triplets
+    (repeated entries add up).
 
     Row ``(i, s, q)``: the mean (``q = 0``) or mean velocity (``q = 1``) over the
     finest segment ``s`` of window ``i`` of its linear interpolation on the
@@ -153,6 +167,4 @@ def _finest_segment_weights(starts, lengths, n_frames, dtype, n_fine, velocity):
         (coefficients * (1.0 - weight[:, samples])).ravel(),
         (coefficients * weight[:, samples]).ravel(),
     ])  # fmt: skip
-    shape = (len(starts) * n_rows, n_frames)
-    matrix = csr_matrix((values, (np.concatenate([row, row]), columns)), shape=shape)
-    return matrix.astype(dtype)
+    return np.concatenate([row, row]), columns, values

@@ -15,6 +15,7 @@ from sklearn.utils.validation import check_is_fitted
 from ..features import TemporalPyramid
 from ..maps import SOMTransformer
 from ..skeleton import SkeletonLayout, get_layout
+from ..utils import SequenceBatch
 from ..utils._deprecation import DEPRECATED, renamed_parameter
 from ..utils._search_space import Float, Int
 from ._relations import DISPLACEMENT, DISTANCE, candidate_relations
@@ -357,10 +358,17 @@ class ActorObjectClassifier(ClassifierMixin, BaseEstimator):
         )
         return self._pooled(scaled, activity, starts, relations.lengths, (peaks, closest, moved))
 
-    def _frame_features(self, relations):
-        """Standardised relation frames and their activity on the object map."""
+    def _frame_features(self, relations, object_map=None):
+        """Standardised relation frames and their activity on the object map.
+
+        ``object_map``: the map's prepared form, for a caller that calls this
+        for every frame (the stream); the frames are then not validated again.
+        """
         scaled = self.relation_scaler_.transform(relations)
-        return scaled, self.object_map_.transform(scaled)
+        if object_map is None:
+            return scaled, self.object_map_.transform(scaled)
+        table = SequenceBatch(scaled, np.array([0, len(scaled)]), "table")
+        return scaled, object_map.transform_last(table, len(scaled)).frames
 
     @staticmethod
     def _pooled(scaled, activity, starts, lengths, extremes):

@@ -274,6 +274,7 @@ class _ObjectEvidence:
         self._classifier = classifier
         self.n_objects = n_objects
         self._relations = RunningRelations(layout, classifier.hands, n_objects)
+        self._map = classifier.object_map_.prepared()
         n_units = classifier.object_map_.n_units_
         self._scaled = [_GrowingRows(classifier.relation_scaler_.n_features_in_)
                         for _ in range(n_objects)]  # fmt: skip
@@ -287,7 +288,7 @@ class _ObjectEvidence:
         relations, frame, candidate = self._relations.update(skeleton_frames, object_frames)
         descriptors = None
         if len(relations):
-            scaled, activity = self._classifier._frame_features(relations)
+            scaled, activity = self._classifier._frame_features(relations, self._map)
             pooled = [
                 self._pooled_so_far(k, rows, scaled[rows], activity[rows], relations[rows])
                 for k in np.unique(candidate)

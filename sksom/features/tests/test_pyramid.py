@@ -38,3 +38,21 @@ def test_list_and_padded_agree_and_names_match_the_output():
     assert names[:4].tolist() == ["l0s0_mean_a", "l0s0_mean_b", "l0s0_vel_a", "l0s0_vel_b"]
     with pytest.raises(ValueError, match="levels"):
         TemporalPyramid(levels=0).fit(seqs)
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_overlapping_windows_are_the_pyramids_of_their_frames(dtype):
+    """Every prefix of a stream at once (a sparse matrix), or a few at a time (a dense
+    one on the frames they read), equals the pyramid of that prefix as a sequence."""
+    frames = np.random.default_rng(0).normal(size=(40, 3)).astype(dtype)
+    pyramid = TemporalPyramid(levels=3).fit([frames])
+    lengths = np.arange(1, 41)
+    every_prefix = pyramid.encode_windows(frames, np.zeros(40, dtype=np.int64), lengths)
+    one_by_one = np.concatenate(
+        [pyramid.encode_windows(frames, np.array([0]), np.array([n])) for n in lengths]
+    )
+    expected = pyramid.transform([frames[:n] for n in lengths])
+    tolerance = 1e-5 if dtype == np.float32 else 1e-12
+    assert every_prefix.dtype == one_by_one.dtype == dtype
+    np.testing.assert_allclose(every_prefix, expected, rtol=tolerance, atol=tolerance)
+    np.testing.assert_allclose(one_by_one, expected, rtol=tolerance, atol=tolerance)

@@ -102,7 +102,7 @@ def test_the_work_of_a_frame_does_not_grow_with_the_frames_before(fitted, test_s
 
     def weights_spy(*args):
         weights = original_weights(*args)
-        sizes.append(weights.nnz)
+        sizes.append(len(weights[0]))
         return weights
 
     def scores_spy(activity):
