@@ -29,6 +29,8 @@ from ._args import (
 __all__ = ["add_stream_command"]
 
 _TRAIN_SUBJECTS = 8  # generated subjects 1-8 train the default model; subject 5 performs
+# Preprocessing context of the stream recognizer the command trains (frames).
+_STREAM_CONTEXT = 40
 
 
 def _generated(args):
@@ -87,7 +89,8 @@ def _model(args, data, X, y, groups):
         flush=True,
     )
     model = StreamRecognizer(
-        decoder=args.decoder, lag=args.lag, context=args.context,
+        decoder=args.decoder, lag=args.lag,
+        context=_STREAM_CONTEXT if args.context is None else args.context,
         min_segment_length=args.min_segment_length, frame_rate=args.frame_rate,
         random_state=args.seed,
     ).fit(X, y, groups)  # fmt: skip
@@ -304,11 +307,16 @@ def add_stream_command(subparsers):
     stream.add_argument(
         "--window",
         type=positive_int,
-        default=10,
-        help="key activations per window (a --model pipeline: the earlier recognizer)",
+        default=None,
+        help="key activations per window (a --model pipeline: the earlier recognizer; "
+        "default: the window its head was trained with by fit_on_windows, else 10)",
     )
     stream.add_argument(
-        "--context", type=positive_int, default=40, help="preprocessing context (frames)"
+        "--context",
+        type=positive_int,
+        default=None,
+        help=f"preprocessing context (frames; default {_STREAM_CONTEXT}, or the context a "
+        "--model pipeline's head was trained with)",
     )
     stream.add_argument(
         "--min-segment-length",

@@ -78,6 +78,25 @@ def checked_frame(frame, frame_shape, index):
     return frame
 
 
+# window and context of a pipeline whose head was not trained on windows (fit_on_windows).
+_UNTRAINED_DEFAULTS = {"window": 10, "context": 40}
+
+
+def _trained_value(pipeline, name, given):
+    """``window`` or ``context``: the head's (fit_on_windows), ``given`` only if they agree."""
+    trained = getattr(pipeline, f"{name}_", None)
+    if given is None:
+        return _UNTRAINED_DEFAULTS[name] if trained is None else trained
+    if trained is not None and given != trained:
+        raise ValueError(
+            f"{name}={given!r}, but the pipeline's head was trained by fit_on_windows with "
+            f"{name}={trained}: it would classify windows unlike those it learnt. Leave "
+            f"{name}=None to use the head's, or train the head again with "
+            f"fit_on_windows(..., {name}={given!r})."
+        )
+    return given
+
+
 def check_int(name, value, low):
     if not isinstance(value, Integral) or isinstance(value, bool) or value < low:
         raise ValueError(f"{name} must be an integer >= {low}, got {value!r}.")
@@ -127,11 +146,15 @@ class OnlineActionRecognizer:
         ``predict_proba``. It is never modified; build a new recognizer
         after refitting it (it keeps quantities derived from the fitted steps,
         such as transposed map weights).
-    window : int, default=10
-        Key activations in the sliding window that is classified.
-    context : int, default=40
+    window : int, default=None
+        Key activations in the sliding window that is classified. None: the
+        value the pipeline's head was trained with (``pipeline.window_``, set
+        by :func:`fit_on_windows`), else 10. A value that differs from the
+        head's is an error: the head would see windows it was not trained on.
+    context : int, default=None
         Frames of the trailing window the preprocessing sees (at least 3 for
-        accelerations).
+        accelerations). None: the head's (``pipeline.context_``), else 40; a
+        value that differs from the head's is an error.
     min_segment_length : int, default=5
         Frames a new label must persist before it opens a segment (the
         shortest segment emitted).
@@ -164,7 +187,7 @@ class OnlineActionRecognizer:
     >>> pipe = make_action_pipeline(variant="ordered", first_n_rows=6, first_n_columns=6,
     ...                             second_n_rows=4, second_n_columns=4, random_state=0)
     >>> pipe = pipe.fit(data.sequences, data.target)
-    >>> recognizer = OnlineActionRecognizer(pipe, window=10)
+    >>> recognizer = OnlineActionRecognizer(pipe, window=10)  # no head trained on windows
     >>> stream = make_action_stream(data.sequences, data.target, random_state=0)
     >>> labels = [recognizer.update(frame) for frame in stream.frames]
     >>> len(labels) == len(stream.frames) == recognizer.n_frames_
@@ -175,8 +198,8 @@ class OnlineActionRecognizer:
         self,
         pipeline,
         *,
-        window=10,
-        context=40,
+        window=None,
+        context=None,
         min_segment_length=5,
         probability_window=1,
         min_confidence=0.0,
@@ -184,8 +207,8 @@ class OnlineActionRecognizer:
         smoothing=DEPRECATED,
     ):
         self.pipeline = pipeline
-        self.window = check_int("window", window, 1)
-        self.context = check_int("context", context, 1)
+        self.window = check_int("window", _trained_value(pipeline, "window", window), 1)
+        self.context = check_int("context", _trained_value(pipeline, "context", context), 1)
         self.min_segment_length = check_int("min_segment_length", min_segment_length, 1)
         probability_window = renamed_parameter(
             type(self).__name__, "smoothing", smoothing, "probability_window", probability_window

@@ -76,7 +76,9 @@ def fit_on_windows(pipeline, X, y, *, window=10, context=40, min_keys=5, stride=
     y : array-like of shape (n_sequences,)
         Their labels.
     window, context : int, default=10, 40
-        As in :class:`OnlineActionRecognizer`; use the same values there.
+        Key activations per window and frames of the trailing context, as in
+        :class:`OnlineActionRecognizer`. The returned pipeline carries them
+        (``window_``, ``context_``) and the recognizer reads them from it.
     min_keys : int, default=5
         Keys of the shortest window, so that the second layer is not asked
         to name an action from one or two postures.
@@ -90,7 +92,8 @@ def fit_on_windows(pipeline, X, y, *, window=10, context=40, min_keys=5, stride=
     -------
     windowed : sklearn.pipeline.Pipeline
         A copy of ``pipeline`` up to the encoder, followed by the refitted
-        steps (same names and parameters).
+        steps (same names and parameters), with the attributes ``window_``
+        and ``context_``: the values its head was trained with.
 
     Examples
     --------
@@ -105,6 +108,8 @@ def fit_on_windows(pipeline, X, y, *, window=10, context=40, min_keys=5, stride=
     >>> windowed = fit_on_windows(pipe, data.sequences, data.target, window=10)
     >>> [name for name, _ in windowed.steps] == [name for name, _ in pipe.steps]
     True
+    >>> windowed.window_, windowed.context_
+    (10, 40)
     """
     window, context = check_int("window", window, 1), check_int("context", context, 1)
     min_keys, stride = check_int("min_keys", min_keys, 1), check_int("stride", stride, 1)
@@ -130,7 +135,10 @@ def fit_on_windows(pipeline, X, y, *, window=10, context=40, min_keys=5, stride=
     say(f"fitting {' -> '.join(name for name, _ in head.steps)} on {len(windows)} windows")
     head.fit(front.encoder.transform(windows), labels)
     say("done")
-    return Pipeline(copy.deepcopy(pipeline.steps[: k + 1]) + head.steps)
+    windowed = Pipeline(copy.deepcopy(pipeline.steps[: k + 1]) + head.steps)
+    # The head is only right for the windows it saw: the recognizer takes them from here.
+    windowed.window_, windowed.context_ = window, context
+    return windowed
 
 
 class _Progress:

@@ -206,3 +206,34 @@ def test_smoothing_is_the_old_name_of_probability_window(windowed, stream):
     new = OnlineActionRecognizer(windowed, window=WINDOW, probability_window=4)
     assert old.get_params() == new.get_params()
     assert old.update_many(stream.frames).tolist() == new.update_many(stream.frames).tolist()
+
+
+def test_the_head_carries_its_window_and_context(pipeline, data, tmp_path):
+    """Set once, in fit_on_windows: the recognizer reads them, a different value is an error."""
+    import sksom
+
+    X, y, _, _ = data
+    windowed = fit_on_windows(pipeline, X[:6], y[:6], window=7, context=30, stride=4)
+    assert (windowed.window_, windowed.context_) == (7, 30)
+    recognizer = OnlineActionRecognizer(windowed)
+    assert (recognizer.window, recognizer.context) == (7, 30)
+    assert OnlineActionRecognizer(windowed, window=7, context=30).get_params() == (
+        recognizer.get_params()
+    )
+    with pytest.raises(
+        ValueError, match=r"window=10, but .* trained by fit_on_windows with window=7"
+    ):
+        OnlineActionRecognizer(windowed, window=10)
+    with pytest.raises(ValueError, match=r"context=40, but .* with context=30.*context=None"):
+        OnlineActionRecognizer(windowed, context=40)
+    # A pipeline whose head saw whole sequences: the defaults, or any value given.
+    untrained = OnlineActionRecognizer(pipeline)
+    assert (untrained.window, untrained.context) == (10, 40)
+    assert OnlineActionRecognizer(pipeline, window=7, context=30).window == 7
+    # The values travel with a saved model.
+    sksom.save(windowed, tmp_path / "windowed.skops")
+    loaded = sksom.load(tmp_path / "windowed.skops")
+    assert (OnlineActionRecognizer(loaded).window, OnlineActionRecognizer(loaded).context) == (
+        7,
+        30,
+    )
