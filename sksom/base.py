@@ -339,7 +339,9 @@ class BaseSequenceTransformer(_BaseSequenceFitTransform):
         look_back = self.look_back()
         if look_back is not None:
             batch = last_frames(batch, n_frames + look_back - 1)
-        return last_frames(self._transform(batch), n_frames)
+        tail = self._transform(batch)
+        # Looking back one frame, a step gives as many frames as it got: those wanted.
+        return tail if look_back == 1 else last_frames(tail, n_frames)
 
     def prepared(self):
         """This fitted step in the form that runs fastest on many small batches.

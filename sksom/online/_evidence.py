@@ -164,6 +164,7 @@ class FrameNeighbours:
         self._screen_t = np.ascontiguousarray(self.reference_.T, dtype=np.float32)
         self._screen_norms = self.norms_.astype(np.float32)
         self._largest_norm = float(np.sqrt(self.norms_.max(initial=0.0)))
+        self._error_scale = (self.reference_.shape[1] + 4) * float(np.finfo(np.float32).eps)
 
     def __getstate__(self):
         """The fitted attributes only: the float32 copies are rebuilt on load."""
@@ -199,7 +200,8 @@ class FrameNeighbours:
         # Both the k-th screened distance and a candidate's are off by at most the error
         # bound, so every frame of the exact k nearest is within two bounds of the k-th.
         limit = kth + 2 * self._screening_error(queries)
-        rows, candidates = np.nonzero(screened <= limit[:, None])
+        # Flat indices: np.nonzero of a 2D mask costs ten times as much for one query.
+        rows, candidates = np.divmod(np.flatnonzero(screened <= limit[:, None]), len(self.norms_))
         exact = self.norms_[candidates] - 2 * np.einsum(
             "ij,ij->i", queries[rows], self.reference_[candidates]
         )
@@ -216,7 +218,5 @@ class FrameNeighbours:
         and the subtraction by ``u`` of their magnitudes; float64 is exact
         beside it. ``eps = 2 u``.
         """
-        eps = np.finfo(np.float32).eps
-        d = queries.shape[1]
         reach = np.sqrt(np.einsum("ij,ij->i", queries, queries)) * self._largest_norm
-        return (d + 4) * eps * (self._largest_norm**2 + 2 * reach)
+        return self._error_scale * (self._largest_norm**2 + 2 * reach)

@@ -137,7 +137,7 @@ class LinkScaler(SameFeatureNamesMixin, SkeletonMixin, PerFrameMixin, BaseSequen
         # In-place steps: fresh arrays of all frames cost more than the arithmetic.
         vectors = _bone_vectors(frames, self._bones)
         norms = row_norms(vectors)
-        lengths = np.broadcast_to(self.lengths_.astype(frames.dtype), norms.shape)
+        lengths = self.lengths_.astype(frames.dtype, copy=False)
         stretch = np.divide(lengths, norms, out=np.zeros_like(norms), where=norms > 0)
         vectors *= stretch[..., None]
         placed = np.matmul(self._paths.astype(frames.dtype, copy=False), vectors)

@@ -282,17 +282,17 @@ class _PreparedMovingPose:
         window = n_frames + self.look_back() - 1
         batch = last_frames(batch, window)
         lengths = batch.lengths
+        if lengths.min(initial=window) == window:  # all windows full, as online after a start
+            tail = self._full_windows(batch.frames, n_frames)
+            return batch.with_frames(tail, np.arange(len(lengths) + 1) * n_frames)
         full = lengths == window
         if not full.any():
             return self.step.transform_last(batch, n_frames)
         out_lengths = np.minimum(lengths, n_frames)
         out_offsets = offsets_from_lengths(out_lengths)
-        frames = batch.frames
-        if not full.all():
-            frames = frames[window_rows(batch.offsets[:-1][full], lengths[full])]
-        tail = self._full_windows(frames, n_frames)
-        if full.all():
-            return batch.with_frames(tail, out_offsets)
+        tail = self._full_windows(
+            batch.frames[window_rows(batch.offsets[:-1][full], lengths[full])], n_frames
+        )
         short = ~full
         rows = window_rows(batch.offsets[:-1][short], lengths[short])
         start = batch.with_frames(batch.frames[rows], offsets_from_lengths(lengths[short]))
@@ -305,9 +305,8 @@ class _PreparedMovingPose:
     def _full_windows(self, frames, n_frames):
         """The last ``n_frames`` output frames of consecutive windows of ``window`` frames."""
         weights = self._tail_weights(n_frames).astype(frames.dtype, copy=False)
-        n_parts, _, window = weights.shape
-        centred = self.step._centred(frames)
-        values = centred.reshape(-1, window, int(np.prod(frames.shape[1:])))
+        window = weights.shape[2]
+        values = self.step._centred(frames).reshape(len(frames) // window, window, -1)
         # One weighted frame at a time: every output value is the same sum in the same
         # order whatever the number of windows, so a stream gives the same values frame
         # by frame and in chunks.
