@@ -16,7 +16,8 @@ Every number of these tables comes from this script:
    written as parts of about 10^5 frames (``save_sequences``, float32) to a
    temporary folder, which the workers read back every pass
    (``dask.delayed`` readers, the map's training frames kept in ``scratch``);
-   predict by ``predict_pipeline_distributed`` on the training parts. Peak
+   predict by ``predict_pipeline_distributed`` on the first 4 training parts
+   (at most 4 x 10^5 frames, so that predict's share of a run stays bounded). Peak
    RSS of each worker as the worker process reports it
    (``getrusage``), of the client beside it. The folder is removed after
    each size.
@@ -104,6 +105,7 @@ TABLE_OPTIONS = [option for option in OPTIONS if option != "default"]
 N_SUBJECTS = 10
 FRAMES_PER_REPETITION = 8000  # about, for 10 subjects x 20 actions
 PART_FRAMES = 100_000  # about, per file of the cluster runs
+PREDICT_PARTS = 4  # predict throughput of the cluster runs on the first parts (4 x 10^5 frames)
 LOCAL_LIMIT = 2_000_000  # frames; beyond, a local fit needs more than the 6 GB a process may take
 VARIANT = "likelihood"  # --variant
 
@@ -197,11 +199,12 @@ def _run_size(cache, n_frames, option):
 
 
 def _in_fresh_process(args):
-    out = subprocess.run(
-        [sys.executable, __file__, "--variant", VARIANT, *args],
-        capture_output=True, text=True, check=True,
-    ).stdout  # fmt: skip
-    return json.loads(out.strip().splitlines()[-1])
+    done = subprocess.run(
+        [sys.executable, __file__, "--variant", VARIANT, *args], capture_output=True, text=True
+    )
+    if done.returncode:
+        raise RuntimeError(f"{' '.join(args)} failed:\n{done.stderr[-3000:]}")
+    return json.loads(done.stdout.strip().splitlines()[-1])
 
 
 def _sizes_table(cache, sizes, options, output):
@@ -289,10 +292,10 @@ def _run_cluster(folder, n_frames, option):
         fit_s = time.perf_counter() - start
         rss_fit = client.run(_peak_rss_mb)
         start = time.perf_counter()
-        predicted = client.gather(predict_pipeline_distributed(model, readers))
+        predicted = client.gather(predict_pipeline_distributed(model, readers[:PREDICT_PARTS]))
         predict_s = time.perf_counter() - start
         rss_all = client.run(_peak_rss_mb)
-    assert sum(len(p) for p in predicted) == sum(len(t) for t in targets)
+    assert sum(len(p) for p in predicted) == sum(len(t) for t in targets[:PREDICT_PARTS])
     print(
         json.dumps(
             {
@@ -303,6 +306,7 @@ def _run_cluster(folder, n_frames, option):
                 "option": option,
                 "fit_s": fit_s,
                 "predict_s": predict_s,
+                "predict_frames": sum(n for _, n in written[:PREDICT_PARTS]),
                 "rss_fit": max(rss_fit.values()),
                 "rss_predict": max(rss_all.values()),
                 "rss_client": _peak_rss_mb(),
@@ -317,7 +321,7 @@ def _cluster_table(sizes, options, output):
     print(
         f"Default hierarchy (variant={VARIANT!r}) on a 2-worker LocalCluster (processes, 1 thread "
         "each), generated parts of ~10^5 frames read from disk by the workers every pass; "
-        "accuracy on 4 other subjects; peak RSS of the worker processes and of the client\n"
+        f"predict on the first {PREDICT_PARTS} parts; accuracy on 4 other subjects; peak RSS of the worker processes and of the client\n"
     )
     print(
         "| frames | parts | option | fit s | fit frames/s | predict frames/s | input MB "
@@ -332,7 +336,8 @@ def _cluster_table(sizes, options, output):
             _save_row(output, r)
             print(
                 f"| {r['frames']:,} | {r['parts']} | {option} | {r['fit_s']:.1f} "
-                f"| {r['frames'] / r['fit_s']:,.0f} | {r['frames'] / r['predict_s']:,.0f} "
+                f"| {r['frames'] / r['fit_s']:,.0f} "
+                f"| {r['predict_frames'] / r['predict_s']:,.0f} "
                 f"| {r['input_mb']:.0f} | {r['rss_fit']:.0f} | {r['rss_predict']:.0f} "
                 f"| {r['rss_client']:.0f} | {r['qe']:.4f} | {r['accuracy']:.3f} |",
                 flush=True,

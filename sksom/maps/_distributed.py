@@ -114,12 +114,7 @@ def fit_distributed(estimator, partitions, *, client=None, scratch=None):
         estimator.weights_ = _distributed_initial_weights(estimator, client, frames, sizes)
         for sigma in estimator._batch_sigmas():
             weights = client.scatter(estimator.weights_, broadcast=True, hash=False)
-            statistics = map_partitions(client, _statistics, frames, weights)
-            sums, counts, distance_sum = statistics[0]
-            for part_sums, part_counts, part_distance_sum in statistics[1:]:
-                sums += part_sums
-                counts += part_counts
-                distance_sum += part_distance_sum
+            sums, counts, distance_sum = reduce_partitions(client, _statistics, frames, weights)
             estimator._batch_step(sums, counts, sigma)
             estimator._finish_epoch(distance_sum / n_frames, n_frames)
     return estimator
@@ -205,6 +200,28 @@ def submit_partitions(client, function, sources, *args):
 def map_partitions(client, function, sources, *args):
     """``function(part, *args)`` of every source, gathered in order."""
     return client.gather(submit_partitions(client, function, sources, *args))
+
+
+def reduce_partitions(client, function, sources, *args):
+    """The sum of ``function(part, *args)`` (a tuple of arrays) over the sources.
+
+    The sums are added on the workers, pairwise in a fixed tree over the
+    partitions' order (the same rounding every run), so that neither the
+    client nor a worker holds one result per partition.
+    """
+    from dask import delayed
+
+    level = [delayed(function, pure=False)(part, *args) for part in sources]
+    while len(level) > 1:
+        pairs = [level[i : i + 2] for i in range(0, len(level), 2)]
+        level = [delayed(add_statistics, pure=False)(*pair) if len(pair) == 2 else pair[0]
+                 for pair in pairs]  # fmt: skip
+    return client.compute(level[0]).result()
+
+
+def add_statistics(first, second):
+    """The element-wise sum of two tuples of statistics (new arrays)."""
+    return tuple(np.add(a, b) for a, b in zip(first, second))
 
 
 @contextmanager
@@ -314,10 +331,10 @@ def _moment_pca_plane(client, frames, n_frames, n_rows, n_columns):
     """``init="pca"`` from the summed mean and scatter matrix of the partitions."""
     if n_frames < 2:
         raise ValueError(f"init='pca' needs at least 2 frames, got n_samples = {n_frames}.")
-    sums = map_partitions(client, column_sums, frames)
-    mean = np.sum(sums, axis=0) / n_frames
-    scatters = map_partitions(client, scatter_matrix, frames, mean)
-    return pca_plane(mean, np.sum(scatters, axis=0), n_frames, n_rows, n_columns)
+    (sums,) = reduce_partitions(client, _column_sums, frames)
+    mean = sums / n_frames
+    (scatter,) = reduce_partitions(client, _scatter_matrix, frames, mean)
+    return pca_plane(mean, scatter, n_frames, n_rows, n_columns)
 
 
 # -- on the workers ----------------------------------------------------------
@@ -347,6 +364,14 @@ def _training_frames(template, part):
 
 def _statistics(frames, weights):
     return batch_statistics(frames, weights)
+
+
+def _column_sums(frames):
+    return (column_sums(frames),)
+
+
+def _scatter_matrix(frames, mean):
+    return (scatter_matrix(frames, mean),)
 
 
 def _bounds(frames):

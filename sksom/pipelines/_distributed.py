@@ -21,7 +21,13 @@ from sklearn.pipeline import Pipeline
 from sklearn.utils.validation import check_is_fitted, column_or_1d
 
 from ..maps import SOMTransformer, fit_distributed
-from ..maps._distributed import _client, partition_sources, submit_partitions
+from ..maps._distributed import (
+    _client,
+    add_statistics,
+    partition_sources,
+    reduce_partitions,
+    submit_partitions,
+)
 from ..utils import SequenceBatch
 from ._chunked import _chunks, _input_of, _learns_only_shapes, _lengths, _through
 
@@ -197,24 +203,11 @@ def _fit_from_sums(client, step, parts, targets, before, chunk_frames):
             raise ValueError(f"{type(step).__name__} needs y: one label array per partition.")
         template._set_classes(np.concatenate(targets))
     remote = client.scatter([template], broadcast=True, hash=False)[0]
-    futures = [
-        submit_partitions(
-            client, _partition_statistics, [part], remote, before, chunk_frames, labels, index
-        )[0]
-        for index, (part, labels) in enumerate(zip(parts, targets))
-    ]
-    statistics = client.gather(futures)
-    template._fit_from_statistics(_summed(statistics))
+    sources = [(index, part, labels) for index, (part, labels) in enumerate(zip(parts, targets))]
+    template._fit_from_statistics(
+        reduce_partitions(client, _partition_statistics, sources, remote, before, chunk_frames)
+    )
     return template
-
-
-def _summed(statistics):
-    """The element-wise sum of per-partition statistics (tuples of arrays)."""
-    total = [np.array(value, copy=True) for value in statistics[0]]
-    for part in statistics[1:]:
-        for value, more in zip(total, part):
-            value += more
-    return tuple(total)
 
 
 # -- on the workers ----------------------------------------------------------
@@ -237,8 +230,9 @@ def _validated_on_first_chunk(part, step, steps, chunk_frames):
     return template
 
 
-def _partition_statistics(part, template, steps, chunk_frames, labels, index):
-    """``template._fit_statistics`` summed over the chunks of partition ``index``."""
+def _partition_statistics(source, template, steps, chunk_frames):
+    """``template._fit_statistics`` summed over the chunks of one partition."""
+    index, part, labels = source
     if labels is not None and len(labels) != len(_lengths(part)):
         raise ValueError(
             f"Partition {index} has {len(_lengths(part))} sequences but {len(labels)} labels in y."
@@ -254,7 +248,7 @@ def _partition_statistics(part, template, steps, chunk_frames, labels, index):
         )
         start = stop
         statistics = (
-            chunk_statistics if statistics is None else _summed([statistics, chunk_statistics])
+            chunk_statistics if statistics is None else add_statistics(statistics, chunk_statistics)
         )
     return statistics
 
