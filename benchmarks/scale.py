@@ -33,6 +33,16 @@ Every number of these tables comes from this script:
    and the growing grid on 10^4 generated frames (three seeds; quantization
    and topographic error on the training frames, and how many frames keep
    their winner).
+5. ``--throughput``: where the default's time and memory go, at ``--sizes``
+   generated frames and, with ``$SKSOM_DATA``, on MSR-Action3D's 22,365 real
+   frames (all 566 sequences), each row in a fresh process: the fit, the
+   part of it that is the first map's training (``SOMTransformer._fit``),
+   predict (on the training sequences) and the preprocessing's
+   ``transform`` alone, as throughput; the fit's peak RSS above the RSS
+   just before it (data loaded, numba compiled) beside the raw input.
+   ``--peer DIR`` runs every row also with the sksom package found in
+   ``DIR`` (e.g. ``git archive`` of an earlier commit), in the same run,
+   for ratios.
 
 Rows of tables 1 and 2 are also appended to ``--output``/rows.jsonl; the
 log-log figure of time and peak memory against frames (``scale.png``) is
@@ -46,6 +56,7 @@ first). The machine's 2 cores are usually shared: compare rows of one run.
     python benchmarks/scale.py --options               # table 3 (needs SKSOM_DATA)
     python benchmarks/scale.py --options --times       # ... with times (under the lock)
     python benchmarks/scale.py --dtypes                # table 4
+    python benchmarks/scale.py --throughput --sizes 100000 --peer /tmp/before  # table 5
 
 Generated data are cached under ``$TMPDIR/sksom_scale`` (``--cache``); the
 package writes nothing into its own folders.
@@ -523,6 +534,108 @@ def _dtype_table():
             )
 
 
+# -- table 5: where the default's time and memory go --------------------------------------
+
+
+def _rss_mb():
+    """The process's resident memory now (not its peak), MB."""
+    with open("/proc/self/statm") as statm:
+        return int(statm.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2**20
+
+
+def _timed(cls, method):
+    """Wrap ``cls.method`` to add its time to the returned one-item list."""
+    spent, inner = [0.0], getattr(cls, method)
+
+    def timed(*args, **kwargs):
+        start = time.perf_counter()
+        try:
+            return inner(*args, **kwargs)
+        finally:
+            spent[0] += time.perf_counter() - start
+
+    setattr(cls, method, timed)
+    return spent
+
+
+def _throughput_data(cache, n_frames):
+    if n_frames == 0:  # MSR-Action3D, all 566 sequences
+        from sksom.datasets import load_msr_action3d
+
+        data = load_msr_action3d()
+        return data.sequences, data.target
+    return _generated(cache, n_frames)
+
+
+def _run_throughput(cache, n_frames, option):
+    """One fit and predict in this process; prints its measurements as JSON."""
+    sequences, target = _throughput_data(cache, n_frames)
+    warm_up = _test_subjects()
+    make_model(option).fit(warm_up[0][:40], warm_up[1][:40])  # numba compiles here
+    rss_before = _rss_mb()
+    model = make_model(option)
+    map_training_s = _timed(SOMTransformer, "_fit")
+    start = time.perf_counter()
+    model.fit(sequences, target)
+    fit_s = time.perf_counter() - start
+    rss_fit = _peak_rss_mb()
+    start = time.perf_counter()
+    model.predict(sequences)
+    predict_s = time.perf_counter() - start
+    preprocessing = model[: [name for name, _ in model.steps].index("first")]
+    start = time.perf_counter()
+    preprocessing.transform(sequences)
+    preprocess_s = time.perf_counter() - start
+    frames = sum(len(s) for s in sequences)
+    print(json.dumps({
+        "frames": frames, "fit_s": fit_s, "map_training_s": map_training_s[0],
+        "predict_s": predict_s, "preprocess_s": preprocess_s, "rss_before": rss_before,
+        "rss_fit": rss_fit, "input_mb": frames * 60 * 8 / 2**20,
+        "accuracy": model.score(sequences, target),
+    }))  # fmt: skip
+
+
+def _throughput_table(cache, sizes, options, peer):
+    print(
+        f"Where the time and memory of variant={VARIANT!r} go, on 2 shared cores (fresh process "
+        "per row; predict on the training sequences)\n"
+    )
+    print(
+        "| data | frames | code | option | fit s | first map's training s | rest of the fit s "
+        "| fit frames/s | predict frames/s | preprocessing frames/s | input MB "
+        "| fit peak − before MB | ÷ input | training accuracy |"
+    )
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    codes = {"this tree": os.path.dirname(os.path.dirname(os.path.abspath(__file__)))}
+    if peer:
+        codes["peer"] = os.path.abspath(peer)
+    datasets = [(n, "generated") for n in sizes]
+    if os.environ.get("SKSOM_DATA"):
+        datasets.append((0, "MSR-Action3D"))
+    for n_frames, name in datasets:
+        if n_frames:
+            _generated(cache, n_frames)  # here: the measured processes only read the data
+        for option in options:
+            for code, path in codes.items():
+                out = subprocess.run(
+                    [sys.executable, __file__, "--variant", VARIANT, "--cache", cache,
+                     "--one-throughput", str(n_frames), option],
+                    capture_output=True, text=True, check=True,
+                    env={**os.environ, "PYTHONPATH": path},
+                ).stdout  # fmt: skip
+                r = json.loads(out.strip().splitlines()[-1])
+                growth = r["rss_fit"] - r["rss_before"]
+                print(
+                    f"| {name} | {r['frames']:,} | {code} | {option} | {r['fit_s']:.1f} "
+                    f"| {r['map_training_s']:.1f} | {r['fit_s'] - r['map_training_s']:.1f} "
+                    f"| {r['frames'] / r['fit_s']:,.0f} | {r['frames'] / r['predict_s']:,.0f} "
+                    f"| {r['frames'] / r['preprocess_s']:,.0f} | {r['input_mb']:.0f} "
+                    f"| {growth:.0f} | {growth / r['input_mb']:.1f} | {r['accuracy']:.3f} |",
+                    flush=True,
+                )
+    print(f"\nload average (1 min) at the end: {os.getloadavg()[0]:.1f}")
+
+
 def main():
     global VARIANT
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -539,10 +652,17 @@ def main():
     parser.add_argument("--cache", default=os.path.join(tempfile.gettempdir(), "sksom_scale"))
     parser.add_argument("--one", nargs=2, metavar=("FRAMES", "OPTION"), help=argparse.SUPPRESS)
     parser.add_argument("--one-cluster", nargs=3, help=argparse.SUPPRESS)
+    parser.add_argument("--throughput", action="store_true", help="table 5: where time goes")
+    parser.add_argument("--peer", help="table 5: also run every row with the sksom in this folder")
+    parser.add_argument("--one-throughput", nargs=2, help=argparse.SUPPRESS)
     args = parser.parse_args()
     VARIANT = args.variant
     if args.one:
         _run_size(args.cache, int(args.one[0]), args.one[1])
+    elif args.one_throughput:
+        _run_throughput(args.cache, int(args.one_throughput[0]), args.one_throughput[1])
+    elif args.throughput:
+        _throughput_table(args.cache, args.sizes, args.option or ["default"], args.peer)
     elif args.one_cluster:
         _run_cluster(args.one_cluster[0], int(args.one_cluster[1]), args.one_cluster[2])
     elif args.options and args.times:

@@ -94,10 +94,11 @@ class SequenceEstimatorMixin:
         """Layout of the frames of ``X``; only skeleton steps have one (SkeletonMixin)."""
         return None
 
-    def _validate_sequences(self, X, *, reset):
+    def _validate_sequences(self, X, *, reset, first_index=0):
         """Check ``X`` against the sequence contract and the fitted frame shape.
 
-        On ``reset`` it records ``n_features_in_`` (the flattened frame size),
+        ``first_index`` is the index of ``X``'s first sequence in the messages
+        (for a chunk of a larger collection). On ``reset`` it records ``n_features_in_`` (the flattened frame size),
         ``frame_shape_in_`` and, for DataFrames, ``feature_names_in_``; for
         skeleton steps also ``layout_in_``, which the batch then carries.
         """
@@ -128,6 +129,7 @@ class SequenceEstimatorMixin:
                 ensure_finite=self._ensure_finite,
                 max_abs=max_abs,
                 limit_reason=limit_reason,
+                first_index=first_index,
             )
             validate_data(
                 self,

@@ -81,10 +81,7 @@ class ClassScoresMixin:
         scores : ndarray of shape (n_samples, n_classes), or (n_samples,) for two classes
             For two classes, the score of ``classes_[1]`` minus that of ``classes_[0]``.
         """
-        scores = self._class_scores(X)
-        if len(self.classes_) == 2:
-            return scores[:, 1] - scores[:, 0]
-        return scores
+        return self._from_scores("decision_function", self._class_scores(X))
 
     def predict_proba(self, X):
         """Probability of every class for every sample (a softmax of the class scores).
@@ -98,7 +95,7 @@ class ClassScoresMixin:
         -------
         proba : ndarray of shape (n_samples, n_classes)
         """
-        return self._probabilities(self._class_scores(X))
+        return self._from_scores("predict_proba", self._class_scores(X))
 
     def predict(self, X):
         """The class of every sample.
@@ -112,8 +109,17 @@ class ClassScoresMixin:
         -------
         labels : ndarray of shape (n_samples,)
         """
-        scores = self._class_scores(X)
-        return self.classes_[np.argmax(scores, axis=1)]
+        return self._from_scores("predict", self._class_scores(X))
+
+    def _from_scores(self, method, scores):
+        """What ``method`` (predict, predict_proba, decision_function) answers for the scores."""
+        if method == "predict":
+            return self.classes_[np.argmax(scores, axis=1)]
+        if method == "predict_proba":
+            return self._probabilities(scores)
+        if len(self.classes_) == 2:
+            return scores[:, 1] - scores[:, 0]
+        return scores
 
 
 class MapLabelClassifier(ClassScoresMixin, ClassifierMixin, BaseEstimator):

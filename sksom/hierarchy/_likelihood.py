@@ -4,6 +4,7 @@ from numbers import Real
 
 import numpy as np
 from sklearn.base import BaseEstimator, ClassifierMixin, _fit_context
+from sklearn.utils import gen_batches
 from sklearn.utils._param_validation import Interval
 from sklearn.utils.multiclass import check_classification_targets
 from sklearn.utils.validation import check_is_fitted, column_or_1d
@@ -14,6 +15,10 @@ from ..utils._search_space import Float
 from ._labelling import ClassScoresMixin, _labelled_part, _softmax
 
 __all__ = ["MapLikelihoodClassifier"]
+
+# Frames per block of the likelihood: a block of a 3600-unit activity and its
+# assignments take a few MB (in cache between the division and the product).
+_BLOCK = 1024
 
 
 class MapLikelihoodClassifier(
@@ -39,6 +44,15 @@ class MapLikelihoodClassifier(
     as the training frames vote in a nearest-neighbour classifier, but the
     map's units stand in for the frames. Frames whose activity is zero
     everywhere carry no evidence.
+
+    **Scale.** It works on blocks of frames and never makes a frames × units
+    temporary: a frame's division by its sum is applied to its class-sized
+    results. Float32 activity is multiplied in float32 (scores equal to
+    float64's to float32's rounding), sums over frames are float64. In a
+    :class:`~sksom.pipelines.SequencePipeline` (what
+    :func:`~sksom.pipelines.make_action_pipeline` returns) it gets the map's
+    activity chunk by chunk of sequences, so that it is never held for all
+    frames.
 
     **Semi-supervised use.** Sequences labelled ``-1`` are ignored, as by
     :class:`MapLabelClassifier`.
@@ -105,10 +119,31 @@ class MapLikelihoodClassifier(
         """
         batch = self._validate_sequences(X, reset=True)
         check_targets(y, batch.n_sequences)
+        return self._fit_batches([batch], y)
+
+    def _fit_batches(self, batches, y):
+        """Fit on consecutive batches of sequences that together hold all of ``y``'s.
+
+        The streamed fit of :class:`~sksom.pipelines.SequencePipeline`: it
+        hands over its chunks one at a time, validated (the first with
+        ``reset=True``) or made by sksom's steps, and only their summed
+        :meth:`_fit_statistics` are kept between them.
+        """
         y = column_or_1d(y, warn=True)
         check_classification_targets(y)
         self._set_classes(y)
-        self._fit_from_statistics(self._fit_statistics(batch, y))
+        counts, start = 0.0, 0
+        for batch in batches:
+            stop = start + batch.n_sequences
+            if stop > len(y):
+                raise ValueError(
+                    f"X has more sequences than y has labels ({len(y)}); every sequence needs "
+                    "exactly one label."
+                )
+            counts = counts + self._fit_statistics(batch, y[start:stop])[0]
+            start = stop
+        check_targets(y, start)
+        self._fit_from_statistics((counts,))
         return self
 
     def _set_classes(self, y):
@@ -131,9 +166,15 @@ class MapLikelihoodClassifier(
         sequence_classes = np.full(batch.n_sequences, -1)
         sequence_classes[labelled] = np.searchsorted(self.classes_, y[labelled])
         frame_classes = sequence_classes[batch.sequence_index]
-        # Every class's summed assignments, as one matrix product over the frames.
-        membership = frame_classes[None, :] == np.arange(len(self.classes_))[:, None]
-        return (membership.astype(np.float64) @ self._assignments(batch.flat_frames),)
+        counts = np.zeros((len(self.classes_), batch.flat_frames.shape[1]))
+        for rows, activity, totals in self._activity_blocks(batch.flat_frames):
+            # Every class's summed assignments (activity / its sum): one product over the
+            # block's frames, each weighted by its class and its inverse sum.
+            membership = frame_classes[rows, None] == np.arange(len(self.classes_))
+            weights = np.divide(membership, totals[:, None], where=totals[:, None] > 0,
+                                out=np.zeros(membership.shape))  # fmt: skip
+            counts += weights.T.astype(activity.dtype) @ activity
+        return (counts,)
 
     def _fit_from_statistics(self, statistics):
         """``unit_probabilities_`` from summed :meth:`_fit_statistics`."""
@@ -141,27 +182,56 @@ class MapLikelihoodClassifier(
         self.unit_probabilities_ = counts / counts.sum(axis=1, keepdims=True)
 
     @staticmethod
-    def _assignments(activity):
-        """Every frame's activity divided by its sum; all-zero frames stay zero."""
-        activity = np.asarray(activity, dtype=np.float64)
-        if np.any(activity < 0):
+    def _activity_blocks(frames):
+        """``(rows, activity, totals)`` of consecutive blocks of frames' activity.
+
+        A frame's assignments are its activity divided by its sum ``totals``;
+        the division is left to the class-sized results (the class sums in
+        ``fit``, the likelihoods in ``predict``), so that no frames × units
+        temporary is made, and blocks bound the rest to a few MB. Products are
+        in the activity's dtype: float32 activity changes the scores by
+        float32's rounding only. Frames of faint activity, whose products
+        with ``p(u | c)`` could underflow, come divided by their sums already
+        (``totals`` 1).
+        """
+        frames = np.asarray(frames)
+        if frames.dtype not in (np.float32, np.float64):
+            frames = frames.astype(np.float64)
+        if frames.size and frames.min() < 0:
             raise ValueError(
                 "Negative values in data passed to MapLikelihoodClassifier, which needs "
                 "non-negative map activity (e.g. SOMTransformer(output='activation'))."
             )
-        totals = activity.sum(axis=1, keepdims=True)
-        return np.divide(activity, totals, out=np.zeros_like(activity), where=totals > 0)
+        faint_below = np.sqrt(np.finfo(frames.dtype).tiny)
+        for rows in gen_batches(frames.shape[0], _BLOCK):
+            activity = frames[rows]
+            totals = activity.sum(axis=1, dtype=np.float64)
+            faint = (totals > 0) & (totals < faint_below)
+            if faint.any():
+                activity = activity.copy()  # not the caller's frames
+                activity[faint] = activity[faint] / totals[faint, None]
+                totals[faint] = 1.0
+            yield rows, activity, totals
 
     def _class_scores(self, X):
         """Mean log-likelihood of every sequence's frames (those with activity) per class."""
         check_is_fitted(self)
-        batch = self._validate_sequences(X, reset=False)
+        return self._batch_scores(self._validate_sequences(X, reset=False))
+
+    def _batch_scores(self, batch):
+        """:meth:`_class_scores` of a validated batch (a streamed pipeline's chunk)."""
+        if batch.frame_shape != tuple(self.frame_shape_in_):
+            raise ValueError(
+                f"X has frames of shape {batch.frame_shape}, but {type(self).__name__} was "
+                f"fitted on frames of shape {tuple(self.frame_shape_in_)}."
+            )
         frame_scores, evidence = self.frame_scores(batch.flat_frames)
-        scores = np.zeros((batch.n_sequences, len(self.classes_)))
-        np.add.at(scores, batch.sequence_index, frame_scores)
+        # Sequences are consecutive runs of at least one frame: sums over each run.
+        starts = batch.offsets[:-1]
+        scores = np.add.reduceat(frame_scores, starts, axis=0)
         # The mean, not the sum: neighbouring frames repeat much of each other's evidence,
         # so that a product over all frames would be far too sure of itself.
-        n_evidence = np.bincount(batch.sequence_index[evidence], minlength=batch.n_sequences)
+        n_evidence = np.add.reduceat(evidence.astype(np.int64), starts)
         return scores / np.maximum(n_evidence, 1)[:, None]
 
     # -- the online interface: evidence frame by frame, without validation -----
@@ -190,10 +260,18 @@ class MapLikelihoodClassifier(
             Frames whose activity is not zero everywhere.
         """
         check_is_fitted(self)
-        assignments = self._assignments(activity)
-        evidence = assignments.sum(axis=1) > 0
-        scores = np.zeros((len(assignments), len(self.classes_)))
-        scores[evidence] = np.log(assignments[evidence] @ self.unit_probabilities_.T)
+        scores = np.zeros((len(activity), len(self.classes_)))
+        evidence = np.zeros(len(activity), dtype=bool)
+        probabilities_t = None
+        for rows, block, totals in self._activity_blocks(activity):
+            if probabilities_t is None:
+                probabilities_t = self.unit_probabilities_.T.astype(block.dtype)
+            has_evidence = totals > 0
+            likelihoods = block @ probabilities_t  # times the frame's sum
+            scores[rows][has_evidence] = np.log(likelihoods[has_evidence]) - np.log(
+                totals[has_evidence, None]
+            )
+            evidence[rows] = has_evidence
         return scores, evidence
 
     def proba_from_scores(self, scores):

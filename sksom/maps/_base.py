@@ -18,7 +18,13 @@ from sklearn.utils.validation import _check_feature_names_in, check_is_fitted
 from threadpoolctl import threadpool_limits
 
 from ..base import BaseSequenceTransformer, PerFrameMixin, last_frames
-from ._kernels import _MATCH_BLOCK, nearest_units, squared_distances_by_products, train_online_epoch
+from ._kernels import (
+    _MATCH_BLOCK,
+    activity_exponents_by_products,
+    nearest_units,
+    squared_distances_by_products,
+    train_online_epoch,
+)
 
 __all__ = ["BaseMap", "PreparedMap", "decay_schedule", "grid_coordinates"]
 
@@ -327,26 +333,22 @@ class BaseMap(ClassNamePrefixFeaturesOutMixin, PerFrameMixin, BaseSequenceTransf
         scale = self._activation_scale() if scale is None else scale
         # Blocks of frames bound the temporaries below and stay in cache from
         # the matrix product to the activity.
+        euclidean = self.activation_distance == "euclidean"
+        # exp(-s / scale) ** contrast in one exp: exp(-s * contrast / scale).
+        factor = -self.activation_contrast / scale
         for rows in gen_batches(frames.shape[0], _MATCH_BLOCK):
             block = out[rows]
-            squared_distances_by_products(frames[rows], weights_t, block)
             if self.output == "distance":
+                squared_distances_by_products(frames[rows], weights_t, block)
                 np.sqrt(block, out=block)
             else:
-                self._activate(block, scale)
+                # Subtracting the minimum net input divides by the maximum activity
+                # without underflowing to 0 / 0 far from the map.
+                activity_exponents_by_products(
+                    frames[rows], weights_t, block, euclidean, self.activation_normalize, factor
+                )
+                np.exp(block, out=block)
         return out
-
-    def _activate(self, d2, scale):
-        """Turn squared distances into activities, in place."""
-        if self.activation_distance == "euclidean":
-            np.sqrt(d2, out=d2)
-        if self.activation_normalize:
-            # Subtracting the minimum net input divides by the maximum
-            # activity without underflowing to 0 / 0 far from the map.
-            d2 -= d2.min(axis=1, keepdims=True)
-        # exp(-s / scale) ** contrast in one exp: exp(-s * contrast / scale).
-        d2 *= -self.activation_contrast / scale
-        np.exp(d2, out=d2)
 
     def _activation_scale(self):
         if self.activation_scale != "auto":

@@ -141,6 +141,41 @@ def _complete_squares(products, frame_norms, unit_norms):
             products[i, unit] = max(d2, zero)
 
 
+def activity_exponents_by_products(X, weights_t, out, euclidean, normalize, factor):
+    """``out[i, u] = factor * (s[i, u] - min_u s[i, u])``, ``s`` the distances to the units.
+
+    The exponents of a map's activity ``exp(out)`` from BLAS's products, in
+    one pass over ``out`` after the product instead of one pass for each of
+    the square completion, the root, the minimum and the scaling. ``s`` is
+    the squared distance, or with ``euclidean`` the distance; without
+    ``normalize`` the minimum is not subtracted.
+    """
+    np.matmul(X, weights_t, out=out)
+    frame_norms = np.einsum("nf,nf->n", X, X)
+    unit_norms = np.einsum("fu,fu->u", weights_t, weights_t)
+    _exponents_from_products(out, frame_norms, unit_norms, euclidean, normalize, factor)
+
+
+@njit(cache=True, parallel=True)
+def _exponents_from_products(products, frame_norms, unit_norms, euclidean, normalize, factor):
+    """See activity_exponents_by_products; the steps of _complete_squares, then the rest."""
+    two = products.dtype.type(2.0)
+    zero = products.dtype.type(0.0)
+    scale = products.dtype.type(factor)
+    for i in prange(products.shape[0]):
+        low = products.dtype.type(np.inf)
+        for unit in range(products.shape[1]):
+            s = max(frame_norms[i] + unit_norms[unit] - two * products[i, unit], zero)
+            if euclidean:
+                s = np.sqrt(s)
+            products[i, unit] = s
+            low = min(low, s)
+        if not normalize:
+            low = zero
+        for unit in range(products.shape[1]):
+            products[i, unit] = (products[i, unit] - low) * scale
+
+
 @njit(cache=True, parallel=True)
 def squared_distances(X, weights_t, out):
     """Squared Euclidean distances ``out[i, u] = ||X[i] - w_u||²``.

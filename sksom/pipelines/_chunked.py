@@ -3,6 +3,7 @@
 from numbers import Integral
 
 import numpy as np
+from sklearn.metrics import accuracy_score
 from sklearn.pipeline import Pipeline, _final_estimator_has
 from sklearn.utils._available_if import available_if
 from sklearn.utils._param_validation import Interval
@@ -10,7 +11,12 @@ from sklearn.utils._user_interface import _print_elapsed_time
 from sklearn.utils.validation import check_is_fitted
 
 from ..base import BaseSequenceEncoder, BaseSequenceTransformer, SequenceEstimatorMixin
-from ..utils import SequenceBatch, as_sequence_batch, sequence_kind, unpad_sequences
+from ..utils import (
+    SequenceBatch,
+    as_sequence_batch,
+    sequence_kind,
+    unpad_sequences,
+)
 
 __all__ = ["SequencePipeline"]
 
@@ -25,18 +31,24 @@ class SequencePipeline(Pipeline):
     the encoder's per-sequence rows are needed. This pipeline runs those
     steps on chunks of consecutive sequences of about ``chunk_frames``
     frames and keeps only the encoder's rows, so that memory is bounded by
-    the input and the per-sequence outputs, not by frames × units. The
-    results equal those of a plain ``Pipeline`` with the same steps.
+    the input and the per-sequence outputs, not by frames × units. A final
+    step that labels sequences from all their frames
+    (:class:`~sksom.hierarchy.MapLikelihoodClassifier`) takes the chunks
+    itself: it sums its class-by-unit statistics over them in ``fit`` and
+    scores each chunk's sequences in ``predict``. The results equal those
+    of a plain ``Pipeline`` with the same steps, and a bad sequence is named
+    by its index in the whole collection.
 
     ``fit`` does the same for every step that learns nothing from the
     frames but their shape (:class:`~sksom.preprocessing.FrameFlattener`,
     the Moving Pose descriptor, a temporal pyramid, ...: fitted on the first
     chunk). A step that learns from the frames (link scaling, a map) is
     fitted on its whole input, computed chunk by chunk into one array — for
-    a map in the map's ``dtype`` — and the chunks after it start from that
-    array. Steps after the encoder get the rows as in a ``Pipeline``.
-    Without an encoder, with fit parameters or with ``memory`` it is a
-    plain ``Pipeline``. The steps, their names and ``set_params`` are those
+    a map in the map's ``dtype`` — and the chunks after the last such step
+    start from its input instead of running the steps before it again.
+    Steps after the encoder get the rows as in a ``Pipeline``. Without an
+    encoder or a streamed final step, with fit parameters or with
+    ``memory`` it is a plain ``Pipeline``. The steps, their names and ``set_params`` are those
     of ``Pipeline``.
 
     Parameters
@@ -45,7 +57,8 @@ class SequencePipeline(Pipeline):
         As for :class:`~sklearn.pipeline.Pipeline`.
     chunk_frames : int, default=8192
         Frames per chunk (whole sequences, at least one per chunk): for a
-        900-unit map's activity in float32 about 30 MB per chunk.
+        900-unit map's activity in float32 about 30 MB per chunk, for the
+        default 3600-unit map's in float64 about 240 MB.
     transform_input, memory, verbose
         As for :class:`~sklearn.pipeline.Pipeline`.
 
@@ -101,22 +114,35 @@ class SequencePipeline(Pipeline):
             return super().fit(X, y, **params)
         self._validate_params()
         self._validate_steps()
-        encoder = self._encoder_index()
-        fitted = []
-        for index, step in self._frame_steps():
+        frame_steps = self._frame_steps()
+        last_learner = max(
+            (position for position, (_, step) in enumerate(frame_steps)
+             if not _learns_only_shapes(step)), default=None,
+        )  # fmt: skip
+        # Chunks come from `source` through fitted[start:]: from X, and after the last step
+        # that learns from the frames from that step's stacked input (no preprocessing again).
+        fitted, source, start = [], X, 0
+        for position, (index, step) in enumerate(frame_steps):
             with _print_elapsed_time("Pipeline", self._log_message(index)):
                 if _learns_only_shapes(step):
-                    first_chunk = _through(_first_chunk(X, self.chunk_frames), fitted)
+                    first_chunk = _through(_first_chunk(source, self.chunk_frames), fitted[start:])
                     step.fit(_input_of(step, first_chunk))
                 else:
-                    # Its whole input, in the dtype it computes in; dropped once it is
-                    # fitted (later chunks start again from X: no two stacked inputs).
-                    stacked = self._stacked(X, fitted, getattr(step, "dtype", None))
+                    # Its whole input, in the dtype it computes in; dropped once it is fitted
+                    # unless no later step learns from the frames (no two stacked inputs).
+                    stacked = self._stacked(source, fitted[start:], getattr(step, "dtype", None))
                     step.fit(_input_of(step, stacked), y)
+                    if position == last_learner:
+                        source, start = stacked, position
                     del stacked
             fitted.append(step)
-        rows = self._rows(X, fitted)
-        for index in range(encoder + 1, len(self.steps)):
+        steps = fitted[start:]
+        if self._streams_to_final():
+            with _print_elapsed_time("Pipeline", self._log_message(len(self.steps) - 1)):
+                self.steps[-1][1]._fit_batches(self._final_batches(source, steps, reset=True), y)
+            return self
+        rows = self._rows(source, steps)
+        for index in range(self._encoder_index() + 1, len(self.steps)):
             step = self.steps[index][1]
             if step is None or step == "passthrough":
                 continue
@@ -132,8 +158,8 @@ class SequencePipeline(Pipeline):
         if not steps:
             return X
         frames, offsets, start = None, [np.zeros(1, dtype=np.int64)], 0
-        for chunk in _chunks(X, self.chunk_frames):
-            part = as_sequence_batch(_through(chunk, steps), ensure_finite=False)
+        for first, chunk in _indexed_chunks(X, self.chunk_frames):
+            part = as_sequence_batch(_through(chunk, steps, first), ensure_finite=False)
             if frames is None:
                 # Per-frame steps keep the frames' count, so the first chunk sizes the whole.
                 dtype = part.frames.dtype if dtype is None else np.dtype(dtype)
@@ -152,16 +178,45 @@ class SequencePipeline(Pipeline):
                 return index
         return None
 
+    def _streams_to_final(self):
+        """Whether the final step takes the frames' chunks itself (a streamed labeller).
+
+        Such a step (:class:`~sksom.hierarchy.MapLikelihoodClassifier`) labels
+        sequences from all their frames: it has ``_fit_batches`` and
+        ``_batch_scores`` and gets the chunks of every step before it.
+        """
+        final = self.steps[-1][1]
+        return self._encoder_index() is None and hasattr(final, "_batch_scores")
+
     def _frame_steps(self):
-        """``(index, step)`` of the steps up to the encoder, without passthrough steps."""
-        steps = self.steps[: self._encoder_index() + 1]
+        """``(index, step)`` of the per-frame steps and the encoder, without passthrough steps.
+
+        Up to the encoder, or all but a streamed final step.
+        """
+        end = len(self.steps) - 1 if self._streams_to_final() else self._encoder_index() + 1
+        steps = self.steps[:end]
         return [(i, step) for i, (_, step) in enumerate(steps) if step not in (None, "passthrough")]
+
+    def _final_batches(self, X, steps, *, reset=False):
+        """The chunks of ``X`` through ``steps``, as the final step's validated batches.
+
+        Batches made by sksom's steps are passed on as they are; the first one
+        is validated with ``reset`` in ``fit`` (the final step learns the
+        frames' shape from it), and anything else is validated.
+        """
+        final = self.steps[-1][1]
+        for first, chunk in _indexed_chunks(X, self.chunk_frames):
+            data = _through(chunk, steps, first)
+            if reset or not isinstance(data, SequenceBatch):
+                data = final._validate_sequences(data, reset=reset, first_index=first)
+                reset = False
+            yield data
 
     def _rows(self, X, steps):
         """The last of ``steps`` (an encoder)'s rows of ``X``, chunk by chunk, into one array."""
         rows, start = None, 0
-        for chunk in _chunks(X, self.chunk_frames):
-            part = _through(chunk, steps)
+        for first, chunk in _indexed_chunks(X, self.chunk_frames):
+            part = _through(chunk, steps, first)
             if rows is None:  # written in place: no list of parts beside the whole
                 rows = np.empty((_n_sequences(X, part), *part.shape[1:]), dtype=part.dtype)
             rows[start : start + len(part)] = part
@@ -178,15 +233,25 @@ class SequencePipeline(Pipeline):
         return rows
 
     def _streams(self, params):
-        """Whether to stream: an encoder before the final step, and no routed parameters."""
+        """Whether to stream: an encoder before the final step or a streamed final step,
+        and no routed parameters."""
         encoder = self._encoder_index()
-        return encoder is not None and encoder < len(self.steps) - 1 and not params
+        before_final = encoder is not None and encoder < len(self.steps) - 1
+        return (before_final or self._streams_to_final()) and not params
 
     def _final(self, method, X, params):
         """The final estimator's ``method`` on the streamed rows (else Pipeline's own)."""
         if not self._streams(params):
             return getattr(super(), method)(X, **params)
-        return getattr(self.steps[-1][1], method)(self._after_encoder(X))
+        final = self.steps[-1][1]
+        if self._streams_to_final():
+            check_is_fitted(self)
+            steps = [step for _, step in self._frame_steps()]
+            batches = self._final_batches(X, steps)
+            return final._from_scores(
+                method, np.concatenate([final._batch_scores(b) for b in batches])
+            )
+        return getattr(final, method)(self._after_encoder(X))
 
     @available_if(_final_estimator_has("predict"))
     def predict(self, X, **params):
@@ -208,6 +273,8 @@ class SequencePipeline(Pipeline):
         """Score of the final estimator; see :meth:`sklearn.pipeline.Pipeline.score`."""
         if not self._streams(params) or sample_weight is not None:
             return super().score(X, y, sample_weight=sample_weight, **params)
+        if self._streams_to_final():
+            return accuracy_score(y, self.predict(X))
         return self.steps[-1][1].score(self._after_encoder(X), y)
 
 
@@ -247,15 +314,21 @@ def _chunks(X, chunk_frames):
 
     A 2D table (one frame a sequence, any array-like or DataFrame) is one chunk.
     """
+    return (chunk for _, chunk in _indexed_chunks(X, chunk_frames))
+
+
+def _indexed_chunks(X, chunk_frames):
+    """The chunks of :func:`_chunks` as ``(first, chunk)``, ``first`` the index in ``X``
+    of the chunk's first sequence."""
     if not isinstance(X, SequenceBatch) and sequence_kind(X) == "table":
-        yield X
+        yield 0, X
         return
     ends = np.cumsum(_lengths(X))
     start = 0
     while start < len(ends):
         reached = (ends[start - 1] if start else 0) + chunk_frames
         stop = max(start + 1, int(np.searchsorted(ends, reached, side="right")))
-        yield _sequences(X, start, stop)
+        yield start, _sequences(X, start, stop)
         start = stop
 
 
@@ -278,18 +351,19 @@ def _input_of(step, data):
     return data
 
 
-def _through(chunk, steps):
+def _through(chunk, steps, first=0):
     """A chunk through fitted per-frame steps: a SequenceBatch, or an encoder's rows.
 
-    The first sksom step validates the chunk; the next ones take the batch it
-    made as it is, without checking or converting it again.
+    The first sksom step validates the chunk (naming a bad sequence by its
+    index ``first + i`` in the whole collection); the next ones take the batch
+    it made as it is, without checking or converting it again.
     """
     data, checked = chunk, False
     for step in steps:
         if not isinstance(step, SequenceEstimatorMixin):
             data, checked = step.transform(_input_of(step, data)), False
             continue
-        batch = data if checked else step._validate_sequences(data, reset=False)
+        batch = data if checked else step._validate_sequences(data, reset=False, first_index=first)
         if isinstance(step, BaseSequenceEncoder):
             return step._encode(batch)
         data, checked = step._transform(batch), True

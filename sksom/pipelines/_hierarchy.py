@@ -237,10 +237,11 @@ def make_action_pipeline(
     -------
     pipeline : SequencePipeline
         A :class:`~sklearn.pipeline.Pipeline` whose per-frame steps run chunk
-        by chunk of sequences (``chunk_frames``) when a step encodes each
-        sequence as one row (``"pyramid"``, ``"ordered"``, ``"thesis"``), so
-        that the first map's per-frame activity is never held for all frames
-        at once.
+        by chunk of sequences (``chunk_frames``) up to the step that encodes
+        each sequence as one row (``"pyramid"``, ``"ordered"``, ``"thesis"``)
+        or into the likelihood labelling layer (``"likelihood"``), so that
+        the first map's per-frame activity is never held for all frames at
+        once.
 
     Examples
     --------

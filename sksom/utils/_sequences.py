@@ -348,13 +348,13 @@ def _as_float_sequence(seq, i):
     return arr
 
 
-def _check_frames(sequences, frame_shape, min_frames, ensure_frame_ndim):
+def _check_frames(sequences, frame_shape, min_frames, ensure_frame_ndim, first_index=0):
     expected = sequences[0].shape[1:] if frame_shape is None else tuple(frame_shape)
-    for i, seq in enumerate(sequences):
+    for i, seq in enumerate(sequences, start=first_index):
         if seq.shape[1:] != expected:
             raise ValueError(
                 f"Sequence {i} has frames of shape {seq.shape[1:]}, but "
-                f"{'the estimator expects' if frame_shape is not None else 'sequence 0 has'} "
+                f"{'the estimator expects' if frame_shape is not None else f'sequence {first_index} has'} "
                 f"{expected}; all frames must have the same shape."
             )
         if seq.shape[0] < min_frames:
@@ -401,7 +401,7 @@ def _block_fails(block, ensure_finite, max_abs):
     return bool((np.abs(block[np.isfinite(block)]) > max_abs).any())
 
 
-def _check_values(batch, ensure_finite, max_abs, limit_reason):
+def _check_values(batch, ensure_finite, max_abs, limit_reason, first_index=0):
     """One pass over all frames in blocks; only on failure, find the sequences to name."""
     flat = batch.flat_frames
     if max_abs is not None and max_abs >= float(np.finfo(flat.dtype).max):
@@ -413,9 +413,9 @@ def _check_values(batch, ensure_finite, max_abs, limit_reason):
         return
     for i in range(batch.n_sequences):
         if ensure_finite:
-            _check_finite_sequence(batch.sequence(i), i)
+            _check_finite_sequence(batch.sequence(i), first_index + i)
         if max_abs is not None:
-            _check_magnitude_sequence(batch.sequence(i), i, max_abs, limit_reason)
+            _check_magnitude_sequence(batch.sequence(i), first_index + i, max_abs, limit_reason)
 
 
 def _shown_frames(frames):
@@ -458,7 +458,7 @@ def _trailing_zero_frames(seq):
     return seq.shape[0] - (nonzero[-1] + 1 if len(nonzero) else 0)
 
 
-def _warn_zero_padding(sequences, container):
+def _warn_zero_padding(sequences, container, first_index=0):
     """Warn when skeleton sequences end in all-zero frames: sksom's padding is NaN.
 
     Only skeleton frames ``(J, C)``: for them an all-zero frame means lost tracking, and
@@ -466,7 +466,9 @@ def _warn_zero_padding(sequences, container):
     """
     if sequences[0].ndim < 3:
         return
-    runs = [(i, _trailing_zero_frames(seq), len(seq)) for i, seq in enumerate(sequences)]
+    runs = [
+        (i, _trailing_zero_frames(seq), len(seq)) for i, seq in enumerate(sequences, first_index)
+    ]
     # Data followed by zeros looks like padding; an all-zero sequence is lost tracking.
     padded = [(i, n) for i, n, length in runs if 0 < n < length]
     if padded:
@@ -692,13 +694,13 @@ def _convert_table(X, dtype):
     return arr
 
 
-def _collect_sequences(X, kind, dtype):
+def _collect_sequences(X, kind, dtype, first_index):
     if kind == "list":
         if len(X) == 0:
             raise ValueError("X contains no sequences; at least one is needed.")
-        sequences = [_as_float_sequence(s, i) for i, s in enumerate(X)]
+        sequences = [_as_float_sequence(s, i) for i, s in enumerate(X, first_index)]
         if len(sequences) > 1 and len({len(s) for s in sequences}) == 1:
-            _warn_zero_padding(sequences, "a list of sequences of one length")
+            _warn_zero_padding(sequences, "a list of sequences of one length", first_index)
         result = _result_dtype(sequences, dtype)
         return [s.astype(result, copy=False) for s in sequences]
     if kind == "padded":
@@ -709,7 +711,7 @@ def _collect_sequences(X, kind, dtype):
         if arr.shape[0] == 0:
             raise ValueError("X contains no sequences; at least one is needed.")
         sequences = unpad_sequences(arr)
-        _warn_zero_padding(sequences, "a padded array")
+        _warn_zero_padding(sequences, "a padded array", first_index)
         return sequences
     table = _convert_table(X, dtype)
     return table
@@ -725,6 +727,7 @@ def as_sequence_batch(
     ensure_finite=True,
     max_abs=None,
     limit_reason="",
+    first_index=0,
 ):
     """Validate a collection of sequences and stack its frames.
 
@@ -749,6 +752,10 @@ def as_sequence_batch(
         Largest absolute finite value allowed; ``None`` for no limit.
     limit_reason : str, default=""
         Why the limit holds, for the error message.
+    first_index : int, default=0
+        Index of ``X``'s first sequence in the messages: a part of a larger
+        collection (a chunk of consecutive sequences) names the sequences by
+        their index in the whole.
 
     Returns
     -------
@@ -773,9 +780,9 @@ def as_sequence_batch(
     """
     if isinstance(X, SequenceBatch):
         return _checked_batch(X, dtype, frame_shape, min_frames, ensure_frame_ndim,
-                              ensure_finite, max_abs, limit_reason)  # fmt: skip
+                              ensure_finite, max_abs, limit_reason, first_index)  # fmt: skip
     kind = sequence_kind(X)
-    collected = _collect_sequences(X, kind, dtype)
+    collected = _collect_sequences(X, kind, dtype, first_index)
     if kind == "table":
         table = collected
         if table.shape[0] == 0:
@@ -805,19 +812,19 @@ def as_sequence_batch(
         batch = SequenceBatch(table, offsets, "table")
         _check_values(batch, False, max_abs, limit_reason)
         return batch
-    _check_frames(collected, frame_shape, min_frames, ensure_frame_ndim)
+    _check_frames(collected, frame_shape, min_frames, ensure_frame_ndim, first_index)
     batch = SequenceBatch(*pack_sequences(collected), kind)
-    _check_values(batch, ensure_finite, max_abs, limit_reason)
+    _check_values(batch, ensure_finite, max_abs, limit_reason, first_index)
     return batch
 
 
 def _checked_batch(batch, dtype, frame_shape, min_frames, ensure_frame_ndim, ensure_finite,
-                   max_abs, limit_reason):  # fmt: skip
+                   max_abs, limit_reason, first_index):  # fmt: skip
     """A stacked batch passed on (between the steps of a pipeline), checked, not copied."""
     frames = batch.frames.astype(_result_dtype([batch.frames], dtype), copy=False)
     batch = SequenceBatch(frames, batch.offsets, "list", batch.layout)
-    _check_frames(batch.to_list(), frame_shape, min_frames, ensure_frame_ndim)
-    _check_values(batch, ensure_finite, max_abs, limit_reason)
+    _check_frames(batch.to_list(), frame_shape, min_frames, ensure_frame_ndim, first_index)
+    _check_values(batch, ensure_finite, max_abs, limit_reason, first_index)
     return batch
 
 

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from sksom.hierarchy import MapLikelihoodClassifier
+from sksom.hierarchy import MapLikelihoodClassifier, _likelihood
 
 
 def _visits(n_per_class=6, n_units=9, seed=0):
@@ -85,3 +85,45 @@ def test_smoothing_keeps_unvisited_units_from_ruling_a_class_out():
     assert np.all(clf.unit_probabilities_ > 0)
     # Unit 1, which no class visited, is equally likely under both.
     np.testing.assert_allclose(clf.predict_proba([np.array([[0.0, 1.0, 0.0]])]), 0.5)
+
+
+def test_scores_are_the_mean_frame_log_likelihood():
+    X, y = _visits()
+    clf = MapLikelihoodClassifier().fit(X, y)
+    for sequence, scores in zip(X, clf.decision_function(X)):
+        assignments = sequence / sequence.sum(axis=1, keepdims=True)
+        expected = np.log(assignments @ clf.unit_probabilities_.T).mean(axis=0)
+        np.testing.assert_allclose(scores, expected, rtol=1e-12)
+
+
+def test_blocks_of_frames_that_split_sequences_change_nothing(monkeypatch):
+    X, y = _visits()
+    whole = MapLikelihoodClassifier().fit(X, y)
+    monkeypatch.setattr(_likelihood, "_BLOCK", 3)  # blocks of 3 frames: sequences split
+    split = MapLikelihoodClassifier().fit(X, y)
+    np.testing.assert_allclose(split.unit_probabilities_, whole.unit_probabilities_, rtol=1e-12)
+    np.testing.assert_allclose(split.decision_function(X), whole.decision_function(X), rtol=1e-12)
+
+
+def test_float32_activity_gives_the_float64_answers_to_float32_rounding():
+    X, y = _visits()
+    exact = MapLikelihoodClassifier().fit(X, y)
+    single = MapLikelihoodClassifier().fit([seq.astype(np.float32) for seq in X], y)
+    np.testing.assert_allclose(single.unit_probabilities_, exact.unit_probabilities_, rtol=1e-5)
+    scores = single.decision_function([seq.astype(np.float32) for seq in X])
+    np.testing.assert_allclose(scores, exact.decision_function(X), rtol=1e-5)
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_faint_activity_is_as_good_as_any(dtype):
+    # So faint that its products with p(u | c) would underflow without the division first.
+    X, y = _visits()
+    faint = 1e-300 if dtype == np.float64 else 1e-35
+    clf = MapLikelihoodClassifier().fit(X, y)
+    faint_X = [(seq * faint).astype(dtype) for seq in X]
+    np.testing.assert_allclose(
+        MapLikelihoodClassifier().fit(faint_X, y).unit_probabilities_,
+        clf.unit_probabilities_,
+        rtol=1e-4,
+    )
+    np.testing.assert_allclose(clf.decision_function(faint_X), clf.decision_function(X), rtol=1e-4)

@@ -44,6 +44,39 @@ def test_chunked_fit_and_predict_equal_the_plain_pipeline(data, variant, chunk_f
     assert chunked.score(X, y) == pytest.approx(plain.score(X, y))
 
 
+@pytest.mark.parametrize("chunk_frames", [1, 97, 10**6])  # 1 frame: a sequence a chunk
+def test_streamed_likelihood_labelling_equals_the_plain_pipeline(data, chunk_frames):
+    X, y = data.sequences, data.target
+    chunked, plain = _pair("likelihood", chunk_frames)
+    chunked.fit(X, y)
+    plain.fit(X, y)
+    assert_array_equal(chunked.named_steps["first"].weights_, plain.named_steps["first"].weights_)
+    assert_allclose(
+        chunked.named_steps["label"].unit_probabilities_,
+        plain.named_steps["label"].unit_probabilities_,
+        rtol=1e-9,
+    )
+    assert_allclose(chunked.decision_function(X), plain.decision_function(X), rtol=1e-9)
+    assert_allclose(chunked.predict_proba(X), plain.predict_proba(X), rtol=1e-9, atol=1e-12)
+    assert_array_equal(chunked.predict(X), plain.predict(X))
+    assert chunked.score(X, y) == plain.score(X, y)
+
+
+@pytest.mark.parametrize("variant", ["likelihood", "pyramid"])
+@pytest.mark.parametrize("method", ["predict", "predict_proba", "decision_function", "score"])
+def test_bad_input_names_its_sequence_in_the_whole_collection(data, variant, method):
+    X, y = data.sequences, data.target
+    bad = [s.copy() for s in X]
+    bad[7][3] = 1e300  # sequence 7 lies in a later chunk than the first
+    model = _float64_model(variant).set_params(chunk_frames=100)
+    message = r"Sequence 7 has values beyond .* frame 3\b"
+    with pytest.raises(ValueError, match=message):
+        model.fit(bad, y)
+    model.fit(X, y)
+    with pytest.raises(ValueError, match=message):
+        getattr(model, method)(bad, y) if method == "score" else getattr(model, method)(bad)
+
+
 def test_chunk_size_does_not_change_the_model(data):
     X, y = data.sequences, data.target
     fits = [_float64_model().set_params(chunk_frames=n).fit(X, y) for n in (1, 97, 10**6)]
