@@ -482,7 +482,10 @@ class StreamRecognizer(BaseEstimator):
         return self._labels[self._consume(frames)]
 
     def _frame_shape(self):
-        check_is_fitted(self, "head_")
+        # A stream's state exists once fit (or load) has reset it; sklearn's fitted check,
+        # which costs more than a frame's link scaling, only to raise its error.
+        if not hasattr(self, "_segmenter"):
+            check_is_fitted(self, "head_")
         return self._front.frame_shape
 
     def _consume(self, frames):

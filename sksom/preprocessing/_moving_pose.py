@@ -230,8 +230,9 @@ class MovingPoseDescriptor(DynamicsFeatureNamesMixin, SkeletonMixin, BaseSequenc
         if self.normalize:
             # Differences at the level of rounding errors (a still pose) are no motion,
             # not a direction: they stay zero instead of being blown up to unit length.
-            floor = np.sqrt(np.finfo(parts[0].dtype).eps) * _frame_norms(parts[0])
-            parts = [_unit_frames(part, _frame_norms(part), floor) for part in parts]
+            norms = [_frame_norms(part) for part in parts]
+            floor = np.sqrt(np.finfo(parts[0].dtype).eps) * norms[0]
+            parts = [_unit_frames(part, norm, floor) for part, norm in zip(parts, norms)]
         scale = parts[0].dtype.type
         parts[1] *= scale(self.alpha)
         parts[2] *= scale(self.beta)
