@@ -107,7 +107,9 @@ def test_padded_input_and_no_input_modified(data):
     ).set_params(chunk_frames=100)
     model.fit(X, y)
     assert all(np.array_equal(a, b) for a, b in zip(X, copies))
-    assert_allclose(model.predict_proba(pad_sequences(X)), model.predict_proba(X), rtol=1e-9)
+    # A float32 map (the pyramid's default), and chunks of padded input hold other
+    # sequences than those of a list (T_max frames each): equal to float32's rounding.
+    assert_allclose(model.predict_proba(pad_sequences(X)), model.predict_proba(X), rtol=1e-5)
 
 
 def test_chunk_frames_is_validated(data):
