@@ -338,14 +338,16 @@ def _disc_half_widths(radius2, n_rows, n_columns):
     return np.array(widths, dtype=np.int64)
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True)
 def _disc_sums(stats, widths, gauss):
     """``out[i, j] = Σ g(dy) g(dx) stats[i + dy, j + dx]`` over ``|dx| <= widths[|dy|]``.
 
     Row offsets are taken from the farthest (the narrowest reach) in: the
     column sums ``columns`` widen step by step to each offset's reach, and
-    every offset adds them, shifted by ``±dy`` rows, to the output. Each
-    output row is written by one thread in a fixed order.
+    every offset adds them, shifted by ``±dy`` rows, to the output.
+    Sequential: a few hundred short passes, each too short to share between
+    threads — parallel versions were several times slower on the shared
+    2-core machine, where a descheduled thread holds up every pass.
     """
     n_rows, n_columns, n_stats = stats.shape
     columns = stats * gauss[0]
@@ -355,21 +357,20 @@ def _disc_sums(stats, widths, gauss):
         while width < widths[dy]:
             width += 1
             g = gauss[width]
-            for i in prange(n_rows):
-                for j in range(n_columns):
-                    if j >= width:
-                        for k in range(n_stats):
-                            columns[i, j, k] += g * stats[i, j - width, k]
-                    if j + width < n_columns:
-                        for k in range(n_stats):
-                            columns[i, j, k] += g * stats[i, j + width, k]
-        g = gauss[dy]
-        for i in prange(n_rows):
-            if i + dy < n_rows:
-                for j in range(n_columns):
+            for i in range(n_rows):
+                for j in range(width, n_columns):
                     for k in range(n_stats):
-                        out[i, j, k] += g * columns[i + dy, j, k]
-            if dy > 0 and i >= dy:
+                        columns[i, j, k] += g * stats[i, j - width, k]
+                for j in range(n_columns - width):
+                    for k in range(n_stats):
+                        columns[i, j, k] += g * stats[i, j + width, k]
+        g = gauss[dy]
+        for i in range(n_rows - dy):
+            for j in range(n_columns):
+                for k in range(n_stats):
+                    out[i, j, k] += g * columns[i + dy, j, k]
+        if dy > 0:
+            for i in range(dy, n_rows):
                 for j in range(n_columns):
                     for k in range(n_stats):
                         out[i, j, k] += g * columns[i - dy, j, k]
