@@ -4,6 +4,7 @@ Usage::
 
     SKSOM_DATA=/path/to/data python benchmarks/streaming.py            # test subjects, once
     SKSOM_DATA=/path/to/data python benchmarks/streaming.py --select   # + the choice of settings
+    SKSOM_DATA=/path/to/data python benchmarks/streaming.py --latency-only  # update's time only
     python benchmarks/streaming.py --generated                         # no real data needed
 
 Cross-subject protocol. Training subjects 1, 3, 5, 7, 9; for every test
@@ -35,7 +36,8 @@ delay from an action's start to the first frame ``update`` shows its label
 (the label shown online, not the final one), and the fraction of actions
 ever shown; and the quality of the shown labels themselves (the label of the
 moment, before the lag): the fraction of action frames shown correctly and of
-background frames shown as "no action". Latency: ``update`` timed frame by frame on one core.
+background frames shown as "no action". Latency: ``update`` timed frame by frame on one core
+(``--latency-only``: only that, after fitting the default recognizer).
 
 ``--select`` first chooses the decoder settings by leave-one-training-subject-out
 on streams of the training subjects only (the left-out subject's stream is
@@ -259,6 +261,12 @@ def main(argv=None):
         help="choose the settings by leave-one-training-subject-out first",
     )
     parser.add_argument("--latency-frames", type=int, default=3000)
+    parser.add_argument(
+        "--latency-only",
+        action="store_true",
+        help="fit the default recognizer only and time update (a short run under the timing "
+        "lock; the tables are deterministic and need none)",
+    )
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args(argv)
     if hasattr(os, "sched_setaffinity"):
@@ -300,6 +308,10 @@ def main(argv=None):
     start = time.perf_counter()
     recognizer = StreamRecognizer(random_state=args.seed, **settings).fit(X, y, groups)
     fitted = time.perf_counter() - start
+    if args.latency_only:
+        latency(recognizer.fresh(), streams[0].frames[:100])  # compiled kernels loaded
+        print_latency(recognizer, streams, args)
+        return 0
     window_head = StreamRecognizer(random_state=args.seed, **WINDOW_HEAD).fit(X, y, groups)
     pipeline = ordered_hierarchy(args.seed).fit(X, y)
     windowed = fit_on_windows(pipeline, X, y)
@@ -322,7 +334,11 @@ def main(argv=None):
     )
     print("\nTest subjects (scored once; mean ± sd over the five test streams):")
     print_table(rows)
+    print_latency(recognizer, streams, args)
+    return 0
 
+
+def print_latency(recognizer, streams, args):
     frames = np.concatenate([s.frames for s in streams])[: args.latency_frames]
     wall, cpu = latency(recognizer.fresh(), frames)
     print(
@@ -332,7 +348,6 @@ def main(argv=None):
     for name, times in (("wall", wall), ("CPU", cpu)):
         p50, p99 = np.percentile(times, [50, 99])
         print(f"  {name:>4} time  p50 {p50:.2f} ms  p99 {p99:.2f} ms  max {times.max():.1f} ms")
-    return 0
 
 
 if __name__ == "__main__":
