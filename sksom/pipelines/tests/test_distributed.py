@@ -126,3 +126,29 @@ def test_sequences_round_trip_through_a_file(data, tmp_path):
         save_sequences(path, data.sequences, data.target[:-1])
     save_sequences(path, data.sequences[:2])
     assert load_sequences(path).target is None
+
+
+def test_ntu_files_as_out_of_core_partitions(client, tmp_path):
+    from dask import delayed
+
+    from sksom.datasets import NTUSkeletons, parse_ntu_name, write_ntu_skeleton
+
+    rng = np.random.default_rng(0)
+    files = []
+    for index in range(12):
+        name = f"S001C001P{index % 3 + 1:03d}R001A{index % 2 + 1:03d}.skeleton"
+        files.append(str(tmp_path / f"{index:02d}" / name))
+        (tmp_path / f"{index:02d}").mkdir()
+        body = rng.normal(size=(25, 3)) + rng.normal(scale=0.05, size=(8 + index, 1, 25, 3))
+        write_ntu_skeleton(files[-1], body)
+    skeletons = NTUSkeletons(files)
+    labels = np.array([parse_ntu_name(f)["action"] for f in files])
+    # Lazy collections of files, listed (read) on a worker for every pass.
+    readers = [delayed(list, pure=False)(skeletons[i : i + 4]) for i in (0, 4, 8)]
+    targets = [labels[i : i + 4] for i in (0, 4, 8)]
+    pipe = make_action_pipeline(layout="kinect_v2", first_n_rows=4, first_n_columns=4,
+                                random_state=0)  # fmt: skip
+    on_cluster = fit_pipeline_distributed(pipe, readers, targets, client=client)
+    local = make_action_pipeline(layout="kinect_v2", first_n_rows=4, first_n_columns=4,
+                                 random_state=0).fit(list(skeletons), labels)  # fmt: skip
+    _assert_same_fit(on_cluster, local, rtol=1e-10)
