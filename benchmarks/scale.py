@@ -380,7 +380,11 @@ def _figure(output):
         frames = [r["frames"] for r in mine]
         label = f"{where}, {option}"
         ax_time.plot(frames, [r["fit_s"] for r in mine], "o-", label=f"fit, {label}")
-        ax_time.plot(frames, [r["predict_s"] for r in mine], "x--", label=f"predict, {label}")
+        # Cluster runs predict on their first parts: the time for all frames at that rate.
+        predict_s = [
+            r["predict_s"] * r["frames"] / r.get("predict_frames", r["frames"]) for r in mine
+        ]
+        ax_time.plot(frames, predict_s, "x--", label=f"predict, {label}")
         memory = "per worker" if where == "cluster" else "process"
         ax_memory.plot(frames, [r["rss_fit"] for r in mine], "o-", label=f"{label} ({memory})")
     frames = sorted({r["frames"] for r in rows})
