@@ -24,7 +24,7 @@ VARIANTS = ("likelihood", "pyramid", "ordered", "thesis")
 _VARIANT_DEFAULTS = {
     "likelihood": {
         "first_n_rows": 60, "first_n_columns": 60, "activation_contrast": 4.0,
-        "dynamics": "moving_pose",
+        "dynamics": "moving_pose", "n_components": "all",
     },
     "pyramid": {
         "first_n_rows": 30, "first_n_columns": 30, "levels": 3, "activation_contrast": 4.0,
@@ -94,23 +94,28 @@ def _make_map(kind, size, output, n_epochs, random_state, **options):
     )
 
 
-def _first_layer(kind, size, n_epochs, encoding, n_components, random_state):
-    """The first map, and for prototypes the projection of their postures."""
-    if encoding not in ENCODINGS:
-        raise ValueError(f"Unknown encoding {encoding!r}; choose one of {', '.join(ENCODINGS)}.")
+def _projection(n_components, random_state, **options):
+    """The ``project`` steps onto ``n_components`` principal components: none for "all"."""
     valid_components = n_components == "all" or (
         isinstance(n_components, numbers.Integral) and not isinstance(n_components, bool)
         and n_components >= 1
     )  # fmt: skip
     if not valid_components:
         raise ValueError(f"n_components must be a positive int or 'all'; got {n_components!r}.")
+    if n_components == "all":
+        return []
+    pca = PCA(n_components=n_components, random_state=random_state, **options)
+    return [("project", FrameWise(pca))]
+
+
+def _first_layer(kind, size, n_epochs, encoding, n_components, random_state):
+    """The first map, and for prototypes the projection of their postures."""
+    if encoding not in ENCODINGS:
+        raise ValueError(f"Unknown encoding {encoding!r}; choose one of {', '.join(ENCODINGS)}.")
+    projection = _projection(n_components, random_state)
     if encoding == "coordinates":
         return [("first", _make_map(kind, size, "coordinates", n_epochs, random_state))]
-    steps = [("first", _make_map(kind, size, "prototype", n_epochs, random_state))]
-    if n_components != "all":
-        pca = PCA(n_components=n_components, random_state=random_state)
-        steps.append(("project", FrameWise(pca)))
-    return steps
+    return [("first", _make_map(kind, size, "prototype", n_epochs, random_state)), *projection]
 
 
 def make_action_pipeline(
@@ -199,7 +204,10 @@ def make_action_pipeline(
         Training epochs of the second SOM, 20.
     n_components : int or "all", default=None
         Principal components of the prototypes (``encoding="prototype"``), 20;
-        ``"all"`` keeps the full weight vectors.
+        for ``"likelihood"``, of the frames before the first map (a
+        ``project`` step fitted on the training frames; a speed option,
+        measured in ``docs/maps.md``), ``"all"``. ``"all"`` keeps the full
+        vectors.
     length : int or {"max", "mean", "median"}, default=None
         Points of the ordered vectors: 20, or ``"max"`` for ``"thesis"``.
     levels : int, default=None
@@ -289,6 +297,12 @@ def make_action_pipeline(
             "activation_normalize": True,
             "activation_contrast": options["activation_contrast"],
         }
+        if variant == "likelihood":
+            # The covariance's eigenvectors (one pass over the training frames) give the
+            # principal components; fewer features cut the first map's fit and matching.
+            steps += _projection(
+                options["n_components"], random_state, svd_solver="covariance_eigh"
+            )
         if variant == "pyramid" and first == "som":
             # float32 halves the memory and a third of the fit time at the accuracy of
             # float64 (leave-one-training-subject-out within 1 point, benchmarks/scale.py).

@@ -183,7 +183,6 @@ def test_frame_activity_variants_learn_from_a_share_of_labels(generated, make):
         {"second": "som"},
         {"length": 10},
         {"encoding": "coordinates"},
-        {"n_components": 5},
     ],
 )
 def test_frame_activity_variants_refuse_the_options_of_other_variants(option):
@@ -191,6 +190,23 @@ def test_frame_activity_variants_refuse_the_options_of_other_variants(option):
         make_action_pipeline(**option)
     with pytest.raises(ValueError, match="variant='pyramid' has no"):
         make_action_pipeline(variant="pyramid", **option)
+
+
+def test_likelihood_variant_projects_the_frames_before_the_map_on_request(generated):
+    X, y, _ = generated
+    assert "project" not in make_action_pipeline().named_steps
+    pipe = _small_default(n_components=6)
+    names = [name for name, _ in pipe.steps]
+    assert names[-4:] == ["flatten", "project", "first", "label"]
+    pipe.fit(X, y)
+    # The map lives in the 6 principal components of the training frames.
+    assert pipe.named_steps["project"].estimator_.n_components_ == 6
+    assert pipe.named_steps["first"].weights_.shape == (144, 6)
+    assert pipe.score(X, y) > 3 * _chance(y)
+    with pytest.raises(ValueError, match="n_components must be a positive int or 'all'; got 0"):
+        make_action_pipeline(n_components=0)
+    with pytest.raises(ValueError, match="variant='pyramid' has no n_components"):
+        make_action_pipeline(variant="pyramid", n_components=5)
 
 
 @pytest.mark.parametrize("option", [{"levels": 2}, {"C": 1.0}, {"labelling": "softmax"}])
