@@ -176,6 +176,17 @@ def _quality(model, test_sequences, test_target):
 # -- table 1: sizes, one process --------------------------------------------------------
 
 
+def _timed_fit_predict(model, sequences, target):
+    """Fit, then predict the same sequences: both wall times and the peak RSS after the fit."""
+    start = time.perf_counter()
+    model.fit(sequences, target)
+    fit_s = time.perf_counter() - start
+    rss_fit = _peak_rss_mb()
+    start = time.perf_counter()
+    model.predict(sequences)
+    return fit_s, rss_fit, time.perf_counter() - start
+
+
 def _run_size(cache, n_frames, option):
     """One fit at one size in this process; prints its measurements as JSON."""
     sequences, target = _generated(cache, n_frames)
@@ -183,13 +194,7 @@ def _run_size(cache, n_frames, option):
     make_model(option).fit(test_sequences[:40], test_target[:40])  # numba compiles here
     rss_before = _peak_rss_mb()
     model = make_model(option)
-    start = time.perf_counter()
-    model.fit(sequences, target)
-    fit_s = time.perf_counter() - start
-    rss_fit = _peak_rss_mb()
-    start = time.perf_counter()
-    model.predict(sequences)
-    predict_s = time.perf_counter() - start
+    fit_s, rss_fit, predict_s = _timed_fit_predict(model, sequences, target)
     frames = sum(len(s) for s in sequences)
     print(
         json.dumps(
@@ -579,13 +584,7 @@ def _run_throughput(cache, n_frames, option):
     rss_before = _rss_mb()
     model = make_model(option)
     map_training_s = _timed(SOMTransformer, "_fit")
-    start = time.perf_counter()
-    model.fit(sequences, target)
-    fit_s = time.perf_counter() - start
-    rss_fit = _peak_rss_mb()
-    start = time.perf_counter()
-    model.predict(sequences)
-    predict_s = time.perf_counter() - start
+    fit_s, rss_fit, predict_s = _timed_fit_predict(model, sequences, target)
     preprocessing = model[: [name for name, _ in model.steps].index("first")]
     start = time.perf_counter()
     preprocessing.transform(sequences)

@@ -22,17 +22,6 @@ distributed = pytest.importorskip(
 
 
 @pytest.fixture(scope="module")
-def client():
-    with (
-        distributed.LocalCluster(
-            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
-        ) as cluster,
-        distributed.Client(cluster) as client,
-    ):
-        yield client
-
-
-@pytest.fixture(scope="module")
 def sequences():
     return make_skeleton_actions(n_subjects=2, n_repetitions=1, random_state=0).sequences
 
