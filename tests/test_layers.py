@@ -66,7 +66,10 @@ def test_every_module_of_the_package_has_a_place_in_the_layers():
     top = {p.stem for p in PACKAGE.glob("*.py")} | {
         p.parent.name for p in PACKAGE.glob("*/__init__.py")
     }
-    assert top - {"__init__", "_numba_cache"} <= set(ALLOWED), sorted(top - set(ALLOWED))
+    # conftest.py holds pytest fixtures for the tests under sksom/, not library code.
+    assert top - {"__init__", "_numba_cache", "conftest"} <= set(ALLOWED), sorted(
+        top - set(ALLOWED)
+    )
 
 
 def test_the_layer_check_sees_relative_and_absolute_imports(tmp_path, monkeypatch):
