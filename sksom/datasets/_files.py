@@ -6,7 +6,7 @@ import numpy as np
 from sklearn.utils import Bunch
 from sklearn.utils._param_validation import StrOptions, validate_params
 
-from ..utils import as_sequence_batch
+from ..utils import as_sequence_batch, offsets_from_lengths, unpack_sequences
 
 __all__ = ["load_sequences", "save_sequences"]
 
@@ -92,4 +92,5 @@ def load_sequences(path):
     with np.load(path, allow_pickle=False) as stored:
         frames, lengths = stored["frames"], stored["lengths"]
         labels = {name: stored.get(name) for name in ("target", "subject")}
-    return Bunch(sequences=np.split(frames, np.cumsum(lengths)[:-1]), lengths=lengths, **labels)
+    sequences = unpack_sequences(frames, offsets_from_lengths(lengths))
+    return Bunch(sequences=sequences, lengths=lengths, **labels)
