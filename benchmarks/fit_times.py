@@ -20,9 +20,13 @@ from sksom.datasets import load_msr_action3d
 from sksom.pipelines import make_action_pipeline
 
 MODELS = {
-    "default (likelihood, 60×60)": make_action_pipeline(random_state=0),
-    "default, first map in float32": make_action_pipeline(random_state=0).set_params(
-        first__dtype="float32"
+    "default (likelihood, 60×60: 40 components, float32, every 2nd frame)": (
+        make_action_pipeline(random_state=0)
+    ),
+    "default with a float64 map on all features of every frame (the default before)": (
+        make_action_pipeline(n_components="all", random_state=0).set_params(
+            first__dtype="float64", first__frame_stride=1
+        )
     ),
     'variant="pyramid" (30×30)': make_action_pipeline(variant="pyramid", random_state=0),
 }

@@ -73,16 +73,14 @@ import time
 
 import numpy as np
 from sklearn.base import clone
-from sklearn.decomposition import PCA
 from sklearn.model_selection import LeaveOneGroupOut
 
 from sksom.datasets import load_sequences, make_skeleton_actions, save_sequences
 from sksom.maps import GrowingGridTransformer, SOMTransformer
 from sksom.pipelines import make_action_pipeline
-from sksom.preprocessing import FrameWise
 
-# Speed options of the hierarchy: set_params of the map, or a projection of the
-# frames before it (n principal components, fitted on the training frames).
+# Speed options of the hierarchy: set_params of the map, or the factory's projection of
+# the frames before it (n_components principal components, fitted on the training frames).
 OPTIONS = {
     "default": {},
     "float64": {"first__dtype": "float64"},
@@ -91,27 +89,29 @@ OPTIONS = {
     "stride 3": {"first__frame_stride": 3},
     "stride 4": {"first__frame_stride": 4},
     "5 epochs": {"first__n_epochs": 5},
-    "20 components": {"project": 20},
-    "40 components": {"project": 40},
-    "60 components": {"project": 60},
+    "20 components": {"n_components": 20},
+    "40 components": {"n_components": 40},
+    "60 components": {"n_components": 60},
     "float32, stride 2": {"first__dtype": "float32", "first__frame_stride": 2},
     "float32, stride 4": {"first__dtype": "float32", "first__frame_stride": 4},
     "float32, 5 epochs": {"first__dtype": "float32", "first__n_epochs": 5},
-    "float32, 20 components": {"first__dtype": "float32", "project": 20},
-    "float32, 40 components": {"first__dtype": "float32", "project": 40},
+    "float32, 20 components": {"first__dtype": "float32", "n_components": 20},
+    "float32, 40 components": {"first__dtype": "float32", "n_components": 40},
     "float32, stride 2, 20 components": {
-        "first__dtype": "float32", "first__frame_stride": 2, "project": 20,
+        "first__dtype": "float32", "first__frame_stride": 2, "n_components": 20,
     },
     "float32, stride 2, 40 components": {
-        "first__dtype": "float32", "first__frame_stride": 2, "project": 40,
+        "first__dtype": "float32", "first__frame_stride": 2, "n_components": 40,
     },
     "float32, stride 4, 20 components": {
-        "first__dtype": "float32", "first__frame_stride": 4, "project": 20,
+        "first__dtype": "float32", "first__frame_stride": 4, "n_components": 20,
     },
 }  # fmt: skip
-# The options table measures every option from the float64 map trained on every frame
-# for 10 epochs, whatever the factory's defaults.
+# The options table measures every option from the float64 map trained on all features of
+# every frame for 10 epochs, whatever the factory's defaults (the likelihood variant's
+# default projects on 40 components, in float32, on every 2nd frame).
 TABLE_BASE = {"first__dtype": "float64", "first__frame_stride": 1, "first__n_epochs": 10}
+PROJECTING_VARIANTS = ("likelihood",)  # whose factory has n_components before the first map
 TABLE_OPTIONS = [option for option in OPTIONS if option != "default"]
 N_SUBJECTS = 10
 FRAMES_PER_REPETITION = 8000  # about, for 10 subjects x 20 actions
@@ -124,16 +124,13 @@ VARIANT = "likelihood"  # --variant
 def make_model(option, variant=None, base=None):
     """The hierarchy of ``variant`` (default: --variant) with one speed option.
 
-    ``base``: parameters set first, which the option's override.
+    ``base``: options set first, which the option's override; ``n_components`` goes to
+    the factory, the others to ``set_params``.
     """
     params = {**(base or {}), **OPTIONS[option]}
-    components = params.pop("project", None)
-    model = make_action_pipeline(variant=variant or VARIANT, random_state=0).set_params(**params)
-    if components is not None:
-        position = [name for name, _ in model.steps].index("first")
-        projection = FrameWise(PCA(components, svd_solver="covariance_eigh", random_state=0))
-        model.steps.insert(position, ("project", projection))
-    return model
+    factory = {"n_components": params.pop("n_components")} if "n_components" in params else {}
+    model = make_action_pipeline(variant=variant or VARIANT, random_state=0, **factory)
+    return model.set_params(**params)
 
 
 def _peak_rss_mb():
@@ -419,7 +416,10 @@ def _msr_cross_subject():
 
 
 def _option_model(option):
-    return make_model(option, base=TABLE_BASE)
+    base = TABLE_BASE
+    if VARIANT in PROJECTING_VARIANTS:
+        base = {**TABLE_BASE, "n_components": "all"}
+    return make_model(option, base=base)
 
 
 def _accuracy_cache(cache):

@@ -61,14 +61,11 @@ MODELS = {
         "label__alpha": [1e-3, 1e-4, 1e-2],
         "ego": [None, "thesis"],
     }),
-    # The default's fastest speed option within one point inside the training subjects
-    # (benchmarks/scale.py --options): float32, every 2nd frame, 40 principal components.
-    "hierarchy-fast": (make_action_pipeline, {
-        "n_components": 40, "first__dtype": "float32", "first__frame_stride": 2,
-    }, {
-        "n_components": [40, 60],
-        "first__frame_stride": [2, 1],
-    }),
+    # The default before its speed options (benchmarks/scale.py --options): the float64
+    # map trained on all 180 features of every frame, for the scores beside the default's.
+    "hierarchy-float64": (make_action_pipeline, {
+        "n_components": "all", "first__dtype": "float64", "first__frame_stride": 1,
+    }, {}),
     "hierarchy-pyramid": (make_action_pipeline, {"variant": "pyramid"}, {
         _FIRST: [30, 20, 40],
         "activation_contrast": [4.0, 2.0, 8.0],

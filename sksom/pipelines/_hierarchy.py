@@ -24,7 +24,7 @@ VARIANTS = ("likelihood", "pyramid", "ordered", "thesis")
 _VARIANT_DEFAULTS = {
     "likelihood": {
         "first_n_rows": 60, "first_n_columns": 60, "activation_contrast": 4.0,
-        "dynamics": "moving_pose", "n_components": "all",
+        "dynamics": "moving_pose", "n_components": 40,
     },
     "pyramid": {
         "first_n_rows": 30, "first_n_columns": 30, "levels": 3, "activation_contrast": 4.0,
@@ -160,7 +160,16 @@ def make_action_pipeline(
       by frame: every class is a distribution over the map's units, and a
       sequence gets the class under which its frames' activity is most likely
       (:class:`~sksom.hierarchy.MapLikelihoodClassifier`). Frames are Moving
-      Pose descriptors (``dynamics="moving_pose"``) without an ego frame.
+      Pose descriptors (``dynamics="moving_pose"``) without an ego frame,
+      projected on their first 40 principal components (``n_components``);
+      the SOM computes in float32 and trains on every 2nd frame of each
+      sequence (``first__dtype="float32"``, ``first__frame_stride=2``). These
+      three speed options fit in about a fifth of the time of the float64
+      map trained on all 180 features of every frame, at the same accuracy
+      inside the training subjects (0.889 leave-one-subject-out, both;
+      ``benchmarks/scale.py --options``, ``docs/maps.md``);
+      ``make_action_pipeline(n_components="all").set_params(first__dtype="float64",
+      first__frame_stride=1)`` is that slower map.
     - ``"pyramid"``: the same first map, its activity averaged over a
       temporal pyramid of ``levels`` (the whole sequence, its halves, its
       quarters, ...: :class:`~sksom.features.TemporalPyramid`), labelled by a
@@ -206,8 +215,9 @@ def make_action_pipeline(
         Principal components of the prototypes (``encoding="prototype"``), 20;
         for ``"likelihood"``, of the frames before the first map (a
         ``project`` step fitted on the training frames; a speed option,
-        measured in ``docs/maps.md``), ``"all"``. ``"all"`` keeps the full
-        vectors.
+        measured in ``docs/maps.md``), 40 before a SOM and ``"all"`` before a
+        growing grid (not measured with a projection). ``"all"`` keeps the
+        full vectors.
     length : int or {"max", "mean", "median"}, default=None
         Points of the ordered vectors: 20, or ``"max"`` for ``"thesis"``.
     levels : int, default=None
@@ -256,7 +266,9 @@ def make_action_pipeline(
     >>> from sksom.pipelines import make_action_pipeline
     >>> pipe = make_action_pipeline(random_state=0)
     >>> [name for name, _ in pipe.steps]
-    ['clean', 'links', 'dynamics', 'flatten', 'first', 'label']
+    ['clean', 'links', 'dynamics', 'flatten', 'project', 'first', 'label']
+    >>> pipe.named_steps["first"].dtype, pipe.named_steps["first"].frame_stride
+    ('float32', 2)
     >>> [name for name, _ in make_action_pipeline(variant="pyramid").steps][-3:]
     ['first', 'pool', 'label']
     >>> [name for name, _ in make_action_pipeline(variant="ordered").steps][-5:]
@@ -301,8 +313,15 @@ def make_action_pipeline(
             # The covariance's eigenvectors (one pass over the training frames) give the
             # principal components; fewer features cut the first map's fit and matching.
             steps += _projection(
-                options["n_components"], random_state, svd_solver="covariance_eigh"
-            )
+                _likelihood_components(first, n_components, options), random_state,
+                svd_solver="covariance_eigh",
+            )  # fmt: skip
+        if variant == "likelihood" and first == "som":
+            # 40 components, float32 and every 2nd frame for the map's training: the fastest
+            # options within one point of the float64 map trained on all 180 features of
+            # every frame, leave-one-training-subject-out (0.889 both; benchmarks/scale.py
+            # --options), at 0.18 of its fit time.
+            map_options.update(dtype="float32", frame_stride=2)
         if variant == "pyramid" and first == "som":
             # float32 halves the memory and a third of the fit time at the accuracy of
             # float64 (leave-one-training-subject-out within 1 point, benchmarks/scale.py).
@@ -344,6 +363,17 @@ def make_action_pipeline(
         ("label", labeller),
     ]
     return SequencePipeline(steps)
+
+
+def _likelihood_components(first, n_components, options):
+    """The likelihood variant's projection: its default of 40 is the SOM's.
+
+    The growing grid was not measured with a projection and keeps every feature unless
+    ``n_components`` is given.
+    """
+    if first != "som" and n_components is None:
+        return "all"
+    return options["n_components"]
 
 
 def _variant_options(variant, given):
