@@ -83,6 +83,8 @@ from sksom.pipelines import make_action_pipeline
 # the frames before it (n_components principal components, fitted on the training frames).
 OPTIONS = {
     "default": {},
+    # The likelihood default before its speed options: float64, every frame, all features.
+    "former default": {"first__dtype": "float64", "first__frame_stride": 1, "n_components": "all"},
     "float64": {"first__dtype": "float64"},
     "float32": {"first__dtype": "float32"},
     "stride 2": {"first__frame_stride": 2},
@@ -112,7 +114,7 @@ OPTIONS = {
 # default projects on 40 components, in float32, on every 2nd frame).
 TABLE_BASE = {"first__dtype": "float64", "first__frame_stride": 1, "first__n_epochs": 10}
 PROJECTING_VARIANTS = ("likelihood",)  # whose factory has n_components before the first map
-TABLE_OPTIONS = [option for option in OPTIONS if option != "default"]
+TABLE_OPTIONS = [option for option in OPTIONS if option not in ("default", "former default")]
 N_SUBJECTS = 10
 FRAMES_PER_REPETITION = 8000  # about, for 10 subjects x 20 actions
 PART_FRAMES = 100_000  # about, per file of the cluster runs

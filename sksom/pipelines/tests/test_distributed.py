@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose, assert_array_equal
+from sklearn.base import clone
 
 from sksom.datasets import load_sequences, make_skeleton_actions, save_sequences
 from sksom.maps import SOMTransformer
@@ -24,9 +25,13 @@ def data():
 
 
 def _default(**params):
-    """The default hierarchy on a small map, with chunks of a few sequences."""
+    """The default hierarchy on a small map, with chunks of a few sequences.
+
+    Its map in float64 unless ``params`` say otherwise: then the cluster's fit equals the
+    local one to 1e-10.
+    """
     pipe = make_action_pipeline(first_n_rows=6, first_n_columns=5, random_state=0)
-    return pipe.set_params(chunk_frames=300, **params)
+    return pipe.set_params(chunk_frames=300, **{"first__dtype": "float64", **params})
 
 
 def _split(values, ends=(15, 40)):
@@ -45,6 +50,14 @@ def _assert_same_fit(on_cluster, local, rtol):
     assert_array_equal(
         on_cluster.named_steps["label"].classes_, local.named_steps["label"].classes_
     )
+    # The default's projection, from the summed moments: the local PCA's to rounding.
+    projections = [pipe.named_steps["project"].estimator_ for pipe in (on_cluster, local)]
+    for attribute in ("mean_", "components_", "explained_variance_", "noise_variance_"):
+        assert_allclose(
+            *(getattr(pca, attribute) for pca in projections), rtol=rtol, atol=rtol,
+            err_msg=attribute,
+        )  # fmt: skip
+    assert projections[0].n_samples_ == projections[1].n_samples_
 
 
 @pytest.mark.parametrize("dtype", ["float64", "float32"])
@@ -136,8 +149,7 @@ def test_ntu_files_as_out_of_core_partitions(client, tmp_path):
     readers = [delayed(list, pure=False)(skeletons[i : i + 4]) for i in (0, 4, 8)]
     targets = [labels[i : i + 4] for i in (0, 4, 8)]
     pipe = make_action_pipeline(layout="kinect_v2", first_n_rows=4, first_n_columns=4,
-                                random_state=0)  # fmt: skip
-    on_cluster = fit_pipeline_distributed(pipe, readers, targets, client=client)
-    local = make_action_pipeline(layout="kinect_v2", first_n_rows=4, first_n_columns=4,
-                                 random_state=0).fit(list(skeletons), labels)  # fmt: skip
+                                random_state=0).set_params(first__dtype="float64")  # fmt: skip
+    on_cluster = fit_pipeline_distributed(clone(pipe), readers, targets, client=client)
+    local = clone(pipe).fit(list(skeletons), labels)
     _assert_same_fit(on_cluster, local, rtol=1e-10)
