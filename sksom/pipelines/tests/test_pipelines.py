@@ -192,9 +192,21 @@ def test_frame_activity_variants_refuse_the_options_of_other_variants(option):
         make_action_pipeline(variant="pyramid", **option)
 
 
-def test_likelihood_variant_projects_the_frames_before_the_map_on_request(generated):
+def test_likelihood_default_is_the_fast_first_map():
+    # 40 components, float32 and every 2nd frame: the speed options chosen for the SOM.
+    pipe = make_action_pipeline()
+    assert pipe.named_steps["project"].estimator.n_components == 40
+    first = pipe.named_steps["first"]
+    assert (first.dtype, first.frame_stride) == ("float32", 2)
+    # "all" keeps the frames; the growing grid, not measured with them, keeps its own.
+    assert "project" not in make_action_pipeline(n_components="all").named_steps
+    grid = make_action_pipeline(first="growing_grid")
+    assert "project" not in grid.named_steps and grid.named_steps["first"].dtype == "float64"
+    assert "project" in make_action_pipeline(first="growing_grid", n_components=10).named_steps
+
+
+def test_likelihood_variant_projects_the_frames_before_the_map(generated):
     X, y, _ = generated
-    assert "project" not in make_action_pipeline().named_steps
     pipe = _small_default(n_components=6)
     names = [name for name, _ in pipe.steps]
     assert names[-4:] == ["flatten", "project", "first", "label"]
