@@ -5,25 +5,13 @@ from sklearn.utils import gen_batches
 
 from ..base import BaseSequenceTransformer, PerFrameMixin, SkeletonMixin
 from ._common import LAYOUT_CONSTRAINT, SameFeatureNamesMixin, row_norms
+from ._kernels import scale_links
 
 # Frames per block of the bone-length measurement in fit (about 30 MB of bone vectors
 # for 20 joints), instead of bone vectors as large as all the frames.
 _FIT_BLOCK = 65536
 
 __all__ = ["LinkScaler"]
-
-
-def bone_paths(layout):
-    """Matrix ``(n_joints, n_bones)``: 1 where the bone lies on the path root -> joint."""
-    bones = layout.bones
-    bone_of_child = {int(child): b for b, (_, child) in enumerate(bones)}
-    paths = np.zeros((layout.n_joints, len(bones)))
-    for joint in range(layout.n_joints):
-        node = joint
-        while node in bone_of_child:
-            paths[joint, bone_of_child[node]] = 1.0
-            node = layout.parents[node]
-    return paths
 
 
 class LinkScaler(SameFeatureNamesMixin, SkeletonMixin, PerFrameMixin, BaseSequenceTransformer):
@@ -125,23 +113,14 @@ class LinkScaler(SameFeatureNamesMixin, SkeletonMixin, PerFrameMixin, BaseSequen
                 )
             self.lengths_ = lengths
         self.bone_names_ = layout.bone_names
-        # The tree is fixed at fit; building its paths costs more than scaling a frame.
-        self._bones, self._paths, self._roots = (
-            layout.bones,
-            bone_paths(layout),
-            layout.tree_roots(),
-        )
+        # Read once: the layout builds both from its parents at every access.
+        self._bones, self._roots = layout.bones, layout.roots
 
     def _transform(self, batch):
-        frames = batch.frames
-        # In-place steps: fresh arrays of all frames cost more than the arithmetic.
-        vectors = _bone_vectors(frames, self._bones)
-        norms = row_norms(vectors)
-        lengths = self.lengths_.astype(frames.dtype, copy=False)
-        stretch = np.divide(lengths, norms, out=np.zeros_like(norms), where=norms > 0)
-        vectors *= stretch[..., None]
-        placed = np.matmul(self._paths.astype(frames.dtype, copy=False), vectors)
-        placed += np.take(frames, self._roots, axis=1)
+        frames = np.ascontiguousarray(batch.frames)
+        placed = np.empty_like(frames)
+        lengths = self.lengths_.astype(frames.dtype)
+        scale_links(frames, self._bones, lengths, self._roots, placed)
         return batch.with_frames(placed)
 
 

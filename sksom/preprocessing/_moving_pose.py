@@ -9,7 +9,16 @@ from sklearn.utils.validation import check_is_fitted
 from ..base import BaseSequenceTransformer, SkeletonMixin, last_frames, window_rows
 from ..utils import offsets_from_lengths
 from ._common import LAYOUT_CONSTRAINT
-from ._dynamics import DynamicsFeatureNamesMixin, sequence_derivative
+from ._dynamics import DynamicsFeatureNamesMixin
+from ._kernels import (
+    CENTROID,
+    NO_ORIGIN,
+    centre,
+    combine_frames,
+    gaussian_taps,
+    moving_pose,
+    smooth_sequences,
+)
 
 __all__ = ["MovingPoseDescriptor", "gaussian_smooth_sequences"]
 
@@ -48,31 +57,31 @@ def gaussian_smooth_sequences(frames, offsets, sigma, radius):
     >>> gaussian_smooth_sequences(x, np.array([0, 5, 7]), 1.0, 1)[:, 0].round(3)
     array([0.   , 0.822, 1.356, 0.822, 0.   , 5.   , 5.   ])
     """
-    lengths = np.diff(offsets)
-    starts = np.repeat(offsets[:-1], lengths)
-    ends = np.repeat(offsets[1:], lengths)
-    index = np.arange(len(frames))
-    trailing = (1,) * (frames.ndim - 1)
-    total = np.zeros_like(frames)
-    weight_sum = np.zeros(len(frames), dtype=frames.dtype)
-    for shift in range(-radius, radius + 1):
-        source = index + shift
-        inside = (source >= starts) & (source < ends)
-        weight = np.where(inside, np.exp(-0.5 * (shift / sigma) ** 2), 0.0).astype(frames.dtype)
-        total += weight.reshape(-1, *trailing) * frames[np.where(inside, source, index)]
-        weight_sum += weight
-    return total / weight_sum.reshape(-1, *trailing)
+    frames = np.asarray(frames)
+    flat, _ = _flat(frames if frames.dtype in _FLOATS else frames.astype(np.float64))
+    smoothed = np.empty_like(flat)
+    taps = gaussian_taps(sigma, radius, flat.dtype)
+    smooth_sequences(flat, np.asarray(offsets, dtype=np.int64), taps, smoothed)
+    return smoothed.reshape(frames.shape)
 
 
-def _frame_norms(values):
-    flat = values.reshape(len(values), -1)
-    return np.sqrt(np.einsum("ij,ij->i", flat, flat))
+_FLOATS = (np.float32, np.float64)
 
 
-def _unit_frames(values, norms, floor):
-    """Every frame scaled to unit norm; frames with a norm at most ``floor`` become zero."""
-    scale = np.divide(1.0, norms, out=np.zeros_like(norms), where=norms > floor)
-    return values * scale.reshape(-1, *(1,) * (values.ndim - 1))
+def _flat(frames):
+    """Frames ``(n, ..., C)`` as the kernels take them: ``(n, D)`` C-contiguous, and ``C``.
+
+    Skeleton frames ``(J, C)`` are their joints' ``C`` values one after
+    another; feature frames ``(F,)`` one group of ``F`` values.
+    """
+    n_values = int(np.prod(frames.shape[1:], dtype=np.int64))
+    n_coords = frames.shape[-1] if frames.ndim > 1 else 1
+    return np.ascontiguousarray(frames).reshape(len(frames), n_values), n_coords
+
+
+def _side_by_side(flat_out, frames):
+    """The kernels' output ``(n, 3D)`` in the shape of ``frames`` with 3 × their last axis."""
+    return flat_out.reshape(*frames.shape[:-1], 3 * frames.shape[-1])
 
 
 class MovingPoseDescriptor(DynamicsFeatureNamesMixin, SkeletonMixin, BaseSequenceTransformer):
@@ -212,31 +221,48 @@ class MovingPoseDescriptor(DynamicsFeatureNamesMixin, SkeletonMixin, BaseSequenc
         return _DIFFERENCE_FRAMES + (self.radius if self.sigma is not None else 0)
 
     def _transform(self, batch):
-        parts = self._linear_parts(self._centred(batch.frames), batch.offsets)
-        return batch.with_frames(self._combined(parts))
+        flat, n_coords = _flat(batch.frames)
+        out = self._kernel_frames(
+            flat, batch.offsets, n_coords, self._origin_code(), self.normalize, self.alpha,
+            self.beta,
+        )  # fmt: skip
+        return batch.with_frames(_side_by_side(out, batch.frames))
 
-    def _linear_parts(self, pose, offsets):
-        """The smoothed pose and twice and four times its first and second derivatives."""
-        if self.sigma is not None:
-            pose = gaussian_smooth_sequences(pose, offsets, self.sigma, self.radius)
-        return [
-            pose,
-            2 * sequence_derivative(pose, offsets, 1),
-            4 * sequence_derivative(pose, offsets, 2),
-        ]
+    def _origin_code(self):
+        if self.origin_ is None:
+            return NO_ORIGIN
+        return CENTROID if self.origin_ == "centroid" else self.origin_
+
+    def _kernel_frames(self, flat, offsets, n_coords, origin, normalize, alpha, beta):
+        """:func:`~sksom.preprocessing._kernels.moving_pose` of flat frames ``(n, D)``."""
+        dtype = flat.dtype.type
+        taps = (
+            np.empty(0, dtype) if self.sigma is None
+            else gaussian_taps(self.sigma, self.radius, dtype)
+        )  # fmt: skip
+        out = np.empty((len(flat), 3 * flat.shape[1]), dtype=dtype)
+        moving_pose(
+            flat, offsets, n_coords, origin, taps, dtype(alpha), dtype(beta), normalize,
+            _root_eps(dtype), out,
+        )  # fmt: skip
+        return out
+
+    def _linear_parts(self, frames, offsets):
+        """Feature frames' smoothed pose and twice and four times its derivatives."""
+        n_values = frames.shape[1]
+        out = self._kernel_frames(frames, offsets, n_values, NO_ORIGIN, False, 1.0, 1.0)
+        return [out[:, k * n_values : (k + 1) * n_values] for k in range(3)]
 
     def _combined(self, parts):
-        """The output frames from the linear parts: normalised, weighted, concatenated."""
-        if self.normalize:
-            # Differences at the level of rounding errors (a still pose) are no motion,
-            # not a direction: they stay zero instead of being blown up to unit length.
-            norms = [_frame_norms(part) for part in parts]
-            floor = np.sqrt(np.finfo(parts[0].dtype).eps) * norms[0]
-            parts = [_unit_frames(part, norm, floor) for part, norm in zip(parts, norms)]
-        scale = parts[0].dtype.type
-        parts[1] *= scale(self.alpha)
-        parts[2] *= scale(self.beta)
-        return np.concatenate(parts, axis=-1)
+        """The output frames from the linear parts: normalised, weighted, side by side."""
+        flat = [_flat(part)[0] for part in parts]
+        dtype = flat[0].dtype.type
+        out = np.empty((len(flat[0]), 3 * flat[0].shape[1]), dtype=dtype)
+        combine_frames(
+            *flat, _flat(parts[0])[1], dtype(self.alpha), dtype(self.beta), self.normalize,
+            _root_eps(dtype), out,
+        )  # fmt: skip
+        return _side_by_side(out, parts[0])
 
     def prepared(self):
         """This fitted step for many short windows: their last frames as weighted sums.
@@ -258,15 +284,26 @@ class MovingPoseDescriptor(DynamicsFeatureNamesMixin, SkeletonMixin, BaseSequenc
         return _PreparedMovingPose(self)
 
     def _centred(self, frames):
-        if self.origin_ is None:
+        origin = self._origin_code()
+        if origin == NO_ORIGIN:
             return frames
-        if self.origin_ == "centroid":
-            return frames - frames.mean(axis=1, keepdims=True)
-        return frames - frames[:, [self.origin_]]
+        flat, n_coords = _flat(frames)
+        centred = np.empty_like(flat)
+        centre(flat, n_coords, origin, centred)
+        return centred.reshape(frames.shape)
 
     def _output_orders(self):
         # The pose, its velocity and its acceleration, as _transform concatenates them.
         return (0, 1, 2)
+
+
+def _root_eps(dtype):
+    """Norm, relative to the pose's, at or below which a difference is rounding, not motion.
+
+    Differences of a still pose are rounding errors, not a direction: they
+    stay zero instead of being blown up to unit length.
+    """
+    return np.sqrt(np.finfo(dtype).eps)
 
 
 class _PreparedMovingPose:

@@ -2,7 +2,6 @@ import numpy as np
 import pytest
 
 from sksom.preprocessing import LinkScaler
-from sksom.preprocessing._link import bone_paths
 
 from ._bodies import MSR, waving_sequences
 
@@ -16,8 +15,11 @@ def bone_lengths(frames):
 
 def rebuilt_with_bone_factors(frames, factors):
     """The same posture with bone ``b`` ``factors[b]`` times as long."""
-    vectors = (frames[:, BONES[:, 1]] - frames[:, BONES[:, 0]]) * factors[:, None]
-    return frames[:, [ROOT]] + np.einsum("jb,nbc->njc", bone_paths(MSR), vectors)
+    rebuilt = frames.copy()
+    for b, (parent, child) in enumerate(BONES):  # root to leaves: every parent placed first
+        vector = frames[:, child] - frames[:, parent]
+        rebuilt[:, child] = rebuilt[:, parent] + factors[b] * vector
+    return rebuilt
 
 
 @pytest.fixture
