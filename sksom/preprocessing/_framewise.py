@@ -105,6 +105,11 @@ class FrameWise(PerFrameMixin, BaseSequenceTransformer):
         return self
 
     def _transform(self, batch):
+        prepared = self.prepared()
+        if prepared is not self:  # a PCA's bare projection
+            # The frames were validated before the first step: sklearn's checks of them
+            # in every chunk cost as much as the projection.
+            return batch.with_frames(prepared.project(batch.flat_frames))
         transformed = self.estimator_.transform(batch.flat_frames)
         return batch.with_frames(np.asarray(transformed))
 
@@ -146,8 +151,12 @@ class _PreparedProjection(PerFrameMixin):
 
     def transform_last(self, batch, n_frames=1):
         batch = last_frames(batch, n_frames)
-        projected = batch.flat_frames @ self.components_t
+        return batch.with_frames(self.project(batch.flat_frames))
+
+    def project(self, frames):
+        """``PCA.transform`` of validated flat frames ``(n, F)``."""
+        projected = frames @ self.components_t
         projected -= self.centre
         if self.scale is not None:
             projected /= self.scale
-        return batch.with_frames(projected)
+        return projected

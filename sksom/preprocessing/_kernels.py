@@ -4,7 +4,8 @@ The steps of the default chain used to build every quantity as a numpy array
 of all frames (centred poses, smoothed poses, each difference, norms, scaled
 copies, then one concatenation): memory traffic, not arithmetic, set their
 speed. Here every output frame is computed from its own sequence's frames
-and written once. The kernels are sequential: a parallel region costs 25 µs
+and written once; the helpers called per frame are inlined (a call that
+passes arrays costs more than the frame's arithmetic). The kernels are sequential: a parallel region costs 25 µs
 to 0.6 ms to start on a loaded 2-core machine, more than a step's work on
 the few frames the online front end passes, and one core already runs these
 steps several times faster than the map after them.
@@ -94,7 +95,7 @@ def smooth_sequences(frames, offsets, taps, out):
         _smooth(frames[start:stop], taps, out[start:stop])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _differences(pose, t, velocity, acceleration):
     """Frame ``t``'s velocity and acceleration (D,) from its sequence's ``pose`` (L, D).
 
@@ -122,7 +123,7 @@ def _differences(pose, t, velocity, acceleration):
         acceleration[:] = 0
 
 
-@njit(cache=True, fastmath=_REASSOC)
+@njit(cache=True, fastmath=_REASSOC, inline="always")
 def _norm(values):
     """Euclidean norm of a frame's part (D,)."""
     total = values.dtype.type(0)
@@ -131,13 +132,13 @@ def _norm(values):
     return np.sqrt(total)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _unit_scale(norm, floor, one):
     """1 / norm, or 0 for a part whose norm is at most ``floor`` (no direction to keep)."""
     return one / norm if norm > floor else one - one
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _write_part(values, scale, weight, n_coords, part, out):
     """One part (D,) of a frame, ``(values * scale) * weight``, into its slots of ``out`` (3D,)."""
     for g in range(len(values) // n_coords):
@@ -146,7 +147,7 @@ def _write_part(values, scale, weight, n_coords, part, out):
             out[target + c] = values[source + c] * scale * weight
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def combine_frame(pose, velocity, acceleration, n_coords, alpha, beta, normalize, root_eps, out):
     """The output frame ``out`` (3D,) ``[P, alpha dP, beta d2P]`` group by group from one
     frame's parts (D,).

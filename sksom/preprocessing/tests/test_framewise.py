@@ -36,3 +36,17 @@ def test_nan_is_passed_to_an_estimator_that_allows_it():
     assert np.isnan(out[0, 1]) and np.isfinite(out[1:]).all()
     with pytest.raises(ValueError, match="Sequence 0 contains NaN"):
         FrameWise(PCA(n_components=1)).fit([seq])
+
+
+@pytest.mark.parametrize("whiten", [False, True])
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_a_pca_inside_projects_as_its_own_transform(whiten, dtype):
+    """FrameWise projects with the PCA's formula itself (skipping sklearn's second check
+    of validated frames): the values and dtype of ``PCA.transform``."""
+    sequences = [s.astype(dtype) for s in waving_sequences(4, min_frames=6)]
+    framewise = FrameWise(PCA(n_components=5, whiten=whiten)).fit(sequences)
+    for seq, out in zip(sequences, framewise.transform(sequences)):
+        expected = framewise.estimator_.transform(seq.reshape(len(seq), -1))
+        assert out.dtype == expected.dtype
+        tolerance = 1e-12 if dtype == np.float64 else 1e-4  # float32 products, cancelling
+        np.testing.assert_allclose(out, expected, rtol=tolerance, atol=tolerance)
