@@ -41,11 +41,6 @@ def gaussian_taps(sigma, radius, dtype):
     return np.array([np.exp(-0.5 * (shift / sigma) ** 2) for shift in shifts]).astype(dtype)
 
 
-# Norms may be summed in any order (vectorised): numpy's own order is not sequential
-# either, and the order is fixed when the kernel is compiled.
-_REASSOC = {"reassoc"}
-
-
 @njit(cache=True)
 def centre(frames, n_coords, origin, out):
     """``frames`` (n, D) minus their origin joint or their centroid, into ``out``."""
@@ -123,7 +118,7 @@ def _differences(pose, t, velocity, acceleration):
         acceleration[:] = 0
 
 
-@njit(cache=True, fastmath=_REASSOC, inline="always")
+@njit(cache=True, inline="always")
 def _norm(values):
     """Euclidean norm of a frame's part (D,)."""
     total = values.dtype.type(0)
