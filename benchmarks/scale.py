@@ -4,7 +4,8 @@ Every number of these tables comes from this script:
 
 1. ``--sizes`` (default 10^4, 10^5, 10^6 frames): the default hierarchy
    (``make_action_pipeline(random_state=0)``; ``--variant pyramid`` for the
-   former default) with one or more speed options (``--option``), fitted on
+   variant before it; option "former default" for its float64 map on every
+   frame of all features) with one or more speed options (``--option``), fitted on
    generated skeletons (``make_skeleton_actions``, 10 subjects, cached on
    disk), each row in a fresh process so that its peak RSS is its own. Fit
    and predict throughput (predict on the training sequences), peak RSS of
@@ -22,7 +23,8 @@ Every number of these tables comes from this script:
    (``getrusage``), of the client beside it. The folder is removed after
    each size.
 3. ``--options``: the speed options on MSR-Action3D (``$SKSOM_DATA``), each
-   from the float64 map trained on every frame for 10 epochs:
+   from the float64 map trained on every frame of all features for 10 epochs
+   (not from the default's float32 map of 40 components and every 2nd frame):
    leave-one-subject-out inside the training subjects 1, 3, 5, 7, 9 (what a
    default is chosen on) and the cross-subject test score (a check), cached
    in ``--cache``. ``--options --times`` (run it under the timing lock) adds
