@@ -50,9 +50,10 @@ class MapLikelihoodClassifier(
     results. Float32 activity is multiplied in float32 (scores equal to
     float64's to float32's rounding), sums over frames are float64. In a
     :class:`~sksom.pipelines.SequencePipeline` (what
-    :func:`~sksom.pipelines.make_action_pipeline` returns) it gets the map's
-    activity chunk by chunk of sequences, so that it is never held for all
-    frames.
+    :func:`~sksom.pipelines.make_action_pipeline` returns) it reads the
+    activity of the map before it block by block of a few hundred frames, as
+    the map computes it on every core, so that the activity never leaves
+    the cores' caches and is never held for more than a few blocks.
 
     **Semi-supervised use.** Sequences labelled ``-1`` are ignored, as by
     :class:`MapLabelClassifier`.
@@ -121,17 +122,23 @@ class MapLikelihoodClassifier(
         check_targets(y, batch.n_sequences)
         return self._fit_batches([batch], y)
 
-    def _fit_batches(self, batches, y):
+    def _fit_batches(self, batches, y, activity_of=None):
         """Fit on consecutive batches of sequences that together hold all of ``y``'s.
 
         The streamed fit of :class:`~sksom.pipelines.SequencePipeline`: it
         hands over its chunks one at a time, validated (the first with
         ``reset=True``) or made by sksom's steps, and only their summed
-        :meth:`_fit_statistics` are kept between them.
+        :meth:`_fit_statistics` are kept between them. With ``activity_of``
+        (the fitted map before this layer) the batches are the map's input,
+        and the map's activity is computed block by block
+        (:meth:`_fit_statistics`).
         """
         y = column_or_1d(y, warn=True)
         check_classification_targets(y)
         self._set_classes(y)
+        if activity_of is not None:
+            self.n_features_in_ = activity_of.n_units_
+            self.frame_shape_in_ = (activity_of.n_units_,)
         counts, start = 0.0, 0
         for batch in batches:
             stop = start + batch.n_sequences
@@ -140,7 +147,7 @@ class MapLikelihoodClassifier(
                     f"X has more sequences than y has labels ({len(y)}); every sequence needs "
                     "exactly one label."
                 )
-            counts = counts + self._fit_statistics(batch, y[start:stop])[0]
+            counts = counts + self._fit_statistics(batch, y[start:stop], activity_of)[0]
             start = stop
         check_targets(y, start)
         self._fit_from_statistics((counts,))
@@ -153,28 +160,38 @@ class MapLikelihoodClassifier(
             raise ValueError("All samples are unlabelled (-1); at least one label is needed.")
         self.classes_ = np.unique(y[labelled])
 
-    def _fit_statistics(self, batch, y):
+    def _fit_statistics(self, batch, y, activity_of=None):
         """Every class's summed assignments over ``batch``'s frames, shape (n_classes, n_units).
 
         Counts of disjoint parts of the training sequences add up to those of
         the whole, so a cluster can reduce them part by part
         (:func:`~sksom.pipelines.fit_pipeline_distributed`); ``classes_``
-        must be set from all labels first.
+        must be set from all labels first. With ``activity_of`` (a fitted
+        map), ``batch`` holds the map's input frames, see :meth:`_block_results`.
         """
         y = np.asarray(y)
         labelled = _labelled_part(y)
         sequence_classes = np.full(batch.n_sequences, -1)
         sequence_classes[labelled] = np.searchsorted(self.classes_, y[labelled])
         frame_classes = sequence_classes[batch.sequence_index]
-        counts = np.zeros((len(self.classes_), batch.flat_frames.shape[1]))
-        for rows, activity, totals in self._activity_blocks(batch.flat_frames):
-            # Every class's summed assignments (activity / its sum): one product over the
-            # block's frames, each weighted by its class and its inverse sum.
-            membership = frame_classes[rows, None] == np.arange(len(self.classes_))
-            weights = np.divide(membership, totals[:, None], where=totals[:, None] > 0,
-                                out=np.zeros(membership.shape))  # fmt: skip
-            counts += weights.T.astype(activity.dtype) @ activity
+        n_units = batch.flat_frames.shape[1] if activity_of is None else activity_of.n_units_
+        counts = np.zeros((len(self.classes_), n_units))
+
+        def class_sums(rows, activity):
+            return self._block_class_sums(activity, frame_classes[rows])
+
+        for _, block_counts in self._block_results(batch.flat_frames, class_sums, activity_of):
+            counts += block_counts
         return (counts,)
+
+    def _block_class_sums(self, activity, frame_classes):
+        """Every class's summed assignments (activity / its sum) over a block of frames."""
+        activity, totals = _faint_divided(activity, activity.sum(axis=1))
+        # One product over the block's frames, each weighted by its class and its inverse sum.
+        membership = frame_classes[:, None] == np.arange(len(self.classes_))
+        weights = np.divide(membership, totals[:, None], where=totals[:, None] > 0,
+                            out=np.zeros(membership.shape, dtype=activity.dtype))  # fmt: skip
+        return weights.T @ activity
 
     def _fit_from_statistics(self, statistics):
         """``unit_probabilities_`` from summed :meth:`_fit_statistics`."""
@@ -182,50 +199,42 @@ class MapLikelihoodClassifier(
         self.unit_probabilities_ = counts / counts.sum(axis=1, keepdims=True)
 
     @staticmethod
-    def _activity_blocks(frames):
-        """``(rows, activity, totals)`` of consecutive blocks of frames' activity.
+    def _block_results(frames, function, activity_of=None):
+        """``(rows, function(rows, activity))`` of consecutive blocks of frames' activity.
 
-        A frame's assignments are its activity divided by its sum ``totals``;
-        the division is left to the class-sized results (the class sums in
-        ``fit``, the likelihoods in ``predict``), so that no frames × units
-        temporary is made, and blocks bound the rest to a few MB. Products are
-        in the activity's dtype: float32 activity changes the scores by
-        float32's rounding only. Frames of faint activity, whose products
-        with ``p(u | c)`` could underflow, come divided by their sums already
-        (``totals`` 1).
+        ``frames`` are the activity itself (non-negative, checked here), or
+        with ``activity_of`` — the fitted map before this layer in a
+        :class:`~sksom.pipelines.SequencePipeline` — the map's input, whose
+        activity the map computes block by block in its cores' caches
+        (``BaseMap._response_blocks``), never for all frames. Products are
+        in the activity's dtype: float32 activity changes the results by
+        float32's rounding only.
         """
-        frames = np.asarray(frames)
-        if frames.dtype not in (np.float32, np.float64):
-            frames = frames.astype(np.float64)
-        if frames.size and frames.min() < 0:
-            raise ValueError(
-                "Negative values in data passed to MapLikelihoodClassifier, which needs "
-                "non-negative map activity (e.g. SOMTransformer(output='activation'))."
-            )
-        faint_below = np.sqrt(np.finfo(frames.dtype).tiny)
-        for rows in gen_batches(frames.shape[0], _BLOCK):
-            activity = frames[rows]
-            totals = activity.sum(axis=1, dtype=np.float64)
-            faint = (totals > 0) & (totals < faint_below)
-            if faint.any():
-                activity = activity.copy()  # not the caller's frames
-                activity[faint] = activity[faint] / totals[faint, None]
-                totals[faint] = 1.0
-            yield rows, activity, totals
+        if activity_of is not None:
+            return activity_of._response_blocks(frames, function)
+        activity = _checked_activity(frames)
+        return (
+            (rows, function(rows, activity[rows])) for rows in gen_batches(len(activity), _BLOCK)
+        )
 
     def _class_scores(self, X):
         """Mean log-likelihood of every sequence's frames (those with activity) per class."""
         check_is_fitted(self)
         return self._batch_scores(self._validate_sequences(X, reset=False))
 
-    def _batch_scores(self, batch):
-        """:meth:`_class_scores` of a validated batch (a streamed pipeline's chunk)."""
-        if batch.frame_shape != tuple(self.frame_shape_in_):
+    def _batch_scores(self, batch, activity_of=None):
+        """:meth:`_class_scores` of a validated batch (a streamed pipeline's chunk).
+
+        With ``activity_of`` (a fitted map), ``batch`` holds the map's input
+        frames (see :meth:`_block_results`).
+        """
+        shape = batch.frame_shape if activity_of is None else (activity_of.n_units_,)
+        if shape != tuple(self.frame_shape_in_):
             raise ValueError(
-                f"X has frames of shape {batch.frame_shape}, but {type(self).__name__} was "
+                f"X has frames of shape {shape}, but {type(self).__name__} was "
                 f"fitted on frames of shape {tuple(self.frame_shape_in_)}."
             )
-        frame_scores, evidence = self.frame_scores(batch.flat_frames)
+        frame_scores, evidence = self._frame_scores(batch.flat_frames, activity_of)
         # Sequences are consecutive runs of at least one frame: sums over each run.
         starts = batch.offsets[:-1]
         scores = np.add.reduceat(frame_scores, starts, axis=0)
@@ -260,19 +269,31 @@ class MapLikelihoodClassifier(
             Frames whose activity is not zero everywhere.
         """
         check_is_fitted(self)
-        scores = np.zeros((len(activity), len(self.classes_)))
-        evidence = np.zeros(len(activity), dtype=bool)
-        probabilities_t = None
-        for rows, block, totals in self._activity_blocks(activity):
-            if probabilities_t is None:
-                probabilities_t = self.unit_probabilities_.T.astype(block.dtype)
-            has_evidence = totals > 0
-            likelihoods = block @ probabilities_t  # times the frame's sum
-            scores[rows][has_evidence] = np.log(likelihoods[has_evidence]) - np.log(
-                totals[has_evidence, None]
+        return self._frame_scores(activity)
+
+    def _frame_scores(self, frames, activity_of=None):
+        """:meth:`frame_scores` of the activity, or of a map's input (:meth:`_block_results`)."""
+        scores = np.zeros((len(frames), len(self.classes_)))
+        evidence = np.zeros(len(frames), dtype=bool)
+        likelihood_matrices = {}
+
+        def score(rows, activity):
+            if activity.dtype not in likelihood_matrices:  # the same for every thread
+                likelihood_matrices[activity.dtype] = self._likelihood_matrix(activity.dtype)
+            scores[rows], evidence[rows] = _block_log_likelihoods(
+                activity, likelihood_matrices[activity.dtype]
             )
-            evidence[rows] = has_evidence
+
+        for _ in self._block_results(frames, score, activity_of):
+            pass
         return scores, evidence
+
+    def _likelihood_matrix(self, dtype):
+        """``p(u | c)`` as columns, and a column of ones: a block's product with it gives
+        the frames' likelihoods times their sums, and the sums."""
+        n_units = self.unit_probabilities_.shape[1]
+        columns = np.hstack([self.unit_probabilities_.T, np.ones((n_units, 1))])
+        return np.ascontiguousarray(columns, dtype=dtype)
 
     def proba_from_scores(self, scores):
         """Class probabilities from class scores, as :meth:`predict_proba` makes them.
@@ -297,3 +318,54 @@ class MapLikelihoodClassifier(
         tags.classifier_tags.multi_class = True
         tags.input_tags.positive_only = True
         return tags
+
+
+def _checked_activity(frames):
+    """``frames`` as a float array, or a ValueError if any activity is negative."""
+    frames = np.asarray(frames)
+    if frames.dtype not in (np.float32, np.float64):
+        frames = frames.astype(np.float64)
+    if frames.size and frames.min() < 0:
+        raise ValueError(
+            "Negative values in data passed to MapLikelihoodClassifier, which needs "
+            "non-negative map activity (e.g. SOMTransformer(output='activation'))."
+        )
+    return frames
+
+
+def _faint(totals, dtype):
+    """Frames whose activity is so faint that its products with ``p(u | c)`` could underflow."""
+    return (totals > 0) & (totals < np.sqrt(np.finfo(dtype).tiny))
+
+
+def _faint_divided(activity, totals):
+    """``(activity, totals)`` with the frames of faint activity divided by their sums.
+
+    A frame's assignments are its activity divided by its sum ``totals``;
+    the division is left to the class-sized results, so that no frames ×
+    units temporary is made — except for faint frames (:func:`_faint`),
+    which come divided by their sums already (``totals`` 1), in a copy.
+    """
+    faint = _faint(totals, activity.dtype)
+    if faint.any():
+        activity, totals = activity.copy(), totals.copy()
+        activity[faint] = activity[faint] / totals[faint, None]
+        totals[faint] = 1.0
+    return activity, totals
+
+
+def _block_log_likelihoods(activity, likelihood_matrix):
+    """Every frame's log-likelihood under every class (0 without evidence), and its evidence.
+
+    The last column of the products is every frame's sum (see
+    ``_likelihood_matrix``); faint frames are multiplied again, divided by
+    their sums first.
+    """
+    products = activity @ likelihood_matrix
+    faint = _faint(products[:, -1], activity.dtype)
+    if faint.any():
+        products[faint] = (activity[faint] / products[faint, -1:]) @ likelihood_matrix
+    evidence = products[:, -1] > 0
+    scores = np.zeros((len(activity), likelihood_matrix.shape[1] - 1))
+    scores[evidence] = np.log(products[evidence, :-1]) - np.log(products[evidence, -1:])
+    return scores, evidence

@@ -7,6 +7,7 @@ estimator subclasses it, trains in ``_fit`` and sets the fitted grid with
 :meth:`BaseMap._set_grid` and ``weights_``.
 """
 
+import threading
 from numbers import Real
 
 import numpy as np
@@ -18,11 +19,12 @@ from sklearn.utils.validation import _check_feature_names_in, check_is_fitted
 from threadpoolctl import threadpool_limits
 
 from ..base import BaseSequenceTransformer, PerFrameMixin, last_frames
+from ..utils._threads import blocks_in_threads, thread_buffer
 from ._kernels import (
-    _MATCH_BLOCK,
+    RESPONSE_BLOCK,
     activity_exponents_by_products,
+    distances_by_products,
     nearest_units,
-    squared_distances_by_products,
     train_online_epoch,
 )
 
@@ -321,34 +323,58 @@ class BaseMap(ClassNamePrefixFeaturesOutMixin, PerFrameMixin, BaseSequenceTransf
             return self.weights_[winners]
         return self.unit_coordinates_[winners].astype(self.weights_.dtype, copy=False)
 
-    def _unit_responses(self, frames, weights_t=None, scale=None):
-        """Distances or activities of all units for every frame, chunk by chunk.
+    def _unit_responses(self, frames, prepared=None):
+        """Distances or activities of all units for every frame (``output``'s kind).
 
-        ``weights_t`` (the contiguous ``weights_.T``) and ``scale`` (the
-        activation scale) can be given by a caller that computed them once.
+        ``prepared`` (:meth:`prepared`) can be given by a caller that
+        prepared the map once.
         """
-        if weights_t is None:
-            weights_t = np.ascontiguousarray(self.weights_.T)
-        out = np.empty((frames.shape[0], weights_t.shape[1]), dtype=weights_t.dtype)
-        scale = self._activation_scale() if scale is None else scale
-        # Blocks of frames bound the temporaries below and stay in cache from
-        # the matrix product to the activity.
+        out = np.empty((frames.shape[0], self.weights_.shape[0]), dtype=self.weights_.dtype)
+
+        def copy(rows, responses):
+            out[rows] = responses
+
+        for _ in self._response_blocks(frames, copy, prepared):
+            pass
+        return out
+
+    def _response_blocks(self, frames, function, prepared=None):
+        """``(rows, function(rows, responses))`` for consecutive blocks of frames, in order.
+
+        The responses (distances with ``output="distance"``, else activity)
+        of a block of frames to all units are computed into a buffer of the
+        thread's own and handed to ``function`` while they are in its core's
+        cache, blocks side by side on the cores
+        (:func:`~sksom.utils._threads.blocks_in_threads`): a caller that
+        reduces them (a labelling layer's sums) never holds them for all
+        frames. ``function`` must not keep the buffer; it runs on several
+        threads at once for different rows. ``prepared`` is as for
+        :meth:`_unit_responses`.
+        """
+        frames = _as_dtype(frames, self.weights_.dtype)
+        prepared = PreparedMap(self) if prepared is None else prepared
+        weights_t, unit_norms = prepared.weights_t, prepared.unit_norms
         euclidean = self.activation_distance == "euclidean"
         # exp(-s / scale) ** contrast in one exp: exp(-s * contrast / scale).
-        factor = -self.activation_contrast / scale
-        for rows in gen_batches(frames.shape[0], _MATCH_BLOCK):
-            block = out[rows]
+        factor = -self.activation_contrast / prepared.scale
+        store = threading.local()
+
+        def respond(rows):
+            n_rows = rows.stop - rows.start
+            block = thread_buffer(store, n_rows, weights_t.shape[1], weights_t.dtype)
             if self.output == "distance":
-                squared_distances_by_products(frames[rows], weights_t, block)
-                np.sqrt(block, out=block)
+                distances_by_products(frames[rows], weights_t, unit_norms, block)
             else:
                 # Subtracting the minimum net input divides by the maximum activity
                 # without underflowing to 0 / 0 far from the map.
                 activity_exponents_by_products(
-                    frames[rows], weights_t, block, euclidean, self.activation_normalize, factor
-                )
+                    frames[rows], weights_t, unit_norms, block, euclidean,
+                    self.activation_normalize, factor,
+                )  # fmt: skip
                 np.exp(block, out=block)
-        return out
+            return function(rows, block)
+
+        return blocks_in_threads(respond, frames.shape[0], RESPONSE_BLOCK)
 
     def _activation_scale(self):
         if self.activation_scale != "auto":
@@ -571,7 +597,7 @@ class PreparedMap(PerFrameMixin):
         som = self.som
         frames = _as_dtype(batch.flat_frames, self.weights_t.dtype)
         if som.output in ("activation", "distance"):
-            return batch.with_frames(som._unit_responses(frames, self.weights_t, self.scale))
+            return batch.with_frames(som._unit_responses(frames, self))
         # The ranking of the map's own winner search (nearest_units): ||w||^2 - 2 x.w, the
         # first smallest.
         scores = self.unit_norms - 2 * (frames @ self.weights_t)

@@ -12,8 +12,12 @@ quantization error) are accumulated in float64 whatever the dtype, so that
 their rounding does not grow with the number of frames.
 """
 
+import threading
+
 import numpy as np
 from numba import njit, prange
+
+from ..utils._threads import blocks_in_threads, thread_buffer
 
 # Reassociation lets LLVM vectorise the feature sums; the order is fixed at
 # compile time, so results stay reproducible run to run.
@@ -66,6 +70,10 @@ def _squared_distances_to(x, weights_t, out):
 # (frames × units) stays within a few MB, in cache between the product and
 # the search that reads it.
 _MATCH_BLOCK = 2048
+# Frames per block of a map's responses to every unit (distances, activity, the
+# winner search's scores): a block of a 3600-unit map's stays in a core's cache
+# from the product to its last use, and blocks are computed side by side on the cores.
+RESPONSE_BLOCK = 256
 
 
 def nearest_units(X, weights, first, first_d2, second=None):
@@ -83,6 +91,9 @@ def nearest_units(X, weights, first, first_d2, second=None):
     # ranking takes one pass over the products fewer.
     weights_t = np.multiply(weights.T, weights.dtype.type(-2.0), order="C")
     unit_norms = np.einsum("uf,uf->u", weights, weights)
+    if second is None:
+        _winners_in_threads(X, weights, weights_t, unit_norms, first, first_d2)
+        return
     scores = np.empty((min(_MATCH_BLOCK, X.shape[0]), weights.shape[0]), dtype=X.dtype)
     for start in range(0, X.shape[0], _MATCH_BLOCK):
         rows = slice(start, start + _MATCH_BLOCK)
@@ -90,13 +101,25 @@ def nearest_units(X, weights, first, first_d2, second=None):
         block_scores = scores[: block.shape[0]]
         np.matmul(block, weights_t, out=block_scores)
         block_scores += unit_norms
-        if second is None:
-            # The winner alone (training): numpy's vectorised argmin of the scores.
-            first[rows] = np.argmin(block_scores, axis=1)
-            gaps = block - weights[first[rows]]
-            first_d2[rows] = np.einsum("nf,nf->n", gaps, gaps)
-        else:
-            _two_best(block, weights, block_scores, first[rows], first_d2[rows], second[rows])
+        _two_best(block, weights, block_scores, first[rows], first_d2[rows], second[rows])
+
+
+def _winners_in_threads(X, weights, weights_t, unit_norms, first, first_d2):
+    """The winner alone (training), blocks side by side on the cores: numpy's argmin."""
+    store = threading.local()
+
+    def match(rows):
+        block = X[rows]
+        scores = thread_buffer(store, block.shape[0], weights.shape[0], X.dtype)
+        np.matmul(block, weights_t, out=scores)
+        scores += unit_norms
+        winners = np.argmin(scores, axis=1)
+        first[rows] = winners
+        gaps = block - weights[winners]
+        first_d2[rows] = np.einsum("nf,nf->n", gaps, gaps)
+
+    for _ in blocks_in_threads(match, X.shape[0], RESPONSE_BLOCK):
+        pass
 
 
 @njit(cache=True, parallel=True)
@@ -119,50 +142,54 @@ def _two_best(X, weights, scores, first, first_d2, second):
         second[i] = runner if n_units > 1 else best
 
 
-def squared_distances_by_products(X, weights_t, out):
-    """``out[i, u] = ||X[i] - w_u||²`` from BLAS's products ``X @ weights_t``.
+def distances_by_products(X, weights_t, unit_norms, out):
+    """``out[i, u] = ||X[i] - w_u||`` from BLAS's products ``X @ weights_t``.
 
-    ``||x||² - 2 x·w + ||w||²``, floored at 0 against cancellation: the same
-    distances as :func:`squared_distances` up to rounding relative to the
-    norms, many times faster for many frames.
+    ``sqrt(||x||² - 2 x·w + ||w||²)``, the square floored at 0 against
+    cancellation: the distances of :func:`squared_distances` up to rounding
+    relative to the norms, many times faster for many frames. ``unit_norms``
+    are the squared norms of the units (columns of ``weights_t``). It runs
+    on the calling thread without the GIL, so that threads can compute
+    blocks side by side.
     """
     np.matmul(X, weights_t, out=out)
-    _complete_squares(out, np.einsum("nf,nf->n", X, X), np.einsum("fu,fu->u", weights_t, weights_t))
+    _distances_from_products(out, np.einsum("nf,nf->n", X, X), unit_norms)
 
 
-@njit(cache=True, parallel=True)
-def _complete_squares(products, frame_norms, unit_norms):
-    """``products[i, u] <- max(frame_norms[i] + unit_norms[u] - 2 products[i, u], 0)``."""
+@njit(cache=True, nogil=True)
+def _distances_from_products(products, frame_norms, unit_norms):
     two = products.dtype.type(2.0)
     zero = products.dtype.type(0.0)
-    for i in prange(products.shape[0]):
+    for i in range(products.shape[0]):
         for unit in range(products.shape[1]):
             d2 = frame_norms[i] + unit_norms[unit] - two * products[i, unit]
-            products[i, unit] = max(d2, zero)
+            products[i, unit] = np.sqrt(max(d2, zero))
 
 
-def activity_exponents_by_products(X, weights_t, out, euclidean, normalize, factor):
+def activity_exponents_by_products(X, weights_t, unit_norms, out, euclidean, normalize, factor):
     """``out[i, u] = factor * (s[i, u] - min_u s[i, u])``, ``s`` the distances to the units.
 
     The exponents of a map's activity ``exp(out)`` from BLAS's products, in
     one pass over ``out`` after the product instead of one pass for each of
     the square completion, the root, the minimum and the scaling. ``s`` is
     the squared distance, or with ``euclidean`` the distance; without
-    ``normalize`` the minimum is not subtracted.
+    ``normalize`` the minimum is not subtracted. Like
+    :func:`distances_by_products` it runs on the calling thread without the GIL.
     """
     np.matmul(X, weights_t, out=out)
     frame_norms = np.einsum("nf,nf->n", X, X)
-    unit_norms = np.einsum("fu,fu->u", weights_t, weights_t)
     _exponents_from_products(out, frame_norms, unit_norms, euclidean, normalize, factor)
 
 
-@njit(cache=True, parallel=True)
+# No NaN or infinity reaches these kernels (validated frames, finite weights): the
+# flags let LLVM vectorise the minimum, and nothing is reassociated.
+@njit(cache=True, nogil=True, fastmath={"nnan", "ninf", "nsz"})
 def _exponents_from_products(products, frame_norms, unit_norms, euclidean, normalize, factor):
-    """See activity_exponents_by_products; the steps of _complete_squares, then the rest."""
+    """See activity_exponents_by_products; the steps of _distances_from_products, then the rest."""
     two = products.dtype.type(2.0)
     zero = products.dtype.type(0.0)
     scale = products.dtype.type(factor)
-    for i in prange(products.shape[0]):
+    for i in range(products.shape[0]):
         low = products.dtype.type(np.inf)
         for unit in range(products.shape[1]):
             s = max(frame_norms[i] + unit_norms[unit] - two * products[i, unit], zero)

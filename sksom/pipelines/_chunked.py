@@ -57,8 +57,10 @@ class SequencePipeline(Pipeline):
         As for :class:`~sklearn.pipeline.Pipeline`.
     chunk_frames : int, default=8192
         Frames per chunk (whole sequences, at least one per chunk): for a
-        900-unit map's activity in float32 about 30 MB per chunk, for the
-        default 3600-unit map's in float64 about 240 MB.
+        900-unit map's activity in float32 about 30 MB per chunk. A streamed
+        final step reads the activity of the map before it block by block,
+        as the map computes it, so that the default hierarchy never holds
+        more than a few blocks of it.
     transform_input, memory, verbose
         As for :class:`~sklearn.pipeline.Pipeline`.
 
@@ -138,8 +140,10 @@ class SequencePipeline(Pipeline):
             fitted.append(step)
         steps = fitted[start:]
         if self._streams_to_final():
+            steps, activity_of = _split_activity_map(steps)
+            batches = self._final_batches(source, steps, reset=activity_of is None, to=activity_of)
             with _print_elapsed_time("Pipeline", self._log_message(len(self.steps) - 1)):
-                self.steps[-1][1]._fit_batches(self._final_batches(source, steps, reset=True), y)
+                self.steps[-1][1]._fit_batches(batches, y, activity_of)
             return self
         rows = self._rows(source, steps)
         for index in range(self._encoder_index() + 1, len(self.steps)):
@@ -197,18 +201,19 @@ class SequencePipeline(Pipeline):
         steps = self.steps[:end]
         return [(i, step) for i, (_, step) in enumerate(steps) if step not in (None, "passthrough")]
 
-    def _final_batches(self, X, steps, *, reset=False):
-        """The chunks of ``X`` through ``steps``, as the final step's validated batches.
+    def _final_batches(self, X, steps, *, reset=False, to=None):
+        """The chunks of ``X`` through ``steps``, as validated batches for the final step.
 
         Batches made by sksom's steps are passed on as they are; the first one
         is validated with ``reset`` in ``fit`` (the final step learns the
-        frames' shape from it), and anything else is validated.
+        frames' shape from it), and anything else is validated — by the step
+        ``to`` they are the input of, by default the final step.
         """
-        final = self.steps[-1][1]
+        to = self.steps[-1][1] if to is None else to
         for first, chunk in _indexed_chunks(X, self.chunk_frames):
             data = _through(chunk, steps, first)
             if reset or not isinstance(data, SequenceBatch):
-                data = final._validate_sequences(data, reset=reset, first_index=first)
+                data = to._validate_sequences(data, reset=reset, first_index=first)
                 reset = False
             yield data
 
@@ -246,10 +251,10 @@ class SequencePipeline(Pipeline):
         final = self.steps[-1][1]
         if self._streams_to_final():
             check_is_fitted(self)
-            steps = [step for _, step in self._frame_steps()]
-            batches = self._final_batches(X, steps)
+            steps, activity_of = _split_activity_map([step for _, step in self._frame_steps()])
+            batches = self._final_batches(X, steps, to=activity_of)
             return final._from_scores(
-                method, np.concatenate([final._batch_scores(b) for b in batches])
+                method, np.concatenate([final._batch_scores(b, activity_of) for b in batches])
             )
         return getattr(final, method)(self._after_encoder(X))
 
@@ -276,6 +281,20 @@ class SequencePipeline(Pipeline):
         if self._streams_to_final():
             return accuracy_score(y, self.predict(X))
         return self.steps[-1][1].score(self._after_encoder(X), y)
+
+
+def _split_activity_map(steps):
+    """``(steps before it, map)`` when the last of ``steps`` is a map's activity, else
+    ``(steps, None)``.
+
+    A streamed final step reads such a map's activity block by block as the
+    map computes it from its input (``BaseMap._response_blocks``), so that
+    the activity of a chunk's frames is never held at once.
+    """
+    last = steps[-1] if steps else None
+    if getattr(last, "output", None) == "activation" and hasattr(last, "_response_blocks"):
+        return steps[:-1], last
+    return steps, None
 
 
 def _learns_only_shapes(step):

@@ -37,7 +37,14 @@ from ..maps._distributed import (
 )
 from ..preprocessing import FrameWise
 from ..utils import SequenceBatch
-from ._chunked import _chunks, _input_of, _learns_only_shapes, _lengths, _through
+from ._chunked import (
+    _chunks,
+    _input_of,
+    _learns_only_shapes,
+    _lengths,
+    _split_activity_map,
+    _through,
+)
 
 __all__ = ["fit_pipeline_distributed", "predict_pipeline_distributed"]
 
@@ -311,11 +318,14 @@ def _partition_statistics(source, template, steps, chunk_frames):
         raise ValueError(
             f"Partition {index} has {len(_lengths(part))} sequences but {len(labels)} labels in y."
         )
+    # A map's activity goes to the likelihood layer block by block, as in SequencePipeline.
+    steps, activity_of = _split_activity_map(steps)
+    receiver, extra = (template, ()) if activity_of is None else (activity_of, (activity_of,))
     statistics, start = None, 0
-    for chunk, batch in _chunk_batches(part, template, steps, chunk_frames):
+    for chunk, batch in _chunk_batches(part, receiver, steps, chunk_frames):
         stop = start + len(_lengths(chunk))
         chunk_statistics = template._fit_statistics(
-            batch, None if labels is None else labels[start:stop]
+            batch, None if labels is None else labels[start:stop], *extra
         )
         start = stop
         statistics = (

@@ -66,6 +66,27 @@ def test_matching_by_products_finds_the_nearest_and_second_nearest_units(dtype, 
     assert_array_equal(weights, before)  # the ranking's -2 w is a copy
 
 
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+@pytest.mark.parametrize("distance", ["euclidean", "squared"])
+def test_responses_in_blocks_on_threads_equal_the_formula(dtype, distance, monkeypatch):
+    # Blocks of 7 frames, computed side by side on threads, and a short last one.
+    monkeypatch.setattr("sksom.maps._base.RESPONSE_BLOCK", 7)
+    rng = np.random.default_rng(1)
+    X = rng.normal(size=(60, 4)).astype(dtype)
+    som = SOMTransformer(3, 4, dtype=np.dtype(dtype).name, activation_distance=distance,
+                         activation_normalize=True, random_state=0).fit(X)  # fmt: skip
+    gaps = X[:, None, :].astype(float) - som.weights_[None].astype(float)
+    d2 = (gaps**2).sum(axis=2)
+    s = np.sqrt(d2) if distance == "euclidean" else d2
+    scale = som._activation_scale()
+    expected = np.exp(-som.activation_contrast * (s - s.min(axis=1, keepdims=True)) / scale)
+    tolerance = 1e-4 if dtype == np.float32 else 1e-9
+    assert_allclose(som.transform(X), expected, rtol=tolerance, atol=tolerance)
+    distances = som.set_params(output="distance").transform(X)
+    assert distances.dtype == dtype
+    assert_allclose(distances, np.sqrt(d2), rtol=tolerance, atol=tolerance)
+
+
 def test_float32_input_to_a_float64_map_is_matched_in_float64(sequences):
     som = SOMTransformer(4, 4, algorithm="batch", random_state=0).fit(sequences)
     as32 = [s.astype(np.float32) for s in sequences]

@@ -62,6 +62,20 @@ def test_streamed_likelihood_labelling_equals_the_plain_pipeline(data, chunk_fra
     assert chunked.score(X, y) == plain.score(X, y)
 
 
+def test_streamed_likelihood_never_holds_the_activity_of_a_chunk(data, monkeypatch):
+    # The labelling layer reads the map's activity block by block as the map computes it.
+    X, y = data.sequences, data.target
+    expected = Pipeline(_float64_model("likelihood").steps).fit(X, y).predict_proba(X)
+    chunked = _float64_model("likelihood")
+
+    def whole_activity(*args, **kwargs):
+        raise AssertionError("the activity of all of a chunk's frames was computed")
+
+    monkeypatch.setattr("sksom.maps._base.BaseMap._unit_responses", whole_activity)
+    chunked.fit(X, y)
+    assert_allclose(chunked.predict_proba(X), expected, rtol=1e-9, atol=1e-12)
+
+
 @pytest.mark.parametrize("variant", ["likelihood", "pyramid"])
 @pytest.mark.parametrize("method", ["predict", "predict_proba", "decision_function", "score"])
 def test_bad_input_names_its_sequence_in_the_whole_collection(data, variant, method):

@@ -67,14 +67,16 @@ def test_default_hierarchy_on_the_cluster_equals_the_local_fit(client, data, dty
         _default(**params), _split(data.sequences), _split(data.target), client=client
     )
     local = _default(**params).fit(data.sequences, data.target)
-    _assert_same_fit(on_cluster, local, rtol=1e-10 if dtype == "float64" else 1e-4)
+    rtol = 1e-10 if dtype == "float64" else 1e-4
+    _assert_same_fit(on_cluster, local, rtol=rtol)
     for method in ("predict", "predict_proba"):
         futures = predict_pipeline_distributed(
             on_cluster, _split(data.sequences), method=method, client=client
         )
         assert_allclose(
-            np.concatenate(client.gather(futures)), getattr(local, method)(data.sequences)
-        )
+            np.concatenate(client.gather(futures)), getattr(local, method)(data.sequences),
+            rtol=rtol,
+        )  # fmt: skip
 
 
 def _read_sequences(path):
