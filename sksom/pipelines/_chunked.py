@@ -11,6 +11,7 @@ from sklearn.utils._user_interface import _print_elapsed_time
 from sklearn.utils.validation import check_is_fitted
 
 from ..base import BaseSequenceEncoder, BaseSequenceTransformer, SequenceEstimatorMixin
+from ..maps._distributed import add_statistics
 from ..utils import (
     SequenceBatch,
     as_sequence_batch,
@@ -42,10 +43,12 @@ class SequencePipeline(Pipeline):
     ``fit`` does the same for every step that learns nothing from the
     frames but their shape (:class:`~sksom.preprocessing.FrameFlattener`,
     the Moving Pose descriptor, a temporal pyramid, ...: fitted on the first
-    chunk). A step that learns from the frames (link scaling, a map) is
-    fitted on its whole input, computed chunk by chunk into one array — for
-    a map in the map's ``dtype`` — and the chunks after the last such step
-    start from its input instead of running the steps before it again.
+    chunk). A step whose fit is a sum over the frames (the link scaler's bone
+    lengths, a PCA's moments with ``svd_solver="covariance_eigh"``) is fitted
+    from its statistics summed chunk by chunk. A step that learns from all
+    its input at once (a map) is fitted on it, computed chunk by chunk into
+    one array in the map's ``dtype``, and the chunks after the last such
+    step start from its input instead of running the steps before it again.
     Steps after the encoder get the rows as in a ``Pipeline``. Without an
     encoder or a streamed final step, with fit parameters or with
     ``memory`` it is a plain ``Pipeline``. The steps, their names and ``set_params`` are those
@@ -117,24 +120,28 @@ class SequencePipeline(Pipeline):
         self._validate_params()
         self._validate_steps()
         frame_steps = self._frame_steps()
-        last_learner = max(
-            (position for position, (_, step) in enumerate(frame_steps)
-             if not _learns_only_shapes(step)), default=None,
-        )  # fmt: skip
+        last_stacked = max(
+            (position for position, (_, step) in enumerate(frame_steps) if _needs_stacked(step)),
+            default=None,
+        )
         # Chunks come from `source` through fitted[start:]: from X, and after the last step
-        # that learns from the frames from that step's stacked input (no preprocessing again).
+        # that learns from all its input at once from that input (no preprocessing again).
         fitted, source, start = [], X, 0
         for position, (index, step) in enumerate(frame_steps):
             with _print_elapsed_time("Pipeline", self._log_message(index)):
                 if _learns_only_shapes(step):
                     first_chunk = _through(_first_chunk(source, self.chunk_frames), fitted[start:])
                     step.fit(_input_of(step, first_chunk))
+                elif _fits_from_sums(step):
+                    step._validate_params()
+                    batches = self._final_batches(source, fitted[start:], reset=True, to=step)
+                    step._fit_from_statistics(_summed_statistics(step, batches))
                 else:
                     # Its whole input, in the dtype it computes in; dropped once it is fitted
-                    # unless no later step learns from the frames (no two stacked inputs).
+                    # unless no later step learns from all frames (no two stacked inputs).
                     stacked = self._stacked(source, fitted[start:], getattr(step, "dtype", None))
                     step.fit(_input_of(step, stacked), y)
-                    if position == last_learner:
+                    if position == last_stacked:
                         source, start = stacked, position
                     del stacked
             fitted.append(step)
@@ -295,6 +302,26 @@ def _split_activity_map(steps):
     if getattr(last, "output", None) == "activation" and hasattr(last, "_response_blocks"):
         return steps[:-1], last
     return steps, None
+
+
+def _fits_from_sums(step):
+    """Whether ``step`` is fitted from statistics summed over parts of its input (then chunk
+    by chunk): the link scaler's bone lengths, a PCA's moments."""
+    return hasattr(step, "_fit_statistics") and hasattr(step, "_fit_from_statistics")
+
+
+def _needs_stacked(step):
+    """Whether ``step`` learns from all its input at once (a map): it gets it stacked."""
+    return not (_learns_only_shapes(step) or _fits_from_sums(step))
+
+
+def _summed_statistics(step, batches):
+    """``step._fit_statistics`` of every batch, added up."""
+    total = None
+    for batch in batches:
+        statistics = step._fit_statistics(batch, None)
+        total = statistics if total is None else add_statistics(total, statistics)
+    return total
 
 
 def _learns_only_shapes(step):

@@ -19,11 +19,8 @@ the pipeline's order; only fitted steps and per-part statistics travel:
   before it.
 """
 
-import numbers
-
 import numpy as np
 from sklearn.base import clone
-from sklearn.decomposition import PCA
 from sklearn.pipeline import Pipeline
 from sklearn.utils.validation import check_is_fitted, column_or_1d
 
@@ -35,7 +32,6 @@ from ..maps._distributed import (
     reduce_partitions,
     submit_partitions,
 )
-from ..preprocessing import FrameWise
 from ..utils import SequenceBatch
 from ._chunked import (
     _chunks,
@@ -144,8 +140,6 @@ def fit_pipeline_distributed(pipeline, partitions, y=None, *, client=None, scrat
             step = fit_distributed(step, inputs, client=client, scratch=scratch)
         elif hasattr(step, "_fit_statistics"):
             step = _fit_from_sums(client, step, parts, targets, before, chunk_frames)
-        elif _is_moment_projection(step):
-            step = _fit_projection(client, step, parts, before, chunk_frames)
         elif _learns_only_shapes(step):
             step = client.compute(
                 _delayed(_fitted_on_first_chunk)(parts[0], step, before, chunk_frames)
@@ -229,69 +223,7 @@ def _fit_from_sums(client, step, parts, targets, before, chunk_frames):
     return template
 
 
-def _is_moment_projection(step):
-    """A FrameWise PCA fitted from the covariance matrix: summed moments suffice for it."""
-    pca = getattr(step, "estimator", None)
-    if not (isinstance(step, FrameWise) and isinstance(pca, PCA)):
-        return False
-    count = pca.n_components
-    whole = isinstance(count, numbers.Integral) and not isinstance(count, bool)
-    return pca.svd_solver == "covariance_eigh" and whole
-
-
-def _fit_projection(client, step, parts, before, chunk_frames):
-    """``step`` (a FrameWise PCA) fitted from the frames' moments summed over the partitions."""
-    template = client.compute(
-        _delayed(_validated_on_first_chunk)(parts[0], step, before, chunk_frames)
-    ).result()
-    count, sums, products = reduce_partitions(
-        client, _partition_moments, parts, template, before, chunk_frames
-    )
-    template.estimator_ = _pca_from_moments(step.estimator, int(count), sums, products)
-    return template
-
-
-def _pca_from_moments(pca, n_frames, sums, products):
-    """A fitted clone of ``pca`` from the frames' count, column sums and ``XᵀX``.
-
-    The covariance's eigenvectors, as ``svd_solver="covariance_eigh"`` finds
-    them from all frames at once (equal to rounding): descending variances,
-    each component's largest loading positive. Like ``FrameWise``, it keeps at
-    most as many components as the frames allow.
-    """
-    n_features = sums.shape[0]
-    if n_frames < 2:
-        raise ValueError(f"A projection needs at least 2 training frames, got {n_frames}.")
-    mean = sums / n_frames
-    covariance = (products - n_frames * np.outer(mean, mean)) / (n_frames - 1)
-    variances, vectors = np.linalg.eigh(covariance)
-    variances, components = np.maximum(variances[::-1], 0.0), vectors[:, ::-1].T
-    largest = np.argmax(np.abs(components), axis=1)
-    components *= np.sign(components[np.arange(n_features), largest])[:, None]
-    kept = min(pca.n_components, n_frames, n_features)
-    fitted = clone(pca).set_params(n_components=kept)
-    fitted.n_features_in_, fitted.n_samples_, fitted.n_components_ = n_features, n_frames, kept
-    fitted.mean_, fitted.components_ = mean, components[:kept].copy()
-    fitted.explained_variance_ = variances[:kept].copy()
-    fitted.explained_variance_ratio_ = fitted.explained_variance_ / variances.sum()
-    fitted.singular_values_ = np.sqrt(fitted.explained_variance_ * (n_frames - 1))
-    fitted.noise_variance_ = variances[kept:].mean() if kept < min(n_features, n_frames) else 0.0
-    return fitted
-
-
 # -- on the workers ----------------------------------------------------------
-
-
-def _partition_moments(part, template, steps, chunk_frames):
-    """Count, column sums and ``XᵀX`` (float64) of a partition's frames, chunk by chunk."""
-    n_features = template.n_features_in_
-    moments = [np.zeros(()), np.zeros(n_features), np.zeros((n_features, n_features))]
-    for _, batch in _chunk_batches(part, template, steps, chunk_frames):
-        frames = batch.flat_frames.astype(np.float64, copy=False)
-        moments[0] += frames.shape[0]
-        moments[1] += frames.sum(axis=0)
-        moments[2] += frames.T @ frames
-    return tuple(moments)
 
 
 def _map_input(part, steps):

@@ -7,6 +7,7 @@ import numpy as np
 from sklearn.base import clone
 from sklearn.decomposition import PCA
 from sklearn.utils import get_tags
+from sklearn.utils._available_if import available_if
 from sklearn.utils._param_validation import HasMethods
 from sklearn.utils.validation import check_is_fitted
 
@@ -16,7 +17,7 @@ from ._common import frame_feature_names
 __all__ = ["FrameWise"]
 
 
-def _at_most_as_many_components(estimator, frames):
+def _at_most_as_many_components(estimator, n_frames, n_features):
     """A reducer asked for more components than the frames have keeps as many as they allow.
 
     A data set of short sequences can have fewer training frames than, say, the 20
@@ -24,10 +25,10 @@ def _at_most_as_many_components(estimator, frames):
     (``min(n_frames, n_features)``) instead of failing, and says so.
     """
     wanted = estimator.get_params().get("n_components")
-    possible = min(frames.shape)
-    if isinstance(wanted, numbers.Integral) and not isinstance(wanted, bool) and wanted > possible:
+    possible = min(n_frames, n_features)
+    if _is_count(wanted) and wanted > possible:
         warnings.warn(
-            f"FrameWise: {frames.shape[0]} training frame(s) of {frames.shape[1]} value(s) "
+            f"FrameWise: {n_frames} training frame(s) of {n_features} value(s) "
             f"allow at most {possible} components; {type(estimator).__name__} keeps "
             f"{possible} instead of n_components={wanted}.",
             UserWarning,
@@ -35,6 +36,45 @@ def _at_most_as_many_components(estimator, frames):
         )
         estimator.set_params(n_components=possible)
     return estimator
+
+
+def _is_count(value):
+    return isinstance(value, numbers.Integral) and not isinstance(value, bool)
+
+
+def _fits_from_moments(step):
+    """A PCA on the covariance's eigenvectors: the frames' summed moments fit it."""
+    pca = step.estimator
+    return (
+        isinstance(pca, PCA) and pca.svd_solver == "covariance_eigh" and _is_count(pca.n_components)
+    )
+
+
+def _pca_from_moments(pca, n_frames, sums, products):
+    """A fitted clone of ``pca`` from the frames' count, column sums and ``XᵀX``.
+
+    The covariance's eigenvectors, as ``svd_solver="covariance_eigh"`` finds
+    them from all frames at once (equal to rounding): descending variances,
+    each component's largest loading positive.
+    """
+    n_features = sums.shape[0]
+    if n_frames < 2:
+        raise ValueError(f"A projection needs at least 2 training frames, got {n_frames}.")
+    mean = sums / n_frames
+    covariance = (products - n_frames * np.outer(mean, mean)) / (n_frames - 1)
+    variances, vectors = np.linalg.eigh(covariance)
+    variances, components = np.maximum(variances[::-1], 0.0), vectors[:, ::-1].T
+    largest = np.argmax(np.abs(components), axis=1)
+    components *= np.sign(components[np.arange(n_features), largest])[:, None]
+    fitted = _at_most_as_many_components(clone(pca), n_frames, n_features)
+    kept = fitted.n_components
+    fitted.n_features_in_, fitted.n_samples_, fitted.n_components_ = n_features, n_frames, kept
+    fitted.mean_, fitted.components_ = mean, components[:kept].copy()
+    fitted.explained_variance_ = variances[:kept].copy()
+    fitted.explained_variance_ratio_ = fitted.explained_variance_ / variances.sum()
+    fitted.singular_values_ = np.sqrt(fitted.explained_variance_ * (n_frames - 1))
+    fitted.noise_variance_ = variances[kept:].mean() if kept < min(n_features, n_frames) else 0.0
+    return fitted
 
 
 class FrameWise(PerFrameMixin, BaseSequenceTransformer):
@@ -86,7 +126,25 @@ class FrameWise(PerFrameMixin, BaseSequenceTransformer):
 
     def _fit(self, batch, y):
         frames = batch.flat_frames
-        self.estimator_ = _at_most_as_many_components(clone(self.estimator), frames).fit(frames)
+        self.estimator_ = _at_most_as_many_components(clone(self.estimator), *frames.shape).fit(
+            frames
+        )
+
+    # A PCA from the covariance's eigenvectors is also fitted from moments summed over parts
+    # of the frames, chunk by chunk (SequencePipeline) or partition by partition on a
+    # cluster (fit_pipeline_distributed), never holding all frames.
+
+    @available_if(_fits_from_moments)
+    def _fit_statistics(self, batch, y=None):
+        """The frames' count, column sums and ``XᵀX`` in float64: sums over parts add up."""
+        frames = batch.flat_frames.astype(np.float64, copy=False)
+        return (np.array(float(frames.shape[0])), frames.sum(axis=0), frames.T @ frames)
+
+    @available_if(_fits_from_moments)
+    def _fit_from_statistics(self, statistics):
+        """``estimator_`` from summed :meth:`_fit_statistics` (after validation)."""
+        count, sums, products = statistics
+        self.estimator_ = _pca_from_moments(self.estimator, int(count), sums, products)
 
     def prepared(self):
         """This fitted step for many small calls: a PCA inside as its bare projection.

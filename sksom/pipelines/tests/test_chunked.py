@@ -16,7 +16,7 @@ def data():
 
 
 def _float64_model(variant="pyramid"):
-    # float64 maps: then chunks change nothing but BLAS's rounding in float64.
+    # float64 maps: then chunks change nothing but the rounding of BLAS and of sums in float64.
     return make_action_pipeline(
         variant=variant, first_n_rows=6, first_n_columns=6, random_state=0
     ).set_params(first__dtype="float64")
@@ -37,7 +37,12 @@ def test_chunked_fit_and_predict_equal_the_plain_pipeline(data, variant, chunk_f
     assert isinstance(chunked, SequencePipeline) and isinstance(chunked, Pipeline)
     chunked.fit(X, y)
     plain.fit(X, y)
-    assert_array_equal(chunked.named_steps["first"].weights_, plain.named_steps["first"].weights_)
+    assert_allclose(
+        chunked.named_steps["first"].weights_,
+        plain.named_steps["first"].weights_,
+        rtol=1e-9,
+        atol=1e-12,
+    )
     # BLAS rounds a block of frames differently from the whole: equal to rounding.
     assert_allclose(chunked.predict_proba(X), plain.predict_proba(X), rtol=1e-9, atol=1e-12)
     assert_array_equal(chunked.predict(X), plain.predict(X))
@@ -50,7 +55,12 @@ def test_streamed_likelihood_labelling_equals_the_plain_pipeline(data, chunk_fra
     chunked, plain = _pair("likelihood", chunk_frames)
     chunked.fit(X, y)
     plain.fit(X, y)
-    assert_array_equal(chunked.named_steps["first"].weights_, plain.named_steps["first"].weights_)
+    assert_allclose(
+        chunked.named_steps["first"].weights_,
+        plain.named_steps["first"].weights_,
+        rtol=1e-9,
+        atol=1e-12,
+    )
     assert_allclose(
         chunked.named_steps["label"].unit_probabilities_,
         plain.named_steps["label"].unit_probabilities_,
@@ -91,13 +101,30 @@ def test_bad_input_names_its_sequence_in_the_whole_collection(data, variant, met
         getattr(model, method)(bad, y) if method == "score" else getattr(model, method)(bad)
 
 
+def test_only_the_map_gets_all_its_input_at_once(data, monkeypatch):
+    # The link scaler and the projection are fitted from sums over chunks, not stacked frames.
+    stacked_for = []
+    stacked = SequencePipeline._stacked
+
+    def recording(self, X, steps, dtype):
+        stacked_for.append(dtype)
+        return stacked(self, X, steps, dtype)
+
+    monkeypatch.setattr(SequencePipeline, "_stacked", recording)
+    model = make_action_pipeline(first_n_rows=6, first_n_columns=6, random_state=0)
+    assert {"links", "project"} <= set(model.named_steps)
+    model.set_params(chunk_frames=200).fit(data.sequences, data.target)
+    assert stacked_for == [model.named_steps["first"].dtype]
+
+
 def test_chunk_size_does_not_change_the_model(data):
     X, y = data.sequences, data.target
     fits = [_float64_model().set_params(chunk_frames=n).fit(X, y) for n in (1, 97, 10**6)]
     for other in fits[1:]:
-        assert_array_equal(
-            other.named_steps["first"].weights_, fits[0].named_steps["first"].weights_
-        )
+        assert_allclose(
+            other.named_steps["first"].weights_, fits[0].named_steps["first"].weights_,
+            rtol=1e-9, atol=1e-12,
+        )  # fmt: skip
         assert_allclose(other.decision_function(X), fits[0].decision_function(X), rtol=1e-9)
 
 

@@ -50,3 +50,45 @@ def test_a_pca_inside_projects_as_its_own_transform(whiten, dtype):
         assert out.dtype == expected.dtype
         tolerance = 1e-12 if dtype == np.float64 else 1e-4  # float32 products, cancelling
         np.testing.assert_allclose(out, expected, rtol=tolerance, atol=tolerance)
+
+
+def _parts_fit(step, parts):
+    """``step`` fitted from the moments of ``parts`` summed, as SequencePipeline fits it."""
+    from sksom.utils import as_sequence_batch
+
+    batches = [as_sequence_batch(part) for part in parts]
+    step._validate_sequences(parts[0], reset=True)
+    statistics = [step._fit_statistics(batch) for batch in batches]
+    step._fit_from_statistics(tuple(map(sum, zip(*statistics))))
+    return step
+
+
+@pytest.mark.parametrize("whiten", [False, True])
+def test_a_covariance_pca_from_summed_moments_equals_pca_on_all_frames(whiten):
+    rng = np.random.default_rng(0)
+    mixing = rng.normal(size=(6, 6))
+    sequences = [rng.normal(size=(n, 6)) @ mixing + 3.0 for n in (40, 1, 17, 25)]
+    pca = PCA(4, svd_solver="covariance_eigh", whiten=whiten)
+    whole = FrameWise(pca).fit(sequences)
+    parts = _parts_fit(FrameWise(pca), [sequences[:2], sequences[2:3], sequences[3:]])
+    for attribute in ("mean_", "components_", "explained_variance_", "singular_values_"):
+        np.testing.assert_allclose(
+            getattr(parts.estimator_, attribute), getattr(whole.estimator_, attribute),
+            rtol=1e-9, atol=1e-12, err_msg=attribute,
+        )  # fmt: skip
+    assert parts.estimator_.n_samples_ == whole.estimator_.n_samples_ == 83
+    for a, b in zip(parts.transform(sequences), whole.transform(sequences)):
+        np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-10)
+
+
+def test_only_a_covariance_pca_is_fitted_from_moments():
+    assert hasattr(FrameWise(PCA(3, svd_solver="covariance_eigh")), "_fit_statistics")
+    for other in (PCA(3), PCA(0.9, svd_solver="covariance_eigh"), StandardScaler()):
+        assert not hasattr(FrameWise(other), "_fit_statistics")
+
+
+def test_moments_of_too_few_frames_keep_the_components_they_allow():
+    sequences = [np.random.default_rng(1).normal(size=(3, 5))]
+    with pytest.warns(UserWarning, match="at most 3 components"):
+        step = _parts_fit(FrameWise(PCA(4, svd_solver="covariance_eigh")), [sequences])
+    assert step.estimator_.components_.shape == (3, 5)
