@@ -153,54 +153,44 @@ def distances_by_products(X, weights_t, unit_norms, out):
     blocks side by side.
     """
     np.matmul(X, weights_t, out=out)
-    _distances_from_products(out, np.einsum("nf,nf->n", X, X), unit_norms)
+    _distances_from_products(out, np.einsum("nf,nf->n", X, X), unit_norms, True)
 
 
 @njit(cache=True, nogil=True)
-def _distances_from_products(products, frame_norms, unit_norms):
+def _distances_from_products(products, frame_norms, unit_norms, euclidean):
+    """``products[i, u] <- ||x_i||² + ||w_u||² - 2 x_i·w_u`` floored at 0, with
+    ``euclidean`` its root, in place."""
     two = products.dtype.type(2.0)
     zero = products.dtype.type(0.0)
     for i in range(products.shape[0]):
         for unit in range(products.shape[1]):
-            d2 = frame_norms[i] + unit_norms[unit] - two * products[i, unit]
-            products[i, unit] = np.sqrt(max(d2, zero))
+            d2 = max(frame_norms[i] + unit_norms[unit] - two * products[i, unit], zero)
+            products[i, unit] = np.sqrt(d2) if euclidean else d2
 
 
 def activity_exponents_by_products(X, weights_t, unit_norms, out, euclidean, normalize, factor):
     """``out[i, u] = factor * (s[i, u] - min_u s[i, u])``, ``s`` the distances to the units.
 
-    The exponents of a map's activity ``exp(out)`` from BLAS's products, in
-    one pass over ``out`` after the product instead of one pass for each of
-    the square completion, the root, the minimum and the scaling. ``s`` is
-    the squared distance, or with ``euclidean`` the distance; without
-    ``normalize`` the minimum is not subtracted. Like
-    :func:`distances_by_products` it runs on the calling thread without the GIL.
+    The exponents of a map's activity ``exp(out)`` from BLAS's products:
+    one pass completes the squares (and takes the root), numpy's vectorised
+    row minimum follows (a minimum in a numba loop is not vectorised: ten
+    times slower), and one pass subtracts and scales. ``s`` is the squared
+    distance, or with ``euclidean`` the distance; without ``normalize`` the
+    minimum is not subtracted. Like :func:`distances_by_products` it runs on
+    the calling thread without the GIL.
     """
     np.matmul(X, weights_t, out=out)
-    frame_norms = np.einsum("nf,nf->n", X, X)
-    _exponents_from_products(out, frame_norms, unit_norms, euclidean, normalize, factor)
+    _distances_from_products(out, np.einsum("nf,nf->n", X, X), unit_norms, euclidean)
+    low = out.min(axis=1) if normalize else np.zeros(out.shape[0], dtype=out.dtype)
+    _shift_and_scale(out, low, out.dtype.type(factor))
 
 
-# No NaN or infinity reaches these kernels (validated frames, finite weights): the
-# flags let LLVM vectorise the minimum, and nothing is reassociated.
-@njit(cache=True, nogil=True, fastmath={"nnan", "ninf", "nsz"})
-def _exponents_from_products(products, frame_norms, unit_norms, euclidean, normalize, factor):
-    """See activity_exponents_by_products; the steps of _distances_from_products, then the rest."""
-    two = products.dtype.type(2.0)
-    zero = products.dtype.type(0.0)
-    scale = products.dtype.type(factor)
-    for i in range(products.shape[0]):
-        low = products.dtype.type(np.inf)
-        for unit in range(products.shape[1]):
-            s = max(frame_norms[i] + unit_norms[unit] - two * products[i, unit], zero)
-            if euclidean:
-                s = np.sqrt(s)
-            products[i, unit] = s
-            low = min(low, s)
-        if not normalize:
-            low = zero
-        for unit in range(products.shape[1]):
-            products[i, unit] = (products[i, unit] - low) * scale
+@njit(cache=True, nogil=True)
+def _shift_and_scale(values, low, factor):
+    """``values[i, u] <- (values[i, u] - low[i]) * factor``, in place."""
+    for i in range(values.shape[0]):
+        for unit in range(values.shape[1]):
+            values[i, unit] = (values[i, unit] - low[i]) * factor
 
 
 @njit(cache=True, parallel=True)
