@@ -39,8 +39,12 @@ Every number of these tables comes from this script:
    generated frames and, with ``$SKSOM_DATA``, on MSR-Action3D's 22,365 real
    frames (all 566 sequences), each row in a fresh process: the fit, the
    part of it that is the first map's training (``SOMTransformer._fit``),
-   predict (on the training sequences) and the preprocessing's
-   ``transform`` alone, as throughput; the fit's peak RSS above the RSS
+   predict (on the training sequences), the preprocessing's
+   ``transform`` alone (a plain ``Pipeline``'s: every step validates its
+   input and returns a list of sequences) and the preprocessing as predict
+   runs it (chunks, validated once: the steps' ``_transform`` and the
+   first step's validation, timed inside a second predict), as throughput;
+   the fit's peak RSS above the RSS
    just before it (data loaded, numba compiled) beside the raw input.
    ``--peer DIR`` runs every row also with the sksom package found in
    ``DIR`` (e.g. ``git archive`` of an earlier commit), in the same run,
@@ -593,10 +597,15 @@ def _run_throughput(cache, n_frames, option):
     start = time.perf_counter()
     preprocessing.transform(sequences)
     preprocess_s = time.perf_counter() - start
+    in_predict = [_timed(type(preprocessing.steps[0][1]), "_validate_sequences")]
+    in_predict += [_timed(cls, "_transform") for cls in {type(s) for _, s in preprocessing.steps}]
+    model.predict(sequences)
+    preprocess_in_predict_s = sum(spent[0] for spent in in_predict)
     frames = sum(len(s) for s in sequences)
     print(json.dumps({
         "frames": frames, "fit_s": fit_s, "map_training_s": map_training_s[0],
         "predict_s": predict_s, "preprocess_s": preprocess_s, "rss_before": rss_before,
+        "preprocess_in_predict_s": preprocess_in_predict_s,
         "rss_fit": rss_fit, "input_mb": frames * 60 * 8 / 2**20,
         "accuracy": model.score(sequences, target),
     }))  # fmt: skip
@@ -609,10 +618,11 @@ def _throughput_table(cache, sizes, options, peer):
     )
     print(
         "| data | frames | code | option | fit s | first map's training s | rest of the fit s "
-        "| fit frames/s | predict frames/s | preprocessing frames/s | input MB "
+        "| fit frames/s | predict frames/s | preprocessing frames/s "
+        "| preprocessing in predict frames/s | input MB "
         "| fit peak − before MB | ÷ input | training accuracy |"
     )
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     codes = {"this tree": os.path.dirname(os.path.dirname(os.path.abspath(__file__)))}
     if peer:
         codes["peer"] = os.path.abspath(peer)
@@ -636,7 +646,8 @@ def _throughput_table(cache, sizes, options, peer):
                     f"| {name} | {r['frames']:,} | {code} | {option} | {r['fit_s']:.1f} "
                     f"| {r['map_training_s']:.1f} | {r['fit_s'] - r['map_training_s']:.1f} "
                     f"| {r['frames'] / r['fit_s']:,.0f} | {r['frames'] / r['predict_s']:,.0f} "
-                    f"| {r['frames'] / r['preprocess_s']:,.0f} | {r['input_mb']:.0f} "
+                    f"| {r['frames'] / r['preprocess_s']:,.0f} "
+                    f"| {r['frames'] / r['preprocess_in_predict_s']:,.0f} | {r['input_mb']:.0f} "
                     f"| {growth:.0f} | {growth / r['input_mb']:.1f} | {r['accuracy']:.3f} |",
                     flush=True,
                 )

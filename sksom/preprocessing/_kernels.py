@@ -134,15 +134,6 @@ def _unit_scale(norm, floor, one):
 
 
 @njit(cache=True, inline="always")
-def _write_part(values, scale, weight, n_coords, part, out):
-    """One part (D,) of a frame, ``(values * scale) * weight``, into its slots of ``out`` (3D,)."""
-    for g in range(len(values) // n_coords):
-        source, target = g * n_coords, (3 * g + part) * n_coords
-        for c in range(n_coords):
-            out[target + c] = values[source + c] * scale * weight
-
-
-@njit(cache=True, inline="always")
 def combine_frame(pose, velocity, acceleration, n_coords, alpha, beta, normalize, root_eps, out):
     """The output frame ``out`` (3D,) ``[P, alpha dP, beta d2P]`` group by group from one
     frame's parts (D,).
@@ -159,9 +150,12 @@ def combine_frame(pose, velocity, acceleration, n_coords, alpha, beta, normalize
         pose_scale = _unit_scale(pose_norm, floor, one)
         velocity_scale = _unit_scale(_norm(velocity), floor, one)
         acceleration_scale = _unit_scale(_norm(acceleration), floor, one)
-    _write_part(pose, pose_scale, one, n_coords, 0, out)
-    _write_part(velocity, velocity_scale, alpha, n_coords, 1, out)
-    _write_part(acceleration, acceleration_scale, beta, n_coords, 2, out)
+    for g in range(len(pose) // n_coords):
+        source, target = g * n_coords, 3 * g * n_coords
+        for c in range(n_coords):
+            out[target + c] = pose[source + c] * pose_scale
+            out[target + n_coords + c] = velocity[source + c] * velocity_scale * alpha
+            out[target + 2 * n_coords + c] = acceleration[source + c] * acceleration_scale * beta
 
 
 @njit(cache=True)
