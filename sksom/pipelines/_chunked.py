@@ -18,6 +18,7 @@ from ..utils import (
     sequence_kind,
     unpad_sequences,
 )
+from ..utils._threads import in_threads
 
 __all__ = ["SequencePipeline"]
 
@@ -169,8 +170,8 @@ class SequencePipeline(Pipeline):
         if not steps:
             return X
         frames, offsets, start = None, [np.zeros(1, dtype=np.int64)], 0
-        for first, chunk in _indexed_chunks(X, self.chunk_frames):
-            part = as_sequence_batch(_through(chunk, steps, first), ensure_finite=False)
+        for part in self._chunks_through(X, steps):
+            part = as_sequence_batch(part, ensure_finite=False)
             if frames is None:
                 # Per-frame steps keep the frames' count, so the first chunk sizes the whole.
                 dtype = part.frames.dtype if dtype is None else np.dtype(dtype)
@@ -208,6 +209,13 @@ class SequencePipeline(Pipeline):
         steps = self.steps[:end]
         return [(i, step) for i, (_, step) in enumerate(steps) if step not in (None, "passthrough")]
 
+    def _chunks_through(self, X, steps):
+        """Every chunk of ``X`` through ``steps``, in order, chunks side by side on the cores
+        (:func:`~sksom.utils._threads.in_threads`): the preprocessing's kernels run on one
+        core each."""
+        return in_threads(lambda indexed: _through(indexed[1], steps, indexed[0]),
+                          _indexed_chunks(X, self.chunk_frames))  # fmt: skip
+
     def _final_batches(self, X, steps, *, reset=False, to=None):
         """The chunks of ``X`` through ``steps``, as validated batches for the final step.
 
@@ -217,18 +225,27 @@ class SequencePipeline(Pipeline):
         ``to`` they are the input of, by default the final step.
         """
         to = self.steps[-1][1] if to is None else to
-        for first, chunk in _indexed_chunks(X, self.chunk_frames):
-            data = _through(chunk, steps, first)
+
+        def validated(first, data, reset=False):
             if reset or not isinstance(data, SequenceBatch):
-                data = to._validate_sequences(data, reset=reset, first_index=first)
-                reset = False
-            yield data
+                return to._validate_sequences(data, reset=reset, first_index=first)
+            return data
+
+        chunks = _indexed_chunks(X, self.chunk_frames)
+        if reset:  # before any other chunk is validated against what it records
+            first, chunk = next(chunks)
+            yield validated(first, _through(chunk, steps, first), reset=True)
+
+        def batch(indexed_chunk):
+            first, chunk = indexed_chunk
+            return validated(first, _through(chunk, steps, first))
+
+        yield from in_threads(batch, chunks)
 
     def _rows(self, X, steps):
         """The last of ``steps`` (an encoder)'s rows of ``X``, chunk by chunk, into one array."""
         rows, start = None, 0
-        for first, chunk in _indexed_chunks(X, self.chunk_frames):
-            part = _through(chunk, steps, first)
+        for part in self._chunks_through(X, steps):
             if rows is None:  # written in place: no list of parts beside the whole
                 rows = np.empty((_n_sequences(X, part), *part.shape[1:]), dtype=part.dtype)
             rows[start : start + len(part)] = part

@@ -41,7 +41,7 @@ def gaussian_taps(sigma, radius, dtype):
     return np.array([np.exp(-0.5 * (shift / sigma) ** 2) for shift in shifts]).astype(dtype)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def centre(frames, n_coords, origin, out):
     """``frames`` (n, D) minus their origin joint or their centroid, into ``out``."""
     n_groups = frames.shape[1] // n_coords
@@ -61,7 +61,7 @@ def centre(frames, n_coords, origin, out):
                 out[t, g * n_coords + c] = frames[t, g * n_coords + c] - origin_values[c]
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _smooth(values, taps, out):
     """Gaussian ``taps`` along time over one sequence ``values`` (L, D), cut at its ends
     and renormalised there."""
@@ -82,7 +82,7 @@ def _smooth(values, taps, out):
             out[t, d] /= total
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def smooth_sequences(frames, offsets, taps, out):
     """:func:`_smooth` over every sequence of packed ``frames`` (n, D)."""
     for i in range(len(offsets) - 1):
@@ -158,7 +158,7 @@ def combine_frame(pose, velocity, acceleration, n_coords, alpha, beta, normalize
             out[target + 2 * n_coords + c] = acceleration[source + c] * acceleration_scale * beta
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def combine_frames(pose, velocity, acceleration, n_coords, alpha, beta, normalize, root_eps, out):
     """:func:`combine_frame` of every frame of the parts (n, D) into ``out`` (n, 3D)."""
     for t in range(len(pose)):
@@ -168,7 +168,7 @@ def combine_frames(pose, velocity, acceleration, n_coords, alpha, beta, normaliz
         )  # fmt: skip
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def moving_pose(frames, offsets, n_coords, origin, taps, alpha, beta, normalize, root_eps, out):
     """The moving pose of packed ``frames`` (n, D) into ``out`` (n, 3D).
 
@@ -197,7 +197,7 @@ def moving_pose(frames, offsets, n_coords, origin, taps, alpha, beta, normalize,
             )  # fmt: skip
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def scale_links(frames, bones, lengths, roots, out):
     """Every bone of ``frames`` (n, J, C) at its standard length, walked root to leaves.
 

@@ -1,27 +1,65 @@
-"""Blocks of rows computed side by side by threads, their results in order."""
+"""Work items computed side by side by threads, their results in order."""
 
+import threading
+from collections import deque
 from concurrent.futures import ThreadPoolExecutor
+from contextlib import contextmanager
 from functools import cache
+from itertools import chain, islice
 
 import numba
 import numpy as np
 from sklearn.utils import gen_batches
 from threadpoolctl import ThreadpoolController
 
-__all__ = ["blocks_in_threads", "thread_buffer"]
+__all__ = ["blocks_in_threads", "in_threads", "thread_buffer"]
+
+
+def in_threads(function, items):
+    """``function(item)`` for every item, in order, computed by threads side by side.
+
+    As many threads as numba's thread count work on consecutive items, each
+    with one BLAS thread, and at most one item per thread is computed ahead
+    of the caller (so that memory holds a few results, not all of them). A
+    result depends only on its item, not on the threads; an error is raised
+    when its item's turn comes. A single item, or a single thread, runs on
+    the calling thread. ``function`` must spend its time without the GIL
+    (BLAS, numpy's loops, ``nogil`` kernels) for the threads to run at once.
+
+    Parameters
+    ----------
+    function : callable
+    items : iterable
+
+    Yields
+    ------
+    result : object
+        ``function(item)``, in the order of ``items``.
+    """
+    items = iter(items)
+    head = list(islice(items, 2))
+    n_threads = numba.get_num_threads()
+    if n_threads <= 1 or len(head) < 2:
+        for item in chain(head, items):
+            yield function(item)
+        return
+    with _single_threaded_blas(), ThreadPoolExecutor(n_threads) as pool:
+        pending = deque(pool.submit(function, item) for item in head)
+        for item in items:
+            if len(pending) > n_threads:
+                yield pending.popleft().result()
+            pending.append(pool.submit(function, item))
+        while pending:
+            yield pending.popleft().result()
 
 
 def blocks_in_threads(function, n_rows, block):
     """``(rows, function(rows))`` for the consecutive blocks of ``n_rows`` rows, in order.
 
-    The blocks run on as many threads as numba's thread count, each thread
-    with one BLAS thread: every core computes blocks of its own that stay
-    in its cache from the first operation to the last, instead of every
-    operation being split over the cores and passing through memory. A
-    block's result depends only on its rows, not on the threads. One block
-    runs on the calling thread (no pool to wake for a few frames).
-    ``function`` must spend its time without the GIL (BLAS, numpy's loops,
-    ``nogil`` kernels).
+    :func:`in_threads` over blocks of rows: every core computes blocks of
+    its own that stay in its cache from the first operation to the last,
+    instead of every operation being split over the cores and passing
+    through memory.
 
     Parameters
     ----------
@@ -38,19 +76,7 @@ def blocks_in_threads(function, n_rows, block):
         What ``function(rows)`` returned.
     """
     batches = list(gen_batches(n_rows, block)) if n_rows else []
-    n_threads = min(numba.get_num_threads(), len(batches))
-    if n_threads <= 1:
-        for rows in batches:
-            yield rows, function(rows)
-        return
-    with _blas_controller().limit(limits=1, user_api="blas"), ThreadPoolExecutor(n_threads) as pool:
-        yield from zip(batches, pool.map(function, batches))
-
-
-@cache
-def _blas_controller():
-    # Finding the loaded BLAS libraries takes milliseconds: once, not at every call.
-    return ThreadpoolController()
+    return zip(batches, in_threads(function, batches))
 
 
 def thread_buffer(store, n_rows, n_columns, dtype):
@@ -60,11 +86,34 @@ def thread_buffer(store, n_rows, n_columns, dtype):
     every block; the caller must not keep the array beyond its block.
     """
     buffer = getattr(store, "buffer", None)
-    if (
-        buffer is None
-        or buffer.shape[0] < n_rows
-        or buffer.shape[1] != n_columns
-        or buffer.dtype != dtype
-    ):
+    stale = buffer is None or buffer.shape[0] < n_rows or buffer.shape[1] != n_columns
+    if stale or buffer.dtype != dtype:
         buffer = store.buffer = np.empty((n_rows, n_columns), dtype=dtype)
     return buffer[:n_rows]
+
+
+_blas_lock = threading.Lock()
+_blas_users = [0, None]  # threads' pools inside _single_threaded_blas, and the saved limits
+
+
+@contextmanager
+def _single_threaded_blas():
+    """One BLAS thread while any pool of :func:`in_threads` runs (pools may nest or
+    overlap: the first to enter sets the limit, the last to leave restores it)."""
+    with _blas_lock:
+        if _blas_users[0] == 0:
+            _blas_users[1] = _blas_controller().limit(limits=1, user_api="blas")
+        _blas_users[0] += 1
+    try:
+        yield
+    finally:
+        with _blas_lock:
+            _blas_users[0] -= 1
+            if _blas_users[0] == 0:
+                _blas_users[1].restore_original_limits()
+
+
+@cache
+def _blas_controller():
+    # Finding the loaded BLAS libraries takes milliseconds: once, not at every call.
+    return ThreadpoolController()
