@@ -51,5 +51,11 @@ class FrameFlattener(SameFeatureNamesMixin, SkeletonMixin, PerFrameMixin, BaseSe
         self.layout = layout
 
     def _transform(self, batch):
-        # A copy: the frames may be the caller's own array.
-        return batch.with_frames(np.array(batch.flat_frames))
+        # A view: inside a pipeline the frames are the step before's own array, and no
+        # sksom step changes its input in place (a copy was 15 % of the default's
+        # preprocessing in predict).
+        return batch.with_frames(batch.flat_frames)
+
+    def _output(self, batch):
+        # A copy for the caller of transform: the frames may be the caller's own array.
+        return batch.with_frames(np.array(batch.flat_frames)).to_container()

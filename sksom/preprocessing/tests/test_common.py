@@ -147,3 +147,13 @@ def test_skeleton_steps_name_a_layout_that_does_not_fit(transformer, sequences):
         clone(transformer).fit([s[:, :15] for s in sequences])
     with pytest.raises(ValueError, match="Unknown skeleton layout 'msr3d'"):
         clone(transformer).set_params(layout="msr3d").fit(sequences)
+
+
+def test_flattened_output_is_never_a_view_of_the_input(sequences):
+    # Equal-length sequences as one padded array: the validated frames are the array itself.
+    n = min(len(s) for s in sequences)
+    padded = np.stack([s[:n] for s in sequences])
+    for X in (padded, [s[:n] for s in sequences]):
+        out = FrameFlattener().fit(X).transform(X)
+        assert not any(np.shares_memory(o, x) for o in out for x in X)
+        np.testing.assert_array_equal(np.asarray(out), np.asarray(X).reshape(len(X), n, -1))
