@@ -9,7 +9,8 @@ Every number of these tables comes from this script:
    generated skeletons (``make_skeleton_actions``, 10 subjects, cached on
    disk), each row in a fresh process so that its peak RSS is its own. Fit
    and predict throughput (predict on the training sequences), peak RSS of
-   the fit beside the raw input's size (float64 coordinates), the first
+   the fit (the process's resident memory at its highest from the fit's start,
+   interpreter and data included) beside the raw input's size (float64 coordinates), the first
    map's quantization error and the accuracy on 4 other generated subjects.
 2. ``--cluster`` (sizes, e.g. 10^4 ... 10^7): the same on a 2-worker
    ``LocalCluster`` (processes, one thread each) with
@@ -142,7 +143,19 @@ def make_model(option, variant=None, base=None):
 
 
 def _peak_rss_mb():
+    """The process's peak resident memory, MB: since the last _reset_peak_rss, or its start."""
+    with open("/proc/self/status") as status:
+        for line in status:
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1]) / 1024
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
+def _reset_peak_rss():
+    """Start the peak of _peak_rss_mb from the memory resident now (Linux: clear_refs 5), so
+    that a fit's peak is its own, not that of loading its data."""
+    with open("/proc/self/clear_refs", "w") as clear_refs:
+        clear_refs.write("5")
 
 
 # -- generated data ------------------------------------------------------------------
@@ -183,6 +196,7 @@ def _quality(model, test_sequences, test_target):
 
 def _timed_fit_predict(model, sequences, target):
     """Fit, then predict the same sequences: both wall times and the peak RSS after the fit."""
+    _reset_peak_rss()
     start = time.perf_counter()
     model.fit(sequences, target)
     fit_s = time.perf_counter() - start
@@ -197,7 +211,7 @@ def _run_size(cache, n_frames, option):
     sequences, target = _generated(cache, n_frames)
     test_sequences, test_target = _test_subjects()
     make_model(option).fit(test_sequences[:40], test_target[:40])  # numba compiles here
-    rss_before = _peak_rss_mb()
+    rss_before = _rss_mb()
     model = make_model(option)
     fit_s, rss_fit, predict_s = _timed_fit_predict(model, sequences, target)
     frames = sum(len(s) for s in sequences)
