@@ -4,7 +4,6 @@ from numbers import Real
 
 import numpy as np
 from sklearn.base import BaseEstimator, ClassifierMixin, _fit_context
-from sklearn.utils import gen_batches
 from sklearn.utils._param_validation import Interval
 from sklearn.utils.multiclass import check_classification_targets
 from sklearn.utils.validation import check_is_fitted, column_or_1d
@@ -12,13 +11,14 @@ from sklearn.utils.validation import check_is_fitted, column_or_1d
 from ..base import SequenceEstimatorMixin
 from ..utils import check_targets
 from ..utils._search_space import Float
+from ..utils._threads import blocks_in_threads
 from ._labelling import ClassScoresMixin, _labelled_part, _softmax
 
 __all__ = ["MapLikelihoodClassifier"]
 
-# Frames per block of the likelihood: a block of a 3600-unit activity and its
-# assignments take a few MB (in cache between the division and the product).
-_BLOCK = 1024
+# Frames per block of given activity, as a map's blocks (maps' RESPONSE_BLOCK): a
+# 3600-unit block stays in a core's cache between the checks and the products.
+_BLOCK = 256
 
 
 class MapLikelihoodClassifier(
@@ -213,9 +213,7 @@ class MapLikelihoodClassifier(
         if activity_of is not None:
             return activity_of._response_blocks(frames, function)
         activity = _checked_activity(frames)
-        return (
-            (rows, function(rows, activity[rows])) for rows in gen_batches(len(activity), _BLOCK)
-        )
+        return blocks_in_threads(lambda rows: function(rows, activity[rows]), len(activity), _BLOCK)
 
     def _class_scores(self, X):
         """Mean log-likelihood of every sequence's frames (those with activity) per class."""

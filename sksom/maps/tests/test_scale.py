@@ -46,8 +46,9 @@ def test_kernels_specialise_on_float32_instead_of_converting():
 
 @pytest.mark.parametrize("dtype", [np.float64, np.float32])
 def test_matching_by_products_finds_the_nearest_and_second_nearest_units(dtype, monkeypatch):
-    # Blocks of 7 frames: several blocks and a short last one.
+    # Blocks of 7 frames: several blocks (on threads for the winner alone) and a short last one.
     monkeypatch.setattr("sksom.maps._kernels._MATCH_BLOCK", 7)
+    monkeypatch.setattr("sksom.maps._kernels.RESPONSE_BLOCK", 7)
     rng = np.random.default_rng(3)
     X, weights = rng.normal(size=(30, 5)).astype(dtype), rng.normal(size=(9, 5)).astype(dtype)
     before = weights.copy()
