@@ -9,10 +9,12 @@ Run::
 
 Writes ``preprocessing_ego.png`` and ``preprocessing_dynamics.png`` to FOLDER
 (default ``sksom-output/examples``); ``--out docs/images`` regenerates the
-documentation's figures. Needs the real MSR-Action3D data.
+documentation's figures, which are drawn from the real MSR-Action3D data. Without
+``SKSOM_DATA`` the same figures are drawn from the built-in generated actions.
 """
 
 import argparse
+import os
 from pathlib import Path
 
 import matplotlib
@@ -22,7 +24,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy.spatial.transform import Rotation  # noqa: E402
 
-from sksom.datasets import load_msr_action3d  # noqa: E402
+from sksom.datasets import load_msr_action3d, make_skeleton_actions  # noqa: E402
 from sksom.preprocessing import DynamicsAugmenter, EgoCentricTransformer  # noqa: E402
 
 COLOURS = ["tab:blue", "tab:orange", "tab:green"]
@@ -62,7 +64,7 @@ def plot_ego(data, folder):
         ax.view_init(elev=15, azim=-60)
         ax.tick_params(labelsize=7)
     fig.axes[0].legend(loc="upper left", fontsize=8)
-    fig.suptitle("MSR-Action3D, action 1 (high arm wave), first frame of three actors")
+    fig.suptitle(f"{data.name}, action 1 (high arm wave), first frame of three actors")
     fig.tight_layout()
     fig.savefig(folder / "preprocessing_ego.png", dpi=110)
 
@@ -85,9 +87,21 @@ def plot_dynamics(data, folder):
             ax.set_ylabel(f"{('z', 'vz', 'az')[row]} ({unit})")
     axes[0].legend(fontsize=8)
     axes[-1].set_xlabel("time (s)")
-    fig.suptitle("Left hand height in the ego frame and its dynamics (a01_s01_e01)")
+    fig.suptitle(f"Left hand height in the ego frame and its dynamics ({data.ids[0]})")
     fig.tight_layout()
     fig.savefig(folder / "preprocessing_dynamics.png", dpi=110)
+
+
+def high_arm_waves():
+    """Action 1 of MSR-Action3D where SKSOM_DATA points at it, else the generated one."""
+    if os.environ.get("SKSOM_DATA"):
+        data = load_msr_action3d(actions=[1])
+        data.name = "MSR-Action3D"
+    else:
+        print("SKSOM_DATA is not set: drawing the built-in generated actions instead")
+        data = make_skeleton_actions(actions=[1], lost_tracking=0, random_state=0)
+        data.name = "generated data"
+    return data
 
 
 def main():
@@ -99,7 +113,7 @@ def main():
         help="folder for the figures (default: sksom-output/examples)",
     )
     out = parser.parse_known_args()[0].out  # known args: sphinx-gallery runs it with its own
-    data = load_msr_action3d(actions=[1])
+    data = high_arm_waves()
     out.mkdir(parents=True, exist_ok=True)
     plot_ego(data, out)
     plot_dynamics(data, out)

@@ -15,6 +15,7 @@ from ._preprocessing import make_preprocessing
 __all__ = ["ENCODINGS", "MAP_KINDS", "VARIANTS", "make_action_pipeline"]
 
 MAP_KINDS = ("som", "growing_grid")
+"""The kinds of map `make_action_pipeline` builds as its first and second map."""
 
 ENCODINGS = ("prototype", "coordinates")
 

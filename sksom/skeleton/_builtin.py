@@ -59,6 +59,7 @@ MSR_ACTION3D = SkeletonLayout(
     ),
 )
 # fmt: on
+"""MSR-Action3D's 20 joints in the order of its files (a Kinect v1, its own joint order)."""
 
 # fmt: off
 KINECT_V1 = SkeletonLayout(
@@ -77,6 +78,7 @@ KINECT_V1 = SkeletonLayout(
     ),
 )
 # fmt: on
+"""The Kinect v1 SDK's 20 joints (``NUI_SKELETON_POSITION_INDEX`` order); also PRECOG, UTKinect."""
 
 # fmt: off
 KINECT_V2 = SkeletonLayout(
@@ -103,6 +105,7 @@ KINECT_V2 = SkeletonLayout(
     ),
 )
 # fmt: on
+"""The Kinect v2 SDK's 25 joints (``JointType`` order), as in NTU RGB+D."""
 
 # fmt: off
 OPENNI = SkeletonLayout(
@@ -122,6 +125,7 @@ OPENNI = SkeletonLayout(
     ),
 )
 # fmt: on
+"""The 15 joints of OpenNI / NITE skeletons, which have no hip centre."""
 
 register_layout(MSR_ACTION3D, aliases=("msr", "msr-action3d"))
 register_layout(KINECT_V1, aliases=("kinect", "utkinect"))
