@@ -1,9 +1,12 @@
 """The ``sksom stream`` command: replay a stream and recognise it as it plays."""
 
 import time
+from contextlib import contextmanager
 
 import joblib
+import numba
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from .._persistence import load, model_info, save
 from ..datasets import (
@@ -31,6 +34,8 @@ __all__ = ["add_stream_command"]
 _TRAIN_SUBJECTS = 8  # generated subjects 1-8 train the default model; subject 5 performs
 # Preprocessing context of the stream recognizer the command trains (frames).
 _STREAM_CONTEXT = 40
+# The label of background frames, in the recordings' and the recognizers' labels.
+_NO_ACTION = -1
 
 
 def _generated(args):
@@ -130,42 +135,85 @@ def _source(args, shown, target):
 def _print_scores(truth, labels, segments, shown):
     """Segment F1, edit score, frame accuracy, background and delay against the truth."""
     delay, detected = detection_delay(truth.segments, shown)
-    background = np.asarray(truth.labels) == -1
+    background = np.asarray(truth.labels) == _NO_ACTION
     print(
         f"segment F1@0.5 {segment_f1(truth.segments, segments):.1%}, edit score "
         f"{edit_score(truth.segments, segments):.1%}, frame accuracy "
         f"{frame_accuracy(truth.labels, labels):.1%} (action frames), "
-        f"background shown as no action {np.mean(labels[background] == -1):.1%}; "
+        f"background shown as no action {np.mean(labels[background] == _NO_ACTION):.1%}; "
         f"{len(segments)} segments found, {len(truth.segments)} true; mean delay "
         f"{delay:.1f} frames, {detected:.0%} of the actions shown"
     )
 
 
 def _name(label, names):
+    """A label in words: ``no action`` for the background (-1), else its number and name."""
+    if label == _NO_ACTION:
+        return "no action"
     return f"{label} ({names[label]})" if label in names else str(label)
 
 
-def _replay(recognizer, frames, frame_rate, speed, names):
-    """Feed the frames at ``speed`` times real time, printing changes and segments."""
+def _speed_words(speed):
+    if speed == 0:
+        return "as fast as possible"
+    return "in real time" if speed == 1 else f"at {speed:g} times real time"
+
+
+@contextmanager
+def _one_thread():
+    """BLAS, OpenMP and numba on the calling thread while a stream replays.
+
+    A frame's work is far too small to share, and a pool's idle threads spin
+    for a while after every call before they sleep: at 15 frames a second they
+    never sleep, and a replay that mostly waits keeps a core busy.
+    """
+    threads = numba.get_num_threads()
+    numba.set_num_threads(1)
+    try:
+        with threadpool_limits(limits=1):
+            yield
+    finally:
+        numba.set_num_threads(threads)
+
+
+def _replay(recognizer, frames, frame_rate, speed, names, true_labels=None):
+    """Feed the frames at ``speed`` times real time, printing changes and segments.
+
+    The label shown is printed when it changes, with the true label of the
+    frame beside it when ``true_labels`` are known; at the end, the time and
+    the CPU time the replay took.
+    """
     shown = np.empty(len(frames), dtype=object)
-    start, label, closed = time.perf_counter(), recognizer.unknown_label, 0
-    for i, frame in enumerate(frames):
-        if speed > 0:
-            time.sleep(max(0.0, start + i / (frame_rate * speed) - time.perf_counter()))
-        shown[i] = recognizer.update(frame)
-        if shown[i] != label:
-            label = shown[i]
-            print(
-                f"[{i / frame_rate:7.2f} s] frame {i:5d}  now: {_name(label, names):<28s} "
-                f"confidence {recognizer.confidence_:.2f}"
-            )
-        for segment in recognizer.segments_[closed:]:
-            _print_segment(segment, names)
-        closed = len(recognizer.segments_)
-    last = recognizer.all_segments()[closed:]
-    for segment in last:
+    label, closed = recognizer.unknown_label, 0
+    with _one_thread():
+        start, cpu_start = time.perf_counter(), time.process_time()
+        for i, frame in enumerate(frames):
+            if speed > 0:
+                time.sleep(max(0.0, start + i / (frame_rate * speed) - time.perf_counter()))
+            shown[i] = recognizer.update(frame)
+            if shown[i] != label:
+                label = shown[i]
+                _print_change(i, frame_rate, label, recognizer.confidence_, names, true_labels)
+            for segment in recognizer.segments_[closed:]:
+                _print_segment(segment, names)
+            closed = len(recognizer.segments_)
+        wall, cpu = time.perf_counter() - start, time.process_time() - cpu_start
+    for segment in recognizer.all_segments()[closed:]:
         _print_segment(segment, names)
+    seconds = len(frames) / frame_rate
+    print(
+        f"replayed {seconds:.1f} s of stream in {wall:.1f} s using {cpu:.1f} s of CPU "
+        f"({cpu / seconds:.2f} CPU seconds per second of stream)"
+    )
     return shown
+
+
+def _print_change(i, frame_rate, label, confidence, names, true_labels):
+    truth = "" if true_labels is None else f"  true: {_name(true_labels[i], names)}"
+    print(
+        f"[{i / frame_rate:7.2f} s] frame {i:5d}  now: {_name(label, names):<28s} "
+        f"confidence {confidence:.2f}{truth}"
+    )
 
 
 def _print_segment(segment, names):
@@ -183,13 +231,14 @@ def _cmd_stream(args):
     recognizer = _recognizer(model, args)
     names = {**MSR_ACTION_NAMES, **data.action_names}
     print(
-        f"{about_source}, {len(frames)} frames at {args.frame_rate:g} fps "
-        f"x{args.speed:g}; {about_model}"
+        f"{about_source}, {len(frames)} frames at {args.frame_rate:g} fps, replayed "
+        f"{_speed_words(args.speed)}; {about_model}"
     )
-    shown_labels = _replay(recognizer, frames, args.frame_rate, args.speed, names)
+    true_labels = None if truth is None else truth.labels
+    shown_labels = _replay(recognizer, frames, args.frame_rate, args.speed, names, true_labels)
     if truth is not None:
         segments = recognizer.all_segments()
-        labels = np.full(len(frames), -1, dtype=object)
+        labels = np.full(len(frames), _NO_ACTION, dtype=object)
         for found in segments:
             labels[found.start_frame : found.end_frame + 1] = found.label
         _print_scores(truth, labels, segments, shown_labels)
@@ -302,7 +351,7 @@ def add_stream_command(subparsers):
         "--speed",
         type=non_negative_float,
         default=1.0,
-        help="replay speed, 1 = real time, 0 = as fast as possible",
+        help="replay speed: 1 = real time (default), 2 = twice as fast, 0 = as fast as possible",
     )
     stream.add_argument(
         "--window",

@@ -26,8 +26,12 @@ def test_stream_command_replays_a_generated_stream(capsys, monkeypatch):
     assert args.handler(args) == 0
     out = capsys.readouterr().out
     assert "training the stream recognizer on" in out and "trained in" in out
-    assert "generated stream of 6 actions" in out
+    assert "generated stream of 6 actions" in out and "replayed as fast as possible" in out
     assert "now: " in out and "segment frames " in out
+    # Background in words, the true label beside the shown one, no bare -1 or x0.
+    assert "no action" in out and "  true: 16 (jogging)" in out
+    assert " -1" not in out and " x0" not in out
+    assert "CPU seconds per second" in out
     assert "segment F1@0.5" in out and "edit score" in out and "mean delay" in out
 
 
@@ -73,3 +77,26 @@ def test_stream_command_rejects_a_missing_model_file(tmp_path, capsys):
         _parse(["stream", "--model", str(tmp_path / "missing.skops")])
     assert exit_info.value.code == 2
     assert "missing.skops does not exist" in capsys.readouterr().err
+
+
+def test_stream_speeds_in_words():
+    from sksom.cli._stream import _speed_words
+
+    assert _speed_words(0) == "as fast as possible"
+    assert _speed_words(1) == "in real time"
+    assert _speed_words(2.5) == "at 2.5 times real time"
+
+
+def test_replay_runs_on_one_thread_and_restores_the_pools():
+    """While a stream replays, BLAS, OpenMP and numba run on the calling thread only (their
+    idle threads spin between frames); the limits are restored after it."""
+    import numba
+    from threadpoolctl import threadpool_info
+
+    from sksom.cli._stream import _one_thread
+
+    before = numba.get_num_threads(), [p["num_threads"] for p in threadpool_info()]
+    with _one_thread():
+        assert numba.get_num_threads() == 1
+        assert all(p["num_threads"] == 1 for p in threadpool_info())
+    assert (numba.get_num_threads(), [p["num_threads"] for p in threadpool_info()]) == before
