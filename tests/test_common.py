@@ -21,7 +21,10 @@ from sklearn.base import clone, is_classifier
 from sklearn.decomposition import PCA
 from sklearn.linear_model import LogisticRegression
 from sklearn.preprocessing import StandardScaler
-from sklearn.utils.estimator_checks import parametrize_with_checks
+from sklearn.utils.estimator_checks import (
+    check_methods_subset_invariance,
+    parametrize_with_checks,
+)
 
 import sksom
 from sksom.base import BaseSequenceTransformer, SequenceEstimatorMixin
@@ -174,6 +177,14 @@ def _expected_failures(estimator):
 @parametrize_with_checks(ALL_INSTANCES, expected_failed_checks=_expected_failures)
 def test_sklearn_estimator_checks(estimator, check):
     check(estimator)
+
+
+@pytest.mark.parametrize("seed", range(4))
+@pytest.mark.parametrize("name", ["SOMTransformer", "GrowingGridTransformer"])
+def test_maps_at_their_defaults_are_subset_invariant(name, seed):
+    """At the defaults a growing grid's units sit on training frames (init="sample") in
+    tied pairs; a row's winner must not depend on the batch it is matched in."""
+    check_methods_subset_invariance(name, ESTIMATORS[name](random_state=seed))
 
 
 # -- sksom's own checks --------------------------------------------------------------------

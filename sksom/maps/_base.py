@@ -25,7 +25,9 @@ from ._kernels import (
     activity_exponents_by_products,
     distances_by_products,
     nearest_units,
+    score_slack,
     train_online_epoch,
+    winners_of_scores,
 )
 
 __all__ = ["BaseMap", "PreparedMap", "decay_schedule", "grid_coordinates"]
@@ -589,6 +591,7 @@ class PreparedMap(PerFrameMixin):
         self.som = som
         self.weights_t = np.ascontiguousarray(som.weights_.T)
         self.unit_norms = np.einsum("fu,fu->u", self.weights_t, self.weights_t)
+        self.largest_norm = float(np.sqrt(self.unit_norms.max()))
         self.scale = som._activation_scale()
 
     def transform_last(self, batch, n_frames=1):
@@ -598,10 +601,13 @@ class PreparedMap(PerFrameMixin):
         frames = _as_dtype(batch.flat_frames, self.weights_t.dtype)
         if som.output in ("activation", "distance"):
             return batch.with_frames(som._unit_responses(frames, self))
-        # The ranking of the map's own winner search (nearest_units): ||w||^2 - 2 x.w, the
-        # first smallest.
+        # The map's own winner search (nearest_units): ranked by ||w||^2 - 2 x.w, near-ties
+        # settled by the distances themselves.
         scores = self.unit_norms - 2 * (frames @ self.weights_t)
-        return batch.with_frames(som._winner_output(np.argmin(scores, axis=1)))
+        winners = np.empty(frames.shape[0], dtype=np.int64)
+        slack = score_slack(frames, self.largest_norm)
+        winners_of_scores(frames, som.weights_, scores, slack, winners, np.empty(len(winners)))
+        return batch.with_frames(som._winner_output(winners))
 
 
 def _as_dtype(frames, dtype):

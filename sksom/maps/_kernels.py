@@ -84,15 +84,21 @@ def nearest_units(X, weights, first, first_d2, second=None):
     of length ``len(X)``). Units are ranked by ``||w||² - 2 x·w``
     (``||x - w||²`` without the frame's own constant term), the products
     coming from BLAS block by block — many times faster than a distance
-    loop; the winner's squared distance is then computed directly, so it
-    carries no cancellation error.
+    loop. Those scores carry a rounding error that depends on how BLAS
+    summed them (the batch, the kernel, the threads), so the units whose
+    score is within :func:`score_slack` of the best are compared by their
+    squared distance computed directly, which depends on the frame and the
+    unit alone; equal distances go to the lower index. A row's winner is
+    thus the same in any batch, and its squared distance carries no
+    cancellation error.
     """
     # -2 w instead of w: BLAS gives -2 x·w directly, exactly (a power of two), and the
     # ranking takes one pass over the products fewer.
     weights_t = np.multiply(weights.T, weights.dtype.type(-2.0), order="C")
     unit_norms = np.einsum("uf,uf->u", weights, weights)
+    largest_norm = _largest_norm(unit_norms)
     if second is None:
-        _winners_in_threads(X, weights, weights_t, unit_norms, first, first_d2)
+        _winners_in_threads(X, weights, weights_t, unit_norms, largest_norm, first, first_d2)
         return
     scores = np.empty((min(_MATCH_BLOCK, X.shape[0]), weights.shape[0]), dtype=X.dtype)
     for start in range(0, X.shape[0], _MATCH_BLOCK):
@@ -101,11 +107,34 @@ def nearest_units(X, weights, first, first_d2, second=None):
         block_scores = scores[: block.shape[0]]
         np.matmul(block, weights_t, out=block_scores)
         block_scores += unit_norms
-        _two_best(block, weights, block_scores, first[rows], first_d2[rows], second[rows])
+        slack = score_slack(block, largest_norm)
+        _two_best(block, weights, block_scores, slack, first[rows], first_d2[rows], second[rows])
 
 
-def _winners_in_threads(X, weights, weights_t, unit_norms, first, first_d2):
-    """The winner alone (training), blocks side by side on the cores: numpy's argmin."""
+def _largest_norm(unit_norms):
+    return float(np.sqrt(unit_norms.max())) if unit_norms.size else 0.0
+
+
+def score_slack(X, largest_norm):
+    """Per row of ``X``, a bound on the rounding of the difference of two units' scores.
+
+    A score ``||w||² - 2 x·w`` sums ``F`` products (in any order: BLAS's
+    blocking, kernel and threads choose it) and adds a norm, itself a sum of
+    ``F`` products; by the standard bound of a floating-point dot product its
+    error is at most ``γ (2 ||x|| ||w|| + ||w||²)`` with ``γ = (F + 1) u``
+    (``u`` the unit roundoff, half the machine epsilon). Two scores differ from
+    their exact difference by at most twice that; the slack doubles it again,
+    with ``||w||`` the largest unit norm, so that it covers the terms of order
+    ``u²`` and the rounding of the slack itself.
+    """
+    eps = np.finfo(X.dtype).eps  # = 2 u
+    frame_norms = np.sqrt(np.einsum("nf,nf->n", X, X, dtype=np.float64))
+    gamma = 2.0 * (X.shape[1] + 1) * eps
+    return gamma * (2.0 * frame_norms * largest_norm + largest_norm**2)
+
+
+def _winners_in_threads(X, weights, weights_t, unit_norms, largest_norm, first, first_d2):
+    """The winner alone (training), blocks side by side on the cores."""
     store = threading.local()
 
     def match(rows):
@@ -113,32 +142,82 @@ def _winners_in_threads(X, weights, weights_t, unit_norms, first, first_d2):
         scores = thread_buffer(store, block.shape[0], weights.shape[0], X.dtype)
         np.matmul(block, weights_t, out=scores)
         scores += unit_norms
-        winners = np.argmin(scores, axis=1)
-        first[rows] = winners
-        gaps = block - weights[winners]
-        first_d2[rows] = np.einsum("nf,nf->n", gaps, gaps)
+        winners_of_scores(block, weights, scores, score_slack(block, largest_norm),
+                          first[rows], first_d2[rows])  # fmt: skip
 
     for _ in blocks_in_threads(match, X.shape[0], RESPONSE_BLOCK):
         pass
 
 
+def winners_of_scores(X, weights, scores, slack, first, first_d2):
+    """The winner of every row of ``scores`` (``||w||² - 2 x·w`` up to rounding), tie-safe.
+
+    ``slack`` bounds, per row, the rounding of the difference of two scores
+    (:func:`score_slack`). numpy's vectorised ``argmin`` finds the best score;
+    a vectorised count tells the rows where another unit is within ``slack``
+    of it — a tie to rounding —, and only on those rows are the candidates
+    compared by the squared distance computed directly (lower index first
+    among equal distances). Writes ``first`` and ``first_d2``; runs without
+    the GIL but for the ``argmin``.
+    """
+    best = np.argmin(scores, axis=1)
+    limits = scores[np.arange(scores.shape[0]), best] + slack.astype(scores.dtype)
+    _settle_ties(X, weights, scores, limits, best, first, first_d2)
+
+
+@njit(cache=True, nogil=True)
+def _settle_ties(X, weights, scores, limits, best, first, first_d2):
+    for i in range(X.shape[0]):
+        limit = limits[i]
+        n_candidates = 0
+        for unit in range(scores.shape[1]):
+            n_candidates += scores[i, unit] <= limit
+        winner, winner_d2 = best[i], _squared_distance(X[i], weights, best[i])
+        if n_candidates > 1:
+            winner, winner_d2 = -1, np.inf
+            for unit in range(scores.shape[1]):
+                if scores[i, unit] <= limit:
+                    d2 = _squared_distance(X[i], weights, unit)
+                    if d2 < winner_d2:
+                        winner, winner_d2 = unit, d2
+        first[i] = winner
+        first_d2[i] = winner_d2
+
+
 @njit(cache=True, parallel=True)
-def _two_best(X, weights, scores, first, first_d2, second):
-    """The two units of smallest ``scores`` per row, see nearest_units."""
+def _two_best(X, weights, scores, slack, first, first_d2, second):
+    """The two nearest units per row, see nearest_units.
+
+    The two smallest ``scores`` are found first; every unit within ``slack``
+    of the second of them may be one of the two nearest (rounding), and
+    those are ranked by the squared distance computed directly, the lower
+    index first among equal distances.
+    """
     n_units = weights.shape[0]
     for i in prange(X.shape[0]):
-        best, runner = 0, 0
         best_score, runner_score = np.inf, np.inf
         for unit in range(n_units):
             score = scores[i, unit]
             if score < runner_score:
                 if score < best_score:
-                    runner, runner_score = best, best_score
-                    best, best_score = unit, score
+                    runner_score, best_score = best_score, score
                 else:
-                    runner, runner_score = unit, score
+                    runner_score = score
+        limit = (runner_score if n_units > 1 else best_score) + slack[i]
+        best, runner = 0, 0
+        best_d2, runner_d2 = np.inf, np.inf
+        for unit in range(n_units):
+            if scores[i, unit] > limit:
+                continue
+            d2 = _squared_distance(X[i], weights, unit)
+            if d2 < runner_d2:
+                if d2 < best_d2:
+                    runner, runner_d2 = best, best_d2
+                    best, best_d2 = unit, d2
+                else:
+                    runner, runner_d2 = unit, d2
         first[i] = best
-        first_d2[i] = _squared_distance(X[i], weights, best)
+        first_d2[i] = best_d2
         second[i] = runner if n_units > 1 else best
 
 

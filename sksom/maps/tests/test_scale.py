@@ -67,6 +67,51 @@ def test_matching_by_products_finds_the_nearest_and_second_nearest_units(dtype, 
     assert_array_equal(weights, before)  # the ranking's -2 w is a copy
 
 
+def _tied_map(dtype, seed):
+    """Frames, and units sitting on some of them (in pairs, exactly or 1e-15 apart)."""
+    rng = np.random.default_rng(seed)
+    X = rng.normal(size=(40, 6)).astype(dtype)
+    on_frames = np.repeat(X[:5], 2, axis=0)
+    on_frames[1::4] += dtype(1e-15) * rng.normal(size=on_frames[1::4].shape).astype(dtype)
+    weights = np.concatenate([on_frames, rng.normal(size=(7, 6)).astype(dtype)])
+    return X, weights[rng.permutation(len(weights))]
+
+
+@pytest.mark.parametrize("seed", range(4))
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_tied_units_win_the_same_way_in_any_batch(dtype, seed, monkeypatch):
+    """Units on a frame (distance 0, or 1e-29 against 3e-17 that the expanded product
+    cannot tell apart): the nearest by the distance itself wins, the lower index among
+    equal distances, whether the frame is matched alone, in a block or among others."""
+    monkeypatch.setattr("sksom.maps._kernels._MATCH_BLOCK", 7)
+    monkeypatch.setattr("sksom.maps._kernels.RESPONSE_BLOCK", 7)
+    X, weights = _tied_map(dtype, seed)
+    # In the frames' dtype and the kernel's order per row: the same number in any batch.
+    d2 = ((X[:, None, :] - weights[None]) ** 2).sum(axis=2)
+    n = len(X)
+    first, first_d2, second = np.empty(n, np.int64), np.empty(n), np.empty(n, np.int64)
+    nearest_units(X, weights, first, first_d2, second)
+    alone = np.empty(n, np.int64)
+    for i in range(n):
+        nearest_units(X[i : i + 1], weights, alone[i : i + 1], np.empty(1))
+    assert_array_equal(alone, first)
+    som = SOMTransformer(3, 3).fit(X)  # overwritten by the tied weights
+    som.weights_ = weights
+    assert_array_equal(som.predict(X), first)
+    assert_array_equal([som.predict(X[i : i + 1])[0] for i in range(n)], first)
+    assert_array_equal(som.predict(X[::-1]), first[::-1])
+    # The winner's distance is the smallest; exact ties (duplicated units) go to the lower
+    # index, and the runner-up is the other unit of a pair.
+    smallest = d2.min(axis=1)
+    assert np.all(d2[np.arange(n), first] <= smallest * (1 + 1e-5))
+    exact = np.flatnonzero(smallest == 0.0)
+    assert exact.size >= 5
+    for i in exact:
+        zeros = np.flatnonzero(d2[i] == 0.0)
+        if len(zeros) > 1:
+            assert first[i] == zeros[0] and second[i] == zeros[1]
+
+
 @pytest.mark.parametrize("dtype", [np.float64, np.float32])
 @pytest.mark.parametrize("distance", ["euclidean", "squared"])
 def test_responses_in_blocks_on_threads_equal_the_formula(dtype, distance, monkeypatch):
