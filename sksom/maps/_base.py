@@ -601,13 +601,17 @@ class PreparedMap(PerFrameMixin):
         frames = _as_dtype(batch.flat_frames, self.weights_t.dtype)
         if som.output in ("activation", "distance"):
             return batch.with_frames(som._unit_responses(frames, self))
+        return batch.with_frames(som._winner_output(self.winners(frames)))
+
+    def winners(self, frames):
+        """The winning unit of every row of ``frames`` (validated, in the weights' dtype)."""
         # The map's own winner search (nearest_units): ranked by ||w||^2 - 2 x.w, near-ties
         # settled by the distances themselves.
         scores = self.unit_norms - 2 * (frames @ self.weights_t)
         winners = np.empty(frames.shape[0], dtype=np.int64)
         slack = score_slack(frames, self.largest_norm)
-        winners_of_scores(frames, som.weights_, scores, slack, winners, np.empty(len(winners)))
-        return batch.with_frames(som._winner_output(winners))
+        winners_of_scores(frames, self.som.weights_, scores, slack, winners, np.empty(len(winners)))
+        return winners
 
 
 def _as_dtype(frames, dtype):

@@ -37,7 +37,13 @@ import numba
 import numpy as np
 from sklearn.utils.validation import check_is_fitted
 
-from ..base import BaseSequenceEncoder, BaseSequenceTransformer, last_frames, window_rows
+from ..base import (
+    BaseSequenceEncoder,
+    BaseSequenceTransformer,
+    PerFrameMixin,
+    last_frames,
+    window_rows,
+)
 from ..utils import MAX_FEATURE_MAGNITUDE, SequenceBatch, offsets_from_lengths
 
 __all__ = ["CausalFrontEnd", "forward_fill_lost", "key_mask", "lost_frames", "single_threaded"]
@@ -153,7 +159,7 @@ class CausalFrontEnd:
                 f"The last step {names[-1]!r} of the pipeline has no predict_proba; the "
                 "online recognizer needs it for the confidence."
             )
-        self._split([_online_step(step) for _, step in steps[:k]], context)
+        self._split(_tabulated([_online_step(step) for _, step in steps[:k]]), context)
         if classifier:
             self.encoder = steps[k][1]
             self.encoder_index = k
@@ -299,6 +305,45 @@ def _online_step(step):
             f"encoder; got {type(step).__name__}."
         )
     return step.prepared()
+
+
+def _tabulated(steps):
+    """The steps, with a map of one output per unit and the per-frame steps after it as a table.
+
+    Such a map (``output="prototype"``, ``"coordinates"`` or ``"index"``) gives one of
+    ``n_units`` outputs, and per-frame steps after it (the ordered variant's projection)
+    one of ``n_units`` results: computed once for every unit, they are looked up by the
+    winner. Computed frame by frame instead, BLAS would round the same unit's result
+    differently in blocks of other sizes, and a frame whose winner stays would seem to
+    change (a key activation) depending on how the stream was cut into calls.
+    """
+    for i, step in enumerate(steps):
+        som = getattr(step, "som", None)
+        if som is None or som.output not in ("prototype", "coordinates", "index"):
+            continue
+        after = steps[i + 1 :]
+        per_frame = 0
+        while per_frame < len(after) and after[per_frame].look_back() == 1:
+            per_frame += 1
+        outputs = som._winner_output(np.arange(som.n_units_))
+        batch = SequenceBatch(outputs, np.arange(len(outputs) + 1), "table")
+        for later in after[:per_frame]:
+            batch = later.transform_last(batch)
+        return [*steps[:i], _UnitTable(step, batch.frames), *after[per_frame:]]
+    return steps
+
+
+class _UnitTable(PerFrameMixin):
+    """A prepared map and the per-frame steps after it, as their result for every unit."""
+
+    def __init__(self, prepared_map, table):
+        self.prepared_map = prepared_map
+        self.table = table
+
+    def transform_last(self, batch, n_frames=1):
+        batch = last_frames(batch, n_frames)
+        frames = np.ascontiguousarray(batch.flat_frames, dtype=self.prepared_map.weights_t.dtype)
+        return batch.with_frames(self.table[self.prepared_map.winners(frames)])
 
 
 def _probability_function(steps):

@@ -89,6 +89,21 @@ def test_update_many_in_any_chunks_equals_frame_by_frame(windowed, stream, proba
     np.testing.assert_array_equal(np.concatenate(pieces), whole)
 
 
+def test_map_outputs_do_not_depend_on_the_block(windowed, stream):
+    # A projection after a prototype map is looked up per winner: BLAS would round the same
+    # prototype's projection differently in blocks of other sizes, and the exact comparison
+    # of key activations would see a change where the winner stays.
+    front = OnlineActionRecognizer(windowed, window=WINDOW)._front
+    prepared = front.prepare(stream.frames[:60])
+    positions = np.arange(len(prepared))
+    starts = front.window_starts(0, positions)
+    block = front.map_outputs(prepared, starts, positions)
+    alone = [
+        front.map_outputs(prepared, starts[i : i + 1], positions[i : i + 1]) for i in positions
+    ]
+    np.testing.assert_array_equal(np.concatenate(alone), block)
+
+
 def test_labels_are_causal(windowed, stream):
     recognizer = OnlineActionRecognizer(windowed, window=WINDOW)
     labels, _ = segment(recognizer, stream.frames)
