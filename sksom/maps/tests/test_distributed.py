@@ -11,10 +11,12 @@ from sksom.datasets import load_sequences, make_skeleton_actions, save_sequences
 from sksom.maps import (
     GrowingGridTransformer,
     SOMTransformer,
+    batch_statistics,
     fit_distributed,
     transform_distributed,
 )
-from sksom.maps._distributed import _moment_pca_plane
+from sksom.maps._distributed import _moment_pca_plane, reduce_partitions
+from sksom.utils._testing import sum_bound
 
 distributed = pytest.importorskip(
     "distributed", reason="the 'distributed' extra (dask[distributed]) is not installed"
@@ -50,12 +52,33 @@ def test_cluster_fit_equals_local_fit(client, sequences, init, topology):
     assert_array_equal(on_cluster.predict(sequences)[3], local.predict(sequences)[3])
 
 
-def test_cluster_fit_in_float32_equals_local_fit_to_float32_rounding(client, sequences):
+def test_cluster_epoch_in_float32_equals_the_local_epoch_to_rounding(client, sequences):
+    """From the same float32 weights, the winners of an epoch are the same (a frame's winner
+    depends on the frame and the map, not on its partition) and the statistics differ by the
+    rounding of float64 sums over the frames in another order.
+
+    Over many epochs float32 fits agree only as long as no frame is a near-tie: a sum that
+    rounds one float32 ulp the other way can move such a frame to the other unit, and the
+    maps part (the float64 fits are compared over all epochs above)."""
     params = {"algorithm": "batch", "init": "sample", "dtype": "float32", "random_state": 0}
-    on_cluster = fit_distributed(SOMTransformer(5, 5, **params), _parts(sequences), client=client)
-    local = SOMTransformer(5, 5, **params).fit(sequences)
-    assert on_cluster.weights_.dtype == np.float32
-    assert_allclose(on_cluster.weights_, local.weights_, rtol=1e-5, atol=1e-5)
+    weights = SOMTransformer(5, 5, n_epochs=3, **params).fit(sequences).weights_
+    parts = [[s.reshape(len(s), -1).astype(np.float32) for s in part] for part in _parts(sequences)]
+    frames = [np.concatenate(part) for part in parts]
+    X = np.concatenate(frames)
+    on_cluster = reduce_partitions(client, batch_statistics, client.scatter(frames), weights)
+    sums, counts, distance_sum = batch_statistics(X, weights)
+    assert_array_equal(on_cluster[1], counts)
+    # A float64 sum of n terms, in any order: within γ_n Σ|terms| of the exact sum.
+    n = len(X)
+    assert np.all(np.abs(on_cluster[0] - sums) <= 2 * sum_bound(np.abs(X).sum(axis=0), n, "f8"))
+    assert abs(on_cluster[2] - distance_sum) <= 2 * sum_bound(distance_sum, n, "f8")
+    # One epoch from the same start: the float64 means (equal to that rounding) stored in
+    # float32 may round to neighbouring float32 numbers, one ulp (eps32 |w|) apart.
+    one_epoch = {**params, "n_epochs": 1}
+    fitted = fit_distributed(SOMTransformer(5, 5, **one_epoch), _parts(sequences), client=client)
+    local = SOMTransformer(5, 5, **one_epoch).fit(sequences)
+    assert fitted.weights_.dtype == np.float32
+    assert_allclose(fitted.weights_, local.weights_, rtol=np.finfo(np.float32).eps, atol=1e-12)
 
 
 def test_delayed_and_future_partitions(client, sequences):
