@@ -167,10 +167,15 @@ class SkeletonMixin:
         ``True`` if the step cannot work without a layout (``layout=None``
         and input without one is then an error); ``False`` if a layout only
         names the features.
+    ``_reads_positions``
+        ``True`` if the step reads its frames as joint positions, whose
+        coordinates per joint must then be the layout's ``n_dims``;
+        ``False`` for a step that takes any values per joint (flattening).
     """
 
     _frame_ndim = 2
     _layout_required = True
+    _reads_positions = True
 
     def _input_layout(self, X, *, reset):
         if not reset:
@@ -211,6 +216,8 @@ class SkeletonMixin:
                 f"{layout.name!r} has {layout.n_joints}. Pass the layout of the frames this "
                 "step receives."
             )
+        if self._reads_positions:
+            layout.check_dims(frame_shape[1], who=type(self).__name__)
         return layout
 
 

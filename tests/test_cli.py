@@ -39,7 +39,17 @@ def test_layouts_lists_and_shows(capsys):
     assert "kinect_v2" in capsys.readouterr().out
     assert main(["layouts", "openni"]) == 0
     out = capsys.readouterr().out
-    assert "origin=torso" in out and "left_arm" in out
+    assert "origin=torso" in out and "left_arm" in out and "3-D" in out
+
+
+def test_layouts_lists_the_pose_estimators_with_their_dimension(capsys):
+    assert main(["layouts"]) == 0
+    out = capsys.readouterr().out
+    for name in ("coco17", "mediapipe_pose", "mediapipe_pose_2d", "body25", "h36m17"):
+        assert name in out
+    assert "17 joints, 2-D" in out
+    assert main(["layouts", "coco17"]) == 0
+    assert "origin=mid(left_hip, right_hip)" in capsys.readouterr().out
 
 
 def test_data_summarises_generated_data(capsys):

@@ -91,15 +91,25 @@ def _cmd_data(args):
 def _cmd_layouts(args):
     if args.name is None:
         for name in available_layouts():
-            print(f"{name:<14s} {get_layout(name).n_joints:2d} joints")
+            layout = get_layout(name)
+            print(f"{name:<18s} {layout.n_joints:2d} joints, {_dims(layout)}")
         return 0
     layout = get_layout(args.name)
-    print(f"{layout.name}: {layout.n_joints} joints (index, name, parent)")
+    print(f"{layout.name}: {layout.n_joints} joints, {_dims(layout)} (index, name, parent)")
     for index, (joint, parent) in enumerate(zip(layout.joints, layout.parents, strict=True)):
         print(f"  {index:2d} {joint:<18s} {layout.joints[parent] if parent >= 0 else '-'}")
-    print("roles:  " + ", ".join(f"{role}={joint}" for role, joint in layout.roles.items()))
+    print("roles:  " + ", ".join(f"{role}={_role(joint)}" for role, joint in layout.roles.items()))
     print("groups: " + ", ".join(layout.groups))
     return 0
+
+
+def _dims(layout):
+    return "any dimension" if layout.n_dims is None else f"{layout.n_dims}-D"
+
+
+def _role(joints):
+    """A role's joint, or the midpoint of several as ``mid(a, b)``."""
+    return joints if isinstance(joints, str) else f"mid({', '.join(joints)})"
 
 
 def _add_data_options(parser, *, protocol=True):

@@ -48,15 +48,18 @@ def frame_feature_names(estimator, input_features):
 
     Given ``input_features`` (or ``feature_names_in_``) are used as they are;
     otherwise skeleton frames ``(J, C)`` with a fitted layout (``layout_in_``)
-    are named ``joint_quantity`` (``left_hand_x``; ``c0``, ``c1``, ... when
-    ``C != 3``), and anything else gets scikit-learn's ``x0, x1, ...``.
+    are named ``joint_quantity`` (``left_hand_x``, ``left_hand_y`` and, in
+    3-D, ``left_hand_z``; ``c0``, ``c1``, ... for other ``C``), and anything
+    else gets scikit-learn's ``x0, x1, ...``.
     """
     shape = tuple(estimator.frame_shape_in_)
     if input_features is None and not hasattr(estimator, "feature_names_in_"):
         layout = getattr(estimator, "layout_in_", None)
         if layout is not None:
             quantities = (
-                COORDINATE_NAMES if shape[1] == 3 else tuple(f"c{k}" for k in range(shape[1]))
+                COORDINATE_NAMES[: shape[1]]
+                if shape[1] in (2, 3)
+                else tuple(f"c{k}" for k in range(shape[1]))
             )
             return layout.feature_names(quantities).reshape(shape)
     names = _check_feature_names_in(estimator, input_features)

@@ -230,6 +230,7 @@ class DynamicsAugmenter(DynamicsFeatureNamesMixin, SkeletonMixin, BaseSequenceTr
 
     _frame_ndim = None
     _layout_required = False
+    _reads_positions = False  # differentiates any values per joint
 
     _parameter_constraints = {
         "orders": ["array-like"],

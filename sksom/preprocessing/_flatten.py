@@ -44,6 +44,7 @@ class FrameFlattener(SameFeatureNamesMixin, SkeletonMixin, PerFrameMixin, BaseSe
 
     _frame_ndim = None
     _layout_required = False
+    _reads_positions = False  # flattens the derivatives of the dynamics alike
 
     _parameter_constraints = {"layout": [*LAYOUT_CONSTRAINT, None]}
 

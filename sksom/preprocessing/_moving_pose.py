@@ -157,6 +157,7 @@ class MovingPoseDescriptor(DynamicsFeatureNamesMixin, SkeletonMixin, BaseSequenc
 
     _frame_ndim = None
     _layout_required = False
+    _reads_positions = False  # differentiates any values per joint
 
     _parameter_constraints = {
         "alpha": [Interval(Real, 0, None, closed="left")],

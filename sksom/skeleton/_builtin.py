@@ -1,21 +1,51 @@
-"""Built-in skeleton layouts of common depth sensors and datasets.
+"""Built-in skeleton layouts of common depth sensors, pose estimators and datasets.
 
 Joint names are lower-case with underscores; "left" and "right" are as each
-dataset names them.
+dataset names them (the person's own left for the pose estimators).
+
+The pose estimators' joint orders are those their projects publish:
+
+- ``coco17``: the 17 keypoints of the COCO keypoint challenge (Lin et al.,
+  "Microsoft COCO", ECCV 2014; ``person_keypoints`` of the annotation files,
+  cocodataset.org/#format-data), which MMPose, YOLO-pose and most 2-D
+  estimators output.
+- ``mediapipe_pose`` / ``mediapipe_pose_2d``: MediaPipe Pose's 33 landmarks
+  (BlazePose, Bazarevsky et al. 2020; ``PoseLandmark`` and
+  ``POSE_CONNECTIONS`` of google/mediapipe), the metric world landmarks and
+  the image landmarks.
+- ``body25``: OpenPose's BODY_25 (Cao et al., TPAMI 2019; ``doc/02_output.md``
+  of CMU-Perceptual-Computing-Lab/openpose), without its "background" part.
+- ``h36m17``: the 17 joints of Human3.6M (Ionescu et al., TPAMI 2014) that 3-D
+  lifting models use, in the order and tree of VideoPose3D (Pavllo et al.,
+  CVPR 2019; ``h36m_skeleton``).
 """
+
+from dataclasses import replace
 
 from ._layout import SkeletonLayout, register_layout
 
-__all__ = ["KINECT_V1", "KINECT_V2", "MSR_ACTION3D", "OPENNI"]
+__all__ = [
+    "BODY_25",
+    "COCO_17",
+    "H36M_17",
+    "KINECT_V1",
+    "KINECT_V2",
+    "MEDIAPIPE_POSE",
+    "MEDIAPIPE_POSE_2D",
+    "MSR_ACTION3D",
+    "OPENNI",
+]
 
 
-def _body_groups(arm, leg, torso):
+def _body_groups(arm, leg, torso, *, hand="hand", foot="foot", head="head"):
     """The groups every built-in layout has, from one arm's and one leg's joints.
 
     ``arm`` and ``leg`` name the joints without their side (``"elbow"``):
     ``left_arm``, ``right_arm``, ``left_leg``, ``right_leg``, their unions
     ``arms`` and ``legs``, the ``torso`` as given, ``hands``, ``feet`` and
     ``extremities``; so attention by group reads the same on every layout.
+    ``hand``, ``foot`` and ``head`` name the joints that stand for them on a
+    skeleton without a hand joint (a pose estimator's wrist).
     """
     limbs = {"arm": arm, "leg": leg}
     groups = {
@@ -28,10 +58,28 @@ def _body_groups(arm, leg, torso):
     return {
         **groups,
         "torso": list(torso),
-        "hands": ["left_hand", "right_hand"],
-        "feet": ["left_foot", "right_foot"],
-        "extremities": ["head", "left_hand", "right_hand", "left_foot", "right_foot"],
+        "hands": [f"left_{hand}", f"right_{hand}"],
+        "feet": [f"left_{foot}", f"right_{foot}"],
+        "extremities": [head, f"left_{hand}", f"right_{hand}", f"left_{foot}", f"right_{foot}"],
     }
+
+
+def _side_roles(hand, foot, head):
+    """The roles of the extremities on a skeleton whose hand and foot joints are named so."""
+    return {
+        "head": head,
+        **{f"{side}_hand": f"{side}_{hand}" for side in ("left", "right")},
+        **{f"{side}_foot": f"{side}_{foot}" for side in ("left", "right")},
+    }
+
+
+# A pose estimator's skeleton has no hip-centre or neck joint of its own: its hip centre
+# is the midpoint of the hips (where a depth sensor's hip centre is, up to its depth
+# behind the hip line), its neck the midpoint of the shoulders.
+_MIDPOINT_ROLES = {
+    "origin": ("left_hip", "right_hip"),
+    "neck": ("left_shoulder", "right_shoulder"),
+}
 
 
 # MSR-Action3D was recorded with a Kinect v1: the same limbs.
@@ -123,7 +171,114 @@ OPENNI = SkeletonLayout(
 )
 # fmt: on
 
+# fmt: off
+COCO_17 = SkeletonLayout(
+    "coco17",
+    joints=[
+        "nose", "left_eye", "right_eye", "left_ear", "right_ear", "left_shoulder",
+        "right_shoulder", "left_elbow", "right_elbow", "left_wrist", "right_wrist",
+        "left_hip", "right_hip", "left_knee", "right_knee", "left_ankle", "right_ankle",
+    ],
+    # COCO's published skeleton has cycles (the torso's four sides, the face's triangle);
+    # the tree keeps every limb and the torso's sides from the hips, rooted at the left hip
+    # with the right hip on it, and hangs the face from the shoulders through the ears
+    # (without the shoulders' link and the eyes' links to each other and to the right of
+    # the nose).
+    parents=[1, 3, 4, 5, 6, 11, 12, 5, 6, 7, 8, None, 11, 11, 12, 13, 14],
+    roles={**_MIDPOINT_ROLES, **_side_roles("wrist", "ankle", "nose")},
+    groups=_body_groups(
+        arm=["shoulder", "elbow", "wrist"], leg=["hip", "knee", "ankle"],
+        torso=["left_shoulder", "right_shoulder", "left_hip", "right_hip"],
+        hand="wrist", foot="ankle", head="nose",
+    ),
+    n_dims=2,
+)
+# fmt: on
+
+# fmt: off
+MEDIAPIPE_POSE = SkeletonLayout(
+    "mediapipe_pose",
+    joints=[
+        "nose", "left_eye_inner", "left_eye", "left_eye_outer", "right_eye_inner",
+        "right_eye", "right_eye_outer", "left_ear", "right_ear", "mouth_left",
+        "mouth_right", "left_shoulder", "right_shoulder", "left_elbow", "right_elbow",
+        "left_wrist", "right_wrist", "left_pinky", "right_pinky", "left_index",
+        "right_index", "left_thumb", "right_thumb", "left_hip", "right_hip", "left_knee",
+        "right_knee", "left_ankle", "right_ankle", "left_heel", "right_heel",
+        "left_foot_index", "right_foot_index",
+    ],
+    # MediaPipe's POSE_CONNECTIONS without the links that close a cycle (shoulder to
+    # shoulder, pinky to index, heel to foot index). Its face is not connected to the body:
+    # a tree of its own rooted at the nose, and the mouth's two corners another.
+    parents=[
+        None, 0, 1, 2, 0, 4, 5, 3, 6, None, 9, 23, 24, 11, 12, 13, 14, 15, 16, 15, 16, 15,
+        16, None, 23, 23, 24, 25, 26, 27, 28, 27, 28,
+    ],
+    roles={**_MIDPOINT_ROLES, **_side_roles("wrist", "foot_index", "nose")},
+    groups=_body_groups(
+        arm=["shoulder", "elbow", "wrist", "pinky", "index", "thumb"],
+        leg=["hip", "knee", "ankle", "heel", "foot_index"],
+        torso=["left_shoulder", "right_shoulder", "left_hip", "right_hip"],
+        hand="wrist", foot="foot_index", head="nose",
+    ),
+    n_dims=3,
+)
+# fmt: on
+
+# The same landmarks in the image (x, y), as MediaPipe's normalised landmarks give them.
+MEDIAPIPE_POSE_2D = replace(MEDIAPIPE_POSE, name="mediapipe_pose_2d", n_dims=2)
+
+# fmt: off
+BODY_25 = SkeletonLayout(
+    "body25",
+    joints=[
+        "nose", "neck", "right_shoulder", "right_elbow", "right_wrist", "left_shoulder",
+        "left_elbow", "left_wrist", "mid_hip", "right_hip", "right_knee", "right_ankle",
+        "left_hip", "left_knee", "left_ankle", "right_eye", "left_eye", "right_ear",
+        "left_ear", "left_big_toe", "left_small_toe", "left_heel", "right_big_toe",
+        "right_small_toe", "right_heel",
+    ],
+    # OpenPose's body part pairs of BODY_25: a tree rooted at the mid hip.
+    parents=[
+        1, 8, 1, 2, 3, 1, 5, 6, None, 8, 9, 10, 8, 12, 13, 0, 0, 15, 16, 14, 19, 14, 11,
+        22, 11,
+    ],
+    roles={"origin": "mid_hip", **_side_roles("wrist", "big_toe", "nose")},
+    groups=_body_groups(
+        arm=["shoulder", "elbow", "wrist"],
+        leg=["hip", "knee", "ankle", "big_toe", "small_toe", "heel"],
+        torso=["mid_hip", "neck", "nose", "left_hip", "right_hip"],
+        hand="wrist", foot="big_toe", head="nose",
+    ),
+    n_dims=2,
+)
+# fmt: on
+
+# fmt: off
+H36M_17 = SkeletonLayout(
+    "h36m17",
+    joints=[
+        "hip_centre", "right_hip", "right_knee", "right_foot", "left_hip", "left_knee",
+        "left_foot", "spine", "thorax", "neck_nose", "head", "left_shoulder",
+        "left_elbow", "left_wrist", "right_shoulder", "right_elbow", "right_wrist",
+    ],
+    parents=[None, 0, 1, 2, 0, 4, 5, 0, 7, 8, 9, 8, 11, 12, 8, 14, 15],
+    roles={"origin": "hip_centre", "neck": "thorax", **_side_roles("wrist", "foot", "head")},
+    groups=_body_groups(
+        arm=["shoulder", "elbow", "wrist"], leg=["hip", "knee", "foot"],
+        torso=["hip_centre", "spine", "thorax", "neck_nose", "head", "left_hip", "right_hip"],
+        hand="wrist",
+    ),
+    n_dims=3,
+)
+# fmt: on
+
 register_layout(MSR_ACTION3D, aliases=("msr", "msr-action3d"))
 register_layout(KINECT_V1, aliases=("kinect", "utkinect"))
 register_layout(KINECT_V2, aliases=("ntu", "ntu_rgbd"))
 register_layout(OPENNI, aliases=("nite",))
+register_layout(COCO_17, aliases=("coco", "coco-17", "yolo_pose", "mmpose"))
+register_layout(MEDIAPIPE_POSE, aliases=("mediapipe", "blazepose"))
+register_layout(MEDIAPIPE_POSE_2D, aliases=("mediapipe_2d",))
+register_layout(BODY_25, aliases=("openpose", "body_25"))
+register_layout(H36M_17, aliases=("h36m", "human36m"))

@@ -24,7 +24,9 @@ ROLES = (
 """Roles that later stages look up by meaning rather than by joint name.
 
 ``origin`` is the stomach / hip centre (the ego-centred frame's origin);
-``spine`` and ``neck`` give the body's "up" direction.
+``spine`` and ``neck`` give the body's "up" direction. A role is one joint,
+or the midpoint of several (:meth:`SkeletonLayout.role_joints`): the hip
+centre of a pose estimator that tracks only the two hips.
 """
 
 
@@ -45,10 +47,13 @@ class SkeletonLayout:
         every joint its own root, for any set of tracked points. Stages that
         need bones (:class:`~sksom.preprocessing.LinkScaler`) leave root
         joints where they are.
-    roles : mapping of str to str
+    roles : mapping of str to str or tuple of str
         Joint name for each role in :data:`ROLES` the layout has (``origin``,
-        ``left_hip``, ``right_hip``, ``spine``, ``neck``, ...). Roles not given
-        are inferred from joint names where they match a role's name.
+        ``left_hip``, ``right_hip``, ``spine``, ``neck``, ...), or a tuple of
+        joint names for a role that is their midpoint (``"origin":
+        ("left_hip", "right_hip")`` on a skeleton without a hip-centre joint).
+        Roles not given are inferred from joint names where they match a
+        role's name.
     groups : mapping of str to sequence of str
         Named joint groups such as ``"left_arm"``. Groups ``"all"`` and one per
         role are always available.
@@ -58,6 +63,12 @@ class SkeletonLayout:
         error), naming the sequence and frame. The default fits sensor data in
         metres and in millimetres alike; make a copy with another limit with
         ``dataclasses.replace(layout, max_coordinate=...)``.
+    n_dims : {2, 3} or None, default=3
+        Coordinates per joint: 3 for depth sensors and 3-D pose estimators,
+        2 for image keypoints. The skeleton steps reject frames with another
+        number of coordinates (2-D keypoints given a 3-D layout would
+        otherwise be fitted as if they were something else); ``None`` for
+        points of any dimension (:meth:`generic`).
 
     Examples
     --------
@@ -73,6 +84,10 @@ class SkeletonLayout:
     >>> points = SkeletonLayout.generic(4)  # four tracked points, no bones, no roles
     >>> points.joints, points.bones.shape, points.roots.tolist()
     (('j0', 'j1', 'j2', 'j3'), (0, 2), [0, 1, 2, 3])
+    >>> hips = SkeletonLayout("hips", ["left_hip", "right_hip"], [None, 0], n_dims=2,
+    ...                       roles={"origin": ("left_hip", "right_hip")})
+    >>> hips.role_joints("origin").tolist(), hips.n_dims
+    ([0, 1], 2)
     """
 
     name: str
@@ -81,6 +96,7 @@ class SkeletonLayout:
     roles: dict = field(default_factory=dict)
     groups: dict = field(default_factory=dict)
     max_coordinate: float = 1e4
+    n_dims: int = 3
 
     def __post_init__(self):
         joints = tuple(str(j) for j in self.joints)
@@ -93,15 +109,21 @@ class SkeletonLayout:
                 f"Layout {self.name!r}: {len(parents)} parents for {len(joints)} joints."
             )
         _check_tree(self.name, parents)
-        roles = dict(self.roles)
+        roles = {r: j if isinstance(j, str) else tuple(j) for r, j in self.roles.items()}
         for role in ROLES:
             if role not in roles and role in joints:
                 roles[role] = role
-        for role, joint in roles.items():
-            if joint not in joints:
+        for role, named in roles.items():
+            unknown = [j for j in _role_names(named) if j not in joints]
+            if unknown or not named:
+                shown = ", ".join(map(repr, unknown)) or "no joint"
                 raise ValueError(
-                    f"Layout {self.name!r}: role {role!r} names unknown joint {joint!r}."
+                    f"Layout {self.name!r}: role {role!r} names unknown joint {shown}."
                 )
+        if self.n_dims not in (2, 3, None):
+            raise ValueError(
+                f"Layout {self.name!r}: n_dims must be 2, 3 or None; got {self.n_dims!r}."
+            )
         groups = {g: tuple(members) for g, members in self.groups.items()}
         for group, members in groups.items():
             unknown = [m for m in members if m not in joints]
@@ -120,17 +142,16 @@ class SkeletonLayout:
         object.__setattr__(self, "groups", groups)
 
     def __repr__(self):
-        return f"SkeletonLayout({self.name!r}, n_joints={self.n_joints})"
+        return f"SkeletonLayout({self.name!r}, n_joints={self.n_joints}, n_dims={self.n_dims})"
 
     def __eq__(self, other):
         if not isinstance(other, SkeletonLayout):
             return NotImplemented
-        return (self.joints, self.parents, dict(self.roles), dict(self.groups)) == (
-            other.joints,
-            other.parents,
-            dict(other.roles),
-            dict(other.groups),
-        )
+        return (
+            self.joints, self.parents, dict(self.roles), dict(self.groups), self.n_dims,
+        ) == (
+            other.joints, other.parents, dict(other.roles), dict(other.groups), other.n_dims,
+        )  # fmt: skip
 
     def __hash__(self):
         return hash((self.joints, self.parents))
@@ -140,16 +161,34 @@ class SkeletonLayout:
         return len(self.joints)
 
     @classmethod
-    def generic(cls, n_joints, *, name=None):
+    def generic(cls, n_joints, *, name=None, n_dims=None):
         """A layout of ``n_joints`` points named ``j0, j1, ...``, without bones or roles.
 
         The layout for tracked points with no skeleton model: stages that
         need bones or roles leave them out or fall back to a generic rule
-        (see ``docs/data.md``).
+        (see ``docs/data.md``). By default the points may have any number of
+        coordinates.
         """
         if not isinstance(n_joints, numbers.Integral) or n_joints < 1:
             raise ValueError(f"n_joints must be a positive integer, got {n_joints!r}.")
-        return cls(name or f"generic[{n_joints}]", [f"j{k}" for k in range(n_joints)])
+        return cls(
+            name or f"generic[{n_joints}]", [f"j{k}" for k in range(n_joints)], n_dims=n_dims
+        )
+
+    def check_dims(self, n_coords, *, who):
+        """Raise a ValueError unless frames with ``n_coords`` coordinates suit this layout.
+
+        ``who`` names the step (or reader) in the message.
+        """
+        if self.n_dims is None or n_coords == self.n_dims:
+            return
+        other = {2: "'coco17', 'body25', 'mediapipe_pose_2d'", 3: "'msr_action3d', 'h36m17'"}
+        raise ValueError(
+            f"{who}: the frames have {n_coords} coordinates per joint, but layout "
+            f"{self.name!r} is {self.n_dims}-D. Pass the layout of the frames: a "
+            f"{n_coords}-D one ({other.get(n_coords, 'your own')}, or "
+            f"dataclasses.replace(layout, name=..., n_dims={n_coords}) for these joints)."
+        )
 
     @property
     def roots(self):
@@ -201,7 +240,11 @@ class SkeletonLayout:
         return np.array(order, dtype=np.intp)
 
     def index(self, joint):
-        """Index of one joint, given by name, role or index."""
+        """Index of one joint, given by name, role or index.
+
+        A role that is the midpoint of several joints has no one index: a
+        ValueError points to :meth:`role_joints`.
+        """
         if isinstance(joint, (int, np.integer)):
             if not -self.n_joints <= joint < self.n_joints:
                 raise ValueError(
@@ -210,7 +253,13 @@ class SkeletonLayout:
                 )
             return int(joint) % self.n_joints
         if joint in self.roles:
-            return self.joints.index(self.roles[joint])
+            named = self.roles[joint]
+            if not isinstance(named, str):
+                raise ValueError(
+                    f"Role {joint!r} of layout {self.name!r} is the midpoint of "
+                    f"{', '.join(named)}, not one joint; use role_joints({joint!r})."
+                )
+            return self.joints.index(named)
         if joint in self.joints:
             return self.joints.index(joint)
         raise ValueError(
@@ -220,6 +269,21 @@ class SkeletonLayout:
 
     def has_role(self, role):
         return role in self.roles
+
+    def role_joints(self, role):
+        """Indices of the joints whose midpoint is a role (one joint for most roles).
+
+        Parameters
+        ----------
+        role : str
+            A role, or a joint name (its own index).
+
+        Returns
+        -------
+        indices : ndarray of int
+        """
+        named = self.roles.get(role, role)
+        return np.array([self.index(j) for j in _role_names(named)], dtype=np.intp)
 
     def indices(self, selection):
         """Joint indices of a selection.
@@ -273,7 +337,7 @@ class SkeletonLayout:
                 p = new_roots[tree_of[j]]
             parents.append(position[p] if p >= 0 else None)
         names = [self.joints[j] for j in kept]
-        roles = {r: n for r, n in self.roles.items() if n in names}
+        roles = {r: n for r, n in self.roles.items() if all(j in names for j in _role_names(n))}
         groups = {
             g: [m for m in members if m in names]
             for g, members in self.groups.items()
@@ -281,13 +345,18 @@ class SkeletonLayout:
         }
         return SkeletonLayout(
             name or f"{self.name}[{len(kept)}]", names, parents, roles, groups,
-            self.max_coordinate,
+            self.max_coordinate, self.n_dims,
         )  # fmt: skip
 
     def feature_names(self, quantities=("x", "y", "z"), joints=None):
         """Feature names ``joint_quantity`` for flattened ``(J, len(quantities))`` frames."""
         joints = self.joints if joints is None else joints
         return np.array([f"{j}_{q}" for j in joints for q in quantities], dtype=object)
+
+
+def _role_names(named):
+    """The joint names of a role: one name, or the names of a midpoint."""
+    return (named,) if isinstance(named, str) else tuple(named)
 
 
 def _check_tree(name, parents):

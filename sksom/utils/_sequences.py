@@ -34,7 +34,7 @@ layout without being told.
 import numbers
 import warnings
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -153,7 +153,10 @@ class SequenceBatch:
         The layout stays with frames that still have its joints (a step that
         moves, repairs or differentiates joints keeps their names) and goes
         with any other frames (features); ``layout`` sets a new one, e.g.
-        the subset a joint selection leaves.
+        the subset a joint selection leaves. Frames with another number of
+        values per joint than the layout's coordinates (positions and their
+        derivatives side by side) carry it as a layout of any dimension: they
+        are no longer positions of that layout.
         """
         offsets = self.offsets if offsets is None else np.asarray(offsets, dtype=np.int64)
         if frames.shape[0] != offsets[-1]:
@@ -163,6 +166,8 @@ class SequenceBatch:
         if layout is _SAME_JOINTS:
             kept = self.layout is not None and _has_joints_of(frames, self.layout)
             layout = self.layout if kept else None
+            if kept and layout.n_dims not in (None, frames.shape[2]):
+                layout = replace(layout, n_dims=None)
         return SequenceBatch(frames, offsets, self.kind, layout)
 
     def to_container(self):

@@ -128,7 +128,9 @@ def test_clear_errors_for_bad_skeletons():
     seq = waving_sequences(1)[0]
     with pytest.raises(ValueError, match="frames have 19 joints but layout 'msr_action3d'"):
         EgoCentricTransformer().fit([seq[:, :19]])
-    with pytest.raises(ValueError, match="3 coordinates"):
+    with pytest.raises(
+        ValueError, match="2 coordinates per joint, but layout .msr_action3d. is 3-D"
+    ):
         EgoCentricTransformer().fit([seq[..., :2]])
     no_hips = SkeletonLayout("line", ["a", "b"], [None, 0], roles={"origin": "a"})
     with pytest.raises(ValueError, match="no joint for the role"):
