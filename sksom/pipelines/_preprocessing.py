@@ -25,6 +25,14 @@ def _has_ego_roles(layout):
     return all(layout.has_role(role) for role in _EGO_ROLES)
 
 
+def _ego_method(ego, layout):
+    """The thesis's frame needs an origin off the hip line; on it (a pose estimator's hip
+    centre, the midpoint of its hips) the robust frame takes its place."""
+    hips = {*layout.role_joints("left_hip"), *layout.role_joints("right_hip")}
+    on_hip_line = set(layout.role_joints("origin")) <= hips
+    return "robust" if ego == "thesis" and on_hip_line else ego
+
+
 def make_preprocessing(
     *,
     layout="msr_action3d",
@@ -64,7 +72,11 @@ def make_preprocessing(
     ego : {"thesis", "robust"} or None, default="thesis"
         Definition of the ego-centred frame; ``None`` keeps sensor coordinates.
         See ``docs/preprocessing.md`` for the measurements behind the default.
-        Left out for layouts without the hip roles (see ``layout``).
+        Left out for layouts without the hip roles (see ``layout``); a layout
+        whose origin is the midpoint of its hips (``"coco17"``,
+        ``"mediapipe_pose"``) gets ``"robust"`` for ``"thesis"``, whose up
+        axis is undefined there. 2-D keypoints get the frame in the image
+        plane either way.
     per_sequence : bool, default=True
         Fix the ego frame once per sequence (from averaged reference joints)
         instead of per frame. A per-frame frame turns with the torso, which
@@ -120,8 +132,9 @@ def make_preprocessing(
     if clean:
         steps.append(("clean", LostTrackingInterpolator(layout=None)))
     if ego is not None and skeleton is not None and _has_ego_roles(skeleton):
+        method = _ego_method(ego, skeleton)
         steps.append(
-            ("ego", EgoCentricTransformer(layout=None, method=ego, per_sequence=per_sequence))
+            ("ego", EgoCentricTransformer(layout=None, method=method, per_sequence=per_sequence))
         )
     if link_scaling and skeleton is not None and len(skeleton.bones):
         steps.append(("links", LinkScaler(layout=None)))

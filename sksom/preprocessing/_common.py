@@ -66,13 +66,14 @@ def frame_feature_names(estimator, input_features):
     return np.asarray(names, dtype=object).reshape(shape)
 
 
-def check_coordinates(estimator, batch, n_coords=3):
-    """Raise a clear error unless skeleton frames have ``n_coords`` coordinates."""
-    if batch.frame_shape[1] != n_coords:
-        raise ValueError(
-            f"{type(estimator).__name__} needs joint positions with {n_coords} coordinates "
-            f"per joint, got frames of shape {batch.frame_shape}."
-        )
+def joint_or_midpoint(layout, joint):
+    """A joint's index, or the tuple of the joints whose midpoint a role is.
+
+    ``joint`` is a name, a role or an index; a role such as COCO's hip centre
+    (the midpoint of the hips) gives the tuple of its joints.
+    """
+    joints = layout.role_joints(joint) if isinstance(joint, str) else [layout.index(joint)]
+    return int(joints[0]) if len(joints) == 1 else tuple(int(j) for j in joints)
 
 
 def row_norms(vectors):

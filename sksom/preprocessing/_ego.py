@@ -1,5 +1,7 @@
 """The ego-centred (body-centred) coordinate frame."""
 
+from functools import partial
+
 import numpy as np
 from sklearn.utils._param_validation import StrOptions
 
@@ -8,13 +10,13 @@ from ..utils._search_space import Categorical
 from ._common import (
     LAYOUT_CONSTRAINT,
     SameFeatureNamesMixin,
-    check_coordinates,
+    joint_or_midpoint,
     nearest_good_frame,
     row_norms,
     safe_normalize,
 )
 
-__all__ = ["EgoCentricTransformer", "ego_axes"]
+__all__ = ["EgoCentricTransformer", "ego_axes", "image_axes"]
 
 
 def ego_axes(origin, left_hip, right_hip, up_joint, *, method="robust"):
@@ -65,6 +67,59 @@ def ego_axes(origin, left_hip, right_hip, up_joint, *, method="robust"):
     return np.stack([x_axis, y_axis, z_axis], axis=-1), good
 
 
+def image_axes(origin, left_hip, right_hip, up_joint):
+    """Body-centred axes in the image plane, scaled by the torso, from reference points.
+
+    The 2-D ego-centred frame: X along the hips (right to left), Y normal to
+    them on the side of ``up_joint`` (whichever way the image's rows run), both
+    divided by the torso's length ``|up_joint - origin|``, which sets the
+    scale that a camera's distance changes.
+
+    Parameters
+    ----------
+    origin, left_hip, right_hip, up_joint : ndarray of shape (n, 2)
+        Positions of the reference points in ``n`` frames.
+
+    Returns
+    -------
+    axes : ndarray of shape (n, 2, 2)
+        ``axes[i, :, k]`` is the k-th axis (X, Y) of frame ``i`` over the
+        torso's length: ``(p - origin) @ axes[i]`` are the body-centred
+        coordinates of ``p``, in torsos; zeros where not ``good``.
+    good : ndarray of bool, shape (n,)
+        Frames whose points define a frame: no hip or up point exactly at
+        ``(0, 0)`` (where a lost point is), a hip vector and a torso longer
+        than a small fraction of the body's extent, and an up point off the
+        hip line.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from sksom.preprocessing._ego import image_axes
+    >>> axes, good = image_axes(*np.array([[[2.0, 2]], [[3, 2]], [[1, 2]], [[2, 0]]]))
+    >>> axes[0] * 2, good  # image rows run down: up is -y, the torso 2 long
+    (array([[ 1.,  0.],
+           [ 0., -1.]]), array([ True]))
+    """
+    across = left_hip - right_hip
+    across_norm = row_norms(across)
+    up = up_joint - origin
+    torso = row_norms(up)
+    extent = np.maximum.reduce([row_norms(j - origin) for j in (left_hip, right_hip, up_joint)])
+    tol = np.sqrt(np.finfo(origin.dtype).eps) * extent
+    x_axis = safe_normalize(across, across_norm, across_norm > tol)
+    normal = np.stack([-x_axis[:, 1], x_axis[:, 0]], axis=1)
+    height = np.einsum("nc,nc->n", up, normal)
+    missing = np.logical_or.reduce(
+        [~joint.any(axis=1) for joint in (left_hip, right_hip, up_joint)]
+    )
+    good = (across_norm > tol) & (np.abs(height) > tol) & ~missing
+    scale = np.divide(1.0, torso, out=np.zeros_like(torso), where=good)
+    y_axis = normal * np.where(height < 0, -scale, scale)[:, None]
+    axes = np.stack([x_axis * scale[:, None], y_axis], axis=-1)
+    return axes, good
+
+
 class EgoCentricTransformer(SameFeatureNamesMixin, SkeletonMixin, BaseSequenceTransformer):
     """Express every joint in a body-centred, right-handed coordinate frame.
 
@@ -88,6 +143,20 @@ class EgoCentricTransformer(SameFeatureNamesMixin, SkeletonMixin, BaseSequenceTr
 
     The result does not depend on where the sensor stands: rotating and
     translating the input leaves the output unchanged.
+
+    **2-D keypoints** ``(T, J, 2)`` (a 2-D layout, such as ``"coco17"``) get
+    the ego-centred frame in the image plane (:func:`image_axes`): the origin
+    at the hip centre, X along the hips, Y normal to them towards the ``up``
+    joint, and the coordinates divided by the torso's length, since a person's
+    size in the image changes with the distance from the camera. Both methods
+    give this frame (the thesis's Z needs depth); rotating, translating and
+    scaling the image leaves the output unchanged.
+
+    **Midpoint roles.** A layout whose origin is the midpoint of its hips (a
+    pose estimator's hip centre, COCO's and MediaPipe's) has its origin on
+    the hip line, where the thesis's Z is undefined: ``method="thesis"`` is
+    an error there, ``"robust"`` works (:func:`~sksom.pipelines.make_preprocessing`
+    chooses it for such layouts).
 
     **Degenerate frames.** When the reference joints do not define a frame
     (coincident hips, an "up" vector along the hip line, a hip or up joint
@@ -127,7 +196,8 @@ class EgoCentricTransformer(SameFeatureNamesMixin, SkeletonMixin, BaseSequenceTr
     ----------
     reference_joints_ : dict
         Indices of the ``origin``, ``left_hip``, ``right_hip`` and ``up``
-        joints in the layout.
+        joints in the layout: an int, or a tuple of the joints whose midpoint
+        the role is.
     n_features_in_ : int
         Number of values of a frame (``n_joints * 3``).
     frame_shape_in_ : tuple of int
@@ -173,7 +243,7 @@ class EgoCentricTransformer(SameFeatureNamesMixin, SkeletonMixin, BaseSequenceTr
 
     def _reference_joints(self, batch):
         layout = batch.layout
-        check_coordinates(self, batch)
+        self._check_dims(batch)
         roles = ("origin", "left_hip", "right_hip")
         missing = [r for r in roles if not layout.has_role(r)]
         if missing:
@@ -181,32 +251,59 @@ class EgoCentricTransformer(SameFeatureNamesMixin, SkeletonMixin, BaseSequenceTr
                 f"{type(self).__name__}: layout {layout.name!r} has no joint for the "
                 f"role(s) {missing}; name them in SkeletonLayout(roles=...)."
             )
-        joints = {role: layout.index(role) for role in roles}
+        joints = {role: joint_or_midpoint(layout, role) for role in roles}
         up = self.up
         if up is None:
             up = "spine" if layout.has_role("spine") else "neck"
-        joints["up"] = layout.index(up)
+        joints["up"] = joint_or_midpoint(layout, up)
+        on_hip_line = set(np.atleast_1d(joints["origin"])) <= {
+            joints["left_hip"], joints["right_hip"]
+        }  # fmt: skip
+        if self.method == "thesis" and on_hip_line and batch.frame_shape[1] == 3:
+            raise ValueError(
+                f"{type(self).__name__}: the origin of layout {layout.name!r} lies on its hip "
+                "line (the midpoint of the hips), where the thesis's up axis (from the hip "
+                "line to the origin) is undefined; use method='robust'."
+            )
         return joints
+
+    def _check_dims(self, batch):
+        if batch.frame_shape[1] not in (2, 3):
+            raise ValueError(
+                f"{type(self).__name__} needs joint positions with 2 (image) or 3 coordinates "
+                f"per joint, got frames of shape {batch.frame_shape}."
+            )
 
     def _transform(self, batch):
         frames = batch.frames
         refs = [
-            frames[:, self.reference_joints_[role]]
+            _point(frames, self.reference_joints_[role])
             for role in ("origin", "left_hip", "right_hip", "up")
         ]
+        n_coords = frames.shape[2]
+        frame_axes = image_axes if n_coords == 2 else partial(ego_axes, method=self.method)
         if self.per_sequence:
             starts, lengths = batch.offsets[:-1], batch.lengths[:, None]
             means = [np.add.reduceat(r, starts, axis=0) / lengths for r in refs]
-            axes, good = ego_axes(*means, method=self.method)
-            axes = np.where(good[:, None, None], axes, np.eye(3, dtype=frames.dtype))
+            axes, good = frame_axes(*means)
+            axes = np.where(good[:, None, None], axes, np.eye(n_coords, dtype=frames.dtype))
             origin, axes = means[0][batch.sequence_index], axes[batch.sequence_index]
         else:
-            axes, good = ego_axes(*refs, method=self.method)
+            axes, good = frame_axes(*refs)
             if not good.all():
                 nearest = nearest_good_frame(good, batch.offsets)[2]
                 axes = np.where(
-                    (nearest >= 0)[:, None, None], axes[nearest], np.eye(3, dtype=frames.dtype)
+                    (nearest >= 0)[:, None, None],
+                    axes[nearest],
+                    np.eye(n_coords, dtype=frames.dtype),
                 )
             origin = refs[0]
         ego = np.matmul(frames - origin[:, None], axes)
         return batch.with_frames(ego.astype(frames.dtype, copy=False))
+
+
+def _point(frames, joints):
+    """A reference point of every frame: one joint, or the midpoint of several."""
+    if isinstance(joints, tuple):
+        return frames[:, list(joints)].mean(axis=1)
+    return frames[:, joints]

@@ -22,10 +22,6 @@ tests compare them with those formulas).
 import numpy as np
 from numba import njit
 
-# Origin codes of `moving_pose`: a joint index, or one of these.
-CENTROID = -1
-NO_ORIGIN = -2
-
 # Twice and four times the three-point first and second derivatives (the moving pose's
 # P(t+1) - P(t-1) and P(t+2) + P(t-2) - 2 P(t) inside a sequence), per position of the
 # frame in its window, and the two-point velocity of a two-frame sequence; scaling a
@@ -43,19 +39,20 @@ def gaussian_taps(sigma, radius, dtype):
 
 @njit(cache=True, nogil=True)
 def centre(frames, n_coords, origin, out):
-    """``frames`` (n, D) minus their origin joint or their centroid, into ``out``."""
+    """``frames`` (n, D) minus the mean of their ``origin`` joints (int array), into ``out``.
+
+    One joint is a joint origin, all of them the centroid, two the midpoint of
+    a pose estimator's hips.
+    """
     n_groups = frames.shape[1] // n_coords
-    size = frames.dtype.type(n_groups)
+    size = frames.dtype.type(len(origin))
     origin_values = np.empty(n_coords, dtype=frames.dtype)
     for t in range(len(frames)):
         for c in range(n_coords):
-            if origin == CENTROID:
-                total = frames[t, c]
-                for g in range(1, n_groups):
-                    total += frames[t, g * n_coords + c]
-                origin_values[c] = total / size
-            else:
-                origin_values[c] = frames[t, origin * n_coords + c]
+            total = frames[t, origin[0] * n_coords + c]
+            for k in range(1, len(origin)):
+                total += frames[t, origin[k] * n_coords + c]
+            origin_values[c] = total / size
         for g in range(n_groups):
             for c in range(n_coords):
                 out[t, g * n_coords + c] = frames[t, g * n_coords + c] - origin_values[c]
@@ -172,8 +169,8 @@ def combine_frames(pose, velocity, acceleration, n_coords, alpha, beta, normaliz
 def moving_pose(frames, offsets, n_coords, origin, taps, alpha, beta, normalize, root_eps, out):
     """The moving pose of packed ``frames`` (n, D) into ``out`` (n, 3D).
 
-    Per sequence: centred on ``origin`` (a joint, :data:`CENTROID` or
-    :data:`NO_ORIGIN`), smoothed with ``taps`` (none: no smoothing), then
+    Per sequence: centred on the mean of the ``origin`` joints (an int array;
+    empty: not centred), smoothed with ``taps`` (none: no smoothing), then
     every frame's differences and :func:`combine_frame`.
     """
     velocity = np.empty(frames.shape[1], dtype=frames.dtype)
@@ -181,7 +178,7 @@ def moving_pose(frames, offsets, n_coords, origin, taps, alpha, beta, normalize,
     for i in range(len(offsets) - 1):
         start, stop = offsets[i], offsets[i + 1]
         pose = frames[start:stop]
-        if origin != NO_ORIGIN:
+        if len(origin):
             centred = np.empty_like(pose)
             centre(pose, n_coords, origin, centred)
             pose = centred

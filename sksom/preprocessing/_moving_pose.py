@@ -8,11 +8,9 @@ from sklearn.utils.validation import check_is_fitted
 
 from ..base import BaseSequenceTransformer, SkeletonMixin, last_frames, window_rows
 from ..utils import offsets_from_lengths
-from ._common import LAYOUT_CONSTRAINT
+from ._common import LAYOUT_CONSTRAINT, joint_or_midpoint
 from ._dynamics import DynamicsFeatureNamesMixin
 from ._kernels import (
-    CENTROID,
-    NO_ORIGIN,
     centre,
     combine_frames,
     gaussian_taps,
@@ -66,6 +64,8 @@ def gaussian_smooth_sequences(frames, offsets, sigma, radius):
 
 
 _FLOATS = (np.float32, np.float64)
+
+_NO_ORIGIN = np.empty(0, dtype=np.int64)  # the kernels' origin of frames left as they are
 
 
 def _flat(frames):
@@ -121,9 +121,10 @@ class MovingPoseDescriptor(DynamicsFeatureNamesMixin, SkeletonMixin, BaseSequenc
         For skeleton frames ``(J, C)``: the joint (name, role or index)
         subtracted from every joint of a frame, ``"centroid"`` for the mean
         of the frame's joints, ``None`` to keep the coordinates. ``"auto"``
-        uses the layout's ``origin`` role (the hip centre) if it has one and
-        the centroid otherwise, so layouts without roles work unchanged.
-        Feature frames ``(F,)`` are never centred.
+        uses the layout's ``origin`` role (the hip centre; the midpoint of the
+        hips on a pose estimator's layout) if it has one and the centroid
+        otherwise, so layouts without roles work unchanged. Feature frames
+        ``(F,)`` are never centred.
     layout : str or SkeletonLayout, default=None
         Layout of skeleton frames that carry none (in a pipeline they carry
         the previous step's): resolves ``origin`` and names the output
@@ -132,8 +133,10 @@ class MovingPoseDescriptor(DynamicsFeatureNamesMixin, SkeletonMixin, BaseSequenc
 
     Attributes
     ----------
-    origin_ : int, "centroid" or None
-        The resolved origin of skeleton frames.
+    origin_ : int, tuple of int, "centroid" or None
+        The resolved origin of skeleton frames: a joint, the joints whose
+        midpoint it is (a role such as COCO's hip centre), the centroid, or
+        none.
     n_features_in_ : int
         Number of values of an input frame.
     frame_shape_in_ : tuple of int
@@ -197,9 +200,9 @@ class MovingPoseDescriptor(DynamicsFeatureNamesMixin, SkeletonMixin, BaseSequenc
             return self.origin
         if self.origin == "auto":
             has_origin = layout is not None and layout.has_role("origin")
-            return layout.index("origin") if has_origin else "centroid"
+            return joint_or_midpoint(layout, "origin") if has_origin else "centroid"
         if layout is not None:
-            return layout.index(self.origin)
+            return joint_or_midpoint(layout, self.origin)
         if isinstance(self.origin, str):
             raise ValueError(
                 f"origin={self.origin!r} names a joint; pass the layout that has it, or a "
@@ -230,9 +233,12 @@ class MovingPoseDescriptor(DynamicsFeatureNamesMixin, SkeletonMixin, BaseSequenc
         return batch.with_frames(_side_by_side(out, batch.frames))
 
     def _origin_code(self):
+        """The joints whose mean is the origin, as the kernels take them (none: not centred)."""
         if self.origin_ is None:
-            return NO_ORIGIN
-        return CENTROID if self.origin_ == "centroid" else self.origin_
+            return _NO_ORIGIN
+        if isinstance(self.origin_, str):  # "centroid"
+            return np.arange(self.frame_shape_in_[0], dtype=np.int64)
+        return np.atleast_1d(np.asarray(self.origin_, dtype=np.int64))
 
     def _kernel_frames(self, flat, offsets, n_coords, origin, normalize, alpha, beta):
         """:func:`~sksom.preprocessing._kernels.moving_pose` of flat frames ``(n, D)``."""
@@ -251,7 +257,7 @@ class MovingPoseDescriptor(DynamicsFeatureNamesMixin, SkeletonMixin, BaseSequenc
     def _linear_parts(self, frames, offsets):
         """Feature frames' smoothed pose and twice and four times its derivatives."""
         n_values = frames.shape[1]
-        out = self._kernel_frames(frames, offsets, n_values, NO_ORIGIN, False, 1.0, 1.0)
+        out = self._kernel_frames(frames, offsets, n_values, _NO_ORIGIN, False, 1.0, 1.0)
         return [out[:, k * n_values : (k + 1) * n_values] for k in range(3)]
 
     def _combined(self, parts):
@@ -286,7 +292,7 @@ class MovingPoseDescriptor(DynamicsFeatureNamesMixin, SkeletonMixin, BaseSequenc
 
     def _centred(self, frames):
         origin = self._origin_code()
-        if origin == NO_ORIGIN:
+        if not len(origin):
             return frames
         flat, n_coords = _flat(frames)
         centred = np.empty_like(flat)
