@@ -6,7 +6,13 @@ from pathlib import Path
 import numpy as np
 from sklearn.model_selection import GroupKFold
 
-from ..datasets import load_msr_action3d, make_skeleton_actions
+from ..datasets import (
+    PRECOG_TRAIN_PERSONS,
+    cut_out_actions,
+    load_msr_action3d,
+    load_precog,
+    make_skeleton_actions,
+)
 from ..evaluation import compare_models, format_results
 from ..model_selection import CrossSubjectSplit, ThesisSplit
 from ..pipelines import (
@@ -20,22 +26,33 @@ __all__ = ["compare", "evaluate", "load_data", "make_cv", "tune"]
 
 
 def load_data(name, *, subset=None, path=None, n_subjects=10, seed=0, cvpr12=False):
-    """A dataset Bunch and its title: ``"generated"`` or ``"msr_action3d"``.
+    """A dataset Bunch and its title: ``"generated"``, ``"msr_action3d"`` or ``"precog"``.
 
-    ``cvpr12`` keeps the 557 MSR-Action3D sequences most papers use.
+    ``cvpr12`` keeps the 557 MSR-Action3D sequences most papers use; PRECOG's
+    recordings are given as their labelled actions cut out (``subject`` the person).
     """
     if name == "generated":
         bunch = make_skeleton_actions(n_subjects=n_subjects, actions=subset, random_state=seed)
         return bunch, f"generated data (random_state={seed}, {subset or 'all'} actions)"
+    if name == "precog":
+        if subset is not None or cvpr12:
+            raise ValueError("--subset and --cvpr12 select MSR-Action3D sequences, not PRECOG's.")
+        recordings = load_precog(path)
+        return cut_out_actions(recordings), (
+            f"PRECOG 2016 (the actions of {len(recordings.frames)} continuous recordings, cut out)"
+        )
     bunch = load_msr_action3d(path, subset=subset, cvpr12=cvpr12)
     listed = ", the 557-sequence cvpr12 list" if cvpr12 else ""
     return bunch, f"MSR-Action3D ({subset or 'all'} actions{listed})"
 
 
-def make_cv(protocol, *, n_splits=10, seed=0):
-    """The splitter of a protocol name: ``"cross-subject"`` or ``"thesis"``."""
+def make_cv(protocol, *, n_splits=10, seed=0, data="msr_action3d"):
+    """The splitter of a protocol name: ``"cross-subject"`` or ``"thesis"``.
+
+    Cross-subject trains on the data set's standard training subjects (PRECOG:
+    persons 1-6; the others: 1, 3, 5, 7, 9)."""
     if protocol == "cross-subject":
-        return CrossSubjectSplit()
+        return CrossSubjectSplit(PRECOG_TRAIN_PERSONS) if data == "precog" else CrossSubjectSplit()
     return ThesisSplit(n_splits=n_splits, random_state=seed)
 
 

@@ -39,7 +39,7 @@ def _data_args(args):
 def _cv(args):
     from ._jobs import make_cv
 
-    return make_cv(args.protocol, n_splits=args.splits, seed=args.seed)
+    return make_cv(args.protocol, n_splits=args.splits, seed=args.seed, data=args.data)
 
 
 def _cmd_demo(args):
@@ -113,10 +113,12 @@ def _role(joints):
 
 
 def _add_data_options(parser, *, protocol=True):
-    parser.add_argument("--data", choices=["generated", "msr_action3d"], default="generated",
-                        help="data set (default: generated; msr_action3d reads $SKSOM_DATA)")  # fmt: skip
+    parser.add_argument("--data", choices=["generated", "msr_action3d", "precog"], default="generated",
+                        help="data set (default: generated; msr_action3d and precog read $SKSOM_DATA; "
+                             "precog: the actions cut out of its recordings)")  # fmt: skip
     parser.add_argument("--path", type=existing_dir, default=None,
-                        help="folder of the MSR *_skeleton3D.txt files (default: $SKSOM_DATA/msr_action3d)")  # fmt: skip
+                        help="folder of the data set's files (default: $SKSOM_DATA/msr_action3d or "
+                             "$SKSOM_DATA/precog)")  # fmt: skip
     parser.add_argument("--subset", choices=sorted(ACTION_SUBSETS), default=None,
                         help="action subset: AS1-AS3 (cross-subject literature), set1/set2 (thesis)")  # fmt: skip
     parser.add_argument("--cvpr12", action="store_true",

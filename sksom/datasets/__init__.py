@@ -1,4 +1,4 @@
-"""Datasets: the real MSR-Action3D and NTU RGB+D loaders, skeleton file readers and the built-in generators."""
+"""Datasets: the real MSR-Action3D, NTU RGB+D and PRECOG loaders, skeleton file readers and the built-in generators."""
 
 from ._files import load_sequences, save_sequences
 from ._generator import make_skeleton_actions
@@ -14,6 +14,7 @@ from ._ntu import (
     write_ntu_skeleton,
 )
 from ._object_actions import OBJECT_ACTIONS, make_object_actions
+from ._precog import PRECOG_ACTION_NAMES, PRECOG_TRAIN_PERSONS, cut_out_actions, load_precog
 from ._readers import read_skeleton_file
 from ._recordings import read_annotated_recording, read_segments
 from ._summary import summarize_dataset
@@ -24,10 +25,14 @@ __all__ = [
     "NTU_BENCHMARKS",
     "NTU_MUTUAL_ACTIONS",
     "OBJECT_ACTIONS",
+    "PRECOG_ACTION_NAMES",
+    "PRECOG_TRAIN_PERSONS",
     "NTUSkeletons",
+    "cut_out_actions",
     "iter_ntu_rgbd",
     "load_msr_action3d",
     "load_ntu_rgbd",
+    "load_precog",
     "load_sequences",
     "make_object_actions",
     "make_skeleton_actions",

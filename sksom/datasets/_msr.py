@@ -305,13 +305,23 @@ def _read_all(folder, files, policy, return_X_y):
     return data
 
 
-def _describe(folder, data, policy):
-    lengths = [len(s) for s in data.sequences]
-    frames = (
+def frame_counts(arrays):
+    """``"N frames (min / median / max ...)"`` of a list of sequences or recordings."""
+    lengths = [len(a) for a in arrays]
+    return (
         f"{sum(lengths)} frames ({min(lengths)} / {np.median(lengths):g} / {max(lengths)} "
         "min / median / max)"
     )
-    skipped = "; ".join(f"{i}: {r}" for i, r in data.skipped) or "none"
+
+
+def skipped_text(skipped):
+    """The ``(id, reason)`` of skipped files in one line, or ``"none"``."""
+    return "; ".join(f"{i}: {r}" for i, r in skipped) or "none"
+
+
+def _describe(folder, data, policy):
+    frames = frame_counts(data.sequences)
+    skipped = skipped_text(data.skipped)
     return (
         "MSR-Action3D skeletons (W. Li, Z. Zhang, Z. Liu, 'Action recognition based on a "
         "bag of 3D points', CVPR Workshops 2010).\n"
