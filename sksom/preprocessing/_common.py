@@ -48,28 +48,32 @@ def frame_feature_names(estimator, input_features):
 
     Given ``input_features`` (or ``feature_names_in_``) are used as they are;
     otherwise skeleton frames ``(J, C)`` with a fitted layout (``layout_in_``)
-    are named ``joint_quantity`` (``left_hand_x``; ``c0``, ``c1``, ... when
-    ``C != 3``), and anything else gets scikit-learn's ``x0, x1, ...``.
+    are named ``joint_quantity`` (``left_hand_x``, ``left_hand_y`` and, in
+    3-D, ``left_hand_z``; ``c0``, ``c1``, ... for other ``C``), and anything
+    else gets scikit-learn's ``x0, x1, ...``.
     """
     shape = tuple(estimator.frame_shape_in_)
     if input_features is None and not hasattr(estimator, "feature_names_in_"):
         layout = getattr(estimator, "layout_in_", None)
         if layout is not None:
             quantities = (
-                COORDINATE_NAMES if shape[1] == 3 else tuple(f"c{k}" for k in range(shape[1]))
+                COORDINATE_NAMES[: shape[1]]
+                if shape[1] in (2, 3)
+                else tuple(f"c{k}" for k in range(shape[1]))
             )
             return layout.feature_names(quantities).reshape(shape)
     names = _check_feature_names_in(estimator, input_features)
     return np.asarray(names, dtype=object).reshape(shape)
 
 
-def check_coordinates(estimator, batch, n_coords=3):
-    """Raise a clear error unless skeleton frames have ``n_coords`` coordinates."""
-    if batch.frame_shape[1] != n_coords:
-        raise ValueError(
-            f"{type(estimator).__name__} needs joint positions with {n_coords} coordinates "
-            f"per joint, got frames of shape {batch.frame_shape}."
-        )
+def joint_or_midpoint(layout, joint):
+    """A joint's index, or the tuple of the joints whose midpoint a role is.
+
+    ``joint`` is a name, a role or an index; a role such as COCO's hip centre
+    (the midpoint of the hips) gives the tuple of its joints.
+    """
+    joints = layout.role_joints(joint) if isinstance(joint, str) else [layout.index(joint)]
+    return int(joints[0]) if len(joints) == 1 else tuple(int(j) for j in joints)
 
 
 def row_norms(vectors):
