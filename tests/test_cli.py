@@ -3,7 +3,9 @@
 import os
 import subprocess
 import sys
+from contextlib import chdir as _in_folder
 from importlib.metadata import entry_points
+from pathlib import Path
 
 import pytest
 
@@ -48,20 +50,45 @@ def test_data_summarises_generated_data(capsys):
     assert "2 subjects: 1, 2" in out and "20 actions" in out
 
 
-def test_demo_trains_tests_and_writes_figures(tmp_path, capsys):
-    assert main(["demo", "--n-subjects", "4", "--out", str(tmp_path)]) == 0
+def test_demo_trains_tests_and_writes_figures(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert main(["demo", "--n-subjects", "4"]) == 0
     captured = capsys.readouterr()
     assert "accuracy" in captured.out and "true \\ predicted" in captured.out
-    assert "Processing first" in captured.out  # progress while it trains
-    written = sorted(p.name for p in tmp_path.iterdir())
+    assert "split 1/1  som hierarchy  accuracy" in captured.err  # progress while it trains
+    assert "[Pipeline]" not in captured.out + captured.err  # scikit-learn's only with --verbose
+    folder = Path("sksom-output", "demo-generated")
+    written = sorted(p.name for p in folder.iterdir())
     assert written == ["confusion_matrix.png", "first_layer_trajectory.png"]  # one map by default
+    for name in written:  # every path written is printed
+        assert f"  {folder / name}\n" in captured.out
+    assert "replaced" not in captured.out
+
+
+def test_commands_write_their_own_folders_and_name_what_they_replace(tmp_path, capsys):
+    common = ["--n-subjects", "4", "--subset", "AS1"]
+    with _in_folder(tmp_path):
+        assert main(["compare", *common]) == 0
+        assert main(["evaluate", *common, "--verbose"]) == 0
+        out = capsys.readouterr().out
+        assert "[Pipeline]" in out  # --verbose: scikit-learn's lines of every step
+        folders = sorted(p.name for p in Path("sksom-output").iterdir())
+        assert folders == ["compare-generated-AS1", "evaluate-generated-AS1"]
+        assert main(["evaluate", *common, "--out", "mine"]) == 0
+        assert main(["evaluate", *common, "--out", "mine"]) == 0
+        out = capsys.readouterr().out
+    assert f"  {Path('mine', 'confusion_matrix.png')} (replaced the earlier file)" in out
 
 
 def test_compare_prints_one_row_per_model(tmp_path, capsys):
     assert main(["compare", "--n-subjects", "4", "--subset", "AS1", "--out", str(tmp_path)]) == 0
-    out = capsys.readouterr().out
+    captured = capsys.readouterr()
+    out = captured.out
     assert "SVM (RBF)" in out and "som hierarchy" in out and "macro-F1" in out
     assert (tmp_path / "per_class_accuracy.png").exists()
+    # The progress lines stay aligned, whatever the length of the models' names.
+    progress = [line for line in captured.err.splitlines() if line.startswith("split ")]
+    assert len(progress) == 5 and len({line.index(" accuracy ") for line in progress}) == 1
 
 
 def test_tune_resumes_its_study(tmp_path, capsys):

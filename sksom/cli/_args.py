@@ -10,6 +10,7 @@ import os
 from pathlib import Path
 
 __all__ = [
+    "OUTPUT_ROOT",
     "OneLineParser",
     "existing_dir",
     "existing_file",
@@ -21,6 +22,9 @@ __all__ = [
     "positive_float",
     "positive_int",
 ]
+
+# The commands' figures go to a folder of each command and data set in here, unless --out.
+OUTPUT_ROOT = "sksom-output"
 
 
 class OneLineParser(argparse.ArgumentParser):

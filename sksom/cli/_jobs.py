@@ -67,11 +67,13 @@ def _confusion_text(result, names):
     return "\n".join(lines)
 
 
-def evaluate(data, title, cv, *, out, seed=0, first="som", echo=print):
-    """Train the default hierarchy under a protocol; print accuracy and write figures."""
+def evaluate(data, title, cv, *, out, seed=0, first="som", verbose=False, echo=print):
+    """Train the default hierarchy under a protocol; print accuracy and write figures.
+
+    ``verbose`` adds the pipeline's own lines (every step as it trains).
+    """
     echo(f"Evaluating the SOM hierarchy on {title}, {type(cv).__name__}")
-    # Pipeline's own verbose output shows each stage as it trains.
-    pipeline = make_action_pipeline(first=first, random_state=seed).set_params(verbose=True)
+    pipeline = make_action_pipeline(first=first, random_state=seed).set_params(verbose=verbose)
     (result,) = compare_models({f"{first} hierarchy": pipeline}, data.sequences, data.target,
                                groups=data.subject, cv=cv, verbose=True,
                                return_estimators=True)  # fmt: skip
@@ -82,8 +84,20 @@ def evaluate(data, title, cv, *, out, seed=0, first="som", echo=print):
 
 
 def save_figure(fig, path):
-    """Save a figure whole: the legends sit outside the axes, beyond a fixed layout's reach."""
+    """Save a figure whole: the legends sit outside the axes, beyond a fixed layout's reach.
+
+    Returns how to report it: the path, and whether it replaced a file.
+    """
+    replaced = Path(path).exists()
     fig.savefig(path, dpi=110, bbox_inches="tight")
+    return f"{path} (replaced the earlier file)" if replaced else str(path)
+
+
+def echo_written(echo, written):
+    """Print the paths written (and which of them replaced a file), one a line."""
+    echo("figures written:" if len(written) > 1 else "figure written:")
+    for line in written:
+        echo(f"  {line}")
 
 
 def _write_figures(data, cv, result, out, echo):
@@ -103,7 +117,7 @@ def _write_figures(data, cv, result, out, echo):
     sequences = [data.sequences[i] for i in train]
     target = np.asarray(data.target)[train]
     fitted = result.estimators[0]
-    paths = []
+    paths, written = [], []
     figures = [
         ("first_layer_trajectory.png", lambda ax: plot_trajectory(fitted, sequences[0], ax=ax,
                                                                   title=data.action_names.get(int(target[0]), ""))),
@@ -116,10 +130,10 @@ def _write_figures(data, cv, result, out, echo):
     for name, draw in figures:
         fig, ax = plt.subplots(figsize=(8, 7), layout="constrained")
         draw(ax)
-        save_figure(fig, out / name)
+        written.append(save_figure(fig, out / name))
         plt.close(fig)
         paths.append(out / name)
-    echo("figures written to " + ", ".join(str(p) for p in paths))
+    echo_written(echo, written)
     return paths
 
 
@@ -146,9 +160,7 @@ def _write_per_class(results, data, out, echo):
 
     out.mkdir(parents=True, exist_ok=True)
     ax = plot_per_class_accuracy(results, action_names=data.action_names)
-    path = out / "per_class_accuracy.png"
-    save_figure(ax.figure, path)
-    echo(f"figure written to {path}")
+    echo_written(echo, [save_figure(ax.figure, out / "per_class_accuracy.png")])
 
 
 def _inner_cv(cv, training_subjects):

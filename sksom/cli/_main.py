@@ -3,11 +3,13 @@
 import argparse
 import sys
 import time
+from pathlib import Path
 
 from .. import __version__
 from ..datasets import ACTION_SUBSETS, summarize_dataset
 from ..skeleton import available_layouts, get_layout
 from ._args import (
+    OUTPUT_ROOT,
     OneLineParser,
     existing_dir,
     non_negative_int,
@@ -24,7 +26,8 @@ self-organizing maps (after Gharaee, "Action in Mind", Lund 2018).
 Start with `sksom demo`: it trains the SOM hierarchy on the built-in generated
 data, tests it on subjects it has never seen, and writes figures of its maps.
 Real MSR-Action3D data is found through the SKSOM_DATA environment variable
-(the folder that contains msr_action3d/): `sksom evaluate --data msr_action3d`."""
+(the folder that contains msr_action3d/): `sksom evaluate --data msr_action3d`.
+Figures go to a folder of each command and data set in sksom-output/."""
 
 
 def _data_args(args):
@@ -42,13 +45,25 @@ def _cv(args):
     return make_cv(args.protocol, n_splits=args.splits, seed=args.seed)
 
 
+def _out(args):
+    """The figures' folder: ``--out``, else the command's and data set's own in sksom-output/,
+    so that one command's figures never replace another's."""
+    if args.out is not None:
+        return args.out
+    parts = [args.command, getattr(args, "data", "generated"), getattr(args, "subset", None)]
+    return Path(OUTPUT_ROOT) / "-".join(part for part in parts if part)
+
+
 def _cmd_demo(args):
     from ._jobs import evaluate, load_data, make_cv
 
     start = time.perf_counter()
     data, title = load_data("generated", n_subjects=args.n_subjects, seed=args.seed)
     print(summarize_dataset(data, title=f"Built-in {title}"))
-    evaluate(data, title, make_cv("cross-subject"), out=args.out, seed=args.seed)
+    evaluate(
+        data, title, make_cv("cross-subject"), out=_out(args), seed=args.seed,
+        verbose=args.verbose,
+    )  # fmt: skip
     print(f"done in {time.perf_counter() - start:.1f} s")
     return 0
 
@@ -57,7 +72,7 @@ def _cmd_evaluate(args):
     from ._jobs import evaluate
 
     data, title = _data_args(args)
-    evaluate(data, title, _cv(args), out=args.out, seed=args.seed)
+    evaluate(data, title, _cv(args), out=_out(args), seed=args.seed, verbose=args.verbose)
     return 0
 
 
@@ -65,7 +80,7 @@ def _cmd_compare(args):
     from ._jobs import compare
 
     data, title = _data_args(args)
-    compare(data, title, _cv(args), out=args.out, seed=args.seed)
+    compare(data, title, _cv(args), out=_out(args), seed=args.seed)
     return 0
 
 
@@ -127,10 +142,12 @@ def _add_data_options(parser, *, protocol=True):
         )
 
 
-def _add_output_option(parser, default):
-    parser.add_argument(
-        "--out", type=output_dir, default=default, help=f"folder for figures (default: {default})"
-    )
+def _add_output_options(parser):
+    parser.add_argument("--out", type=output_dir, default=None,
+                        help=f"folder for figures (default: {OUTPUT_ROOT}/COMMAND-DATA[-SUBSET], "
+                             "e.g. sksom-output/evaluate-msr_action3d-AS1)")  # fmt: skip
+    parser.add_argument("--verbose", action="store_true",
+                        help="also print scikit-learn's progress of every pipeline step")  # fmt: skip
 
 
 def _add_command(commands, name, handler, help, description, *, data=None, figures=False):
@@ -140,7 +157,7 @@ def _add_command(commands, name, handler, help, description, *, data=None, figur
     if data is not None:
         _add_data_options(command, protocol=data == "protocol")
     if figures:
-        _add_output_option(command, "sksom-output")
+        _add_output_options(command)
     command.set_defaults(handler=handler)
     return command
 

@@ -2,6 +2,7 @@
 
 import time
 from contextlib import contextmanager
+from pathlib import Path
 
 import joblib
 import numba
@@ -20,11 +21,13 @@ from ..online._recognizer import OnlineActionRecognizer
 from ..online._stream_recognizer import DECODERS, StreamRecognizer
 from ..online._streams import make_action_stream
 from ._args import (
+    OUTPUT_ROOT,
     existing_file,
     fraction,
     new_file,
     non_negative_float,
     non_negative_int,
+    output_dir,
     positive_float,
     positive_int,
 )
@@ -242,7 +245,30 @@ def _cmd_stream(args):
         for found in segments:
             labels[found.start_frame : found.end_frame + 1] = found.label
         _print_scores(truth, labels, segments, shown_labels)
+        rows = {"true": truth.labels, "recognised": labels, "shown online": shown_labels}
+        _write_stream_figure(rows, args, names)
     return 0
+
+
+def _write_stream_figure(rows, args, names):
+    """The true, recognised and shown labels over time, in the stream's own output folder."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("matplotlib is not installed (pip install 'sksom[plot]'): no figure written")
+        return
+    from ..evaluation import plot_stream_segments
+    from ._jobs import echo_written, save_figure
+
+    source = "generated" if args.file is None else args.file.stem
+    out = args.out if args.out is not None else Path(OUTPUT_ROOT) / f"stream-{source}"
+    out.mkdir(parents=True, exist_ok=True)
+    ax = plot_stream_segments(rows, frame_rate=args.frame_rate, action_names=names)
+    echo_written(print, [save_figure(ax.figure, out / "stream_segments.png")])
+    plt.close(ax.figure)
 
 
 def add_stream_command(subparsers):
@@ -381,6 +407,13 @@ def add_stream_command(subparsers):
     )
     stream.add_argument(
         "--seed", type=non_negative_int, default=0, help="random_state (default: 0)"
+    )
+    stream.add_argument(
+        "--out",
+        type=output_dir,
+        default=None,
+        help=f"folder for the figure of the true and recognised segments, drawn when the truth "
+        f"is known (default: {OUTPUT_ROOT}/stream-generated or {OUTPUT_ROOT}/stream-FILE)",
     )
     stream.set_defaults(handler=_cmd_stream)
     return stream

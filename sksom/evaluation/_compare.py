@@ -105,6 +105,7 @@ def compare_models(
     splits = list(cv.split(X, y, groups))
     stream = sys.stderr if stream is None else stream
     results = {name: _empty_result(name, labels, len(splits)) for name in models}
+    width = max(map(len, models), default=0)  # the progress lines' columns stay aligned
     for k, (train, test) in enumerate(splits):
         X_train, X_test = _safe_indexing(X, train), _safe_indexing(X, test)
         for name, model in models.items():
@@ -115,7 +116,7 @@ def compare_models(
                 result.estimators.append(fitted)
             if verbose:
                 print(
-                    f"split {k + 1}/{len(splits)}  {name:<24s} accuracy "
+                    f"split {k + 1}/{len(splits)}  {name:<{width}s}  accuracy "
                     f"{result.accuracy[k]:.3f}  fit {result.fit_time[k]:.1f} s",
                     file=stream,
                     flush=True,

@@ -1,4 +1,5 @@
 import argparse
+from pathlib import Path
 
 import pytest
 
@@ -20,8 +21,9 @@ def _small_model(monkeypatch):
     monkeypatch.setattr(_cli, "_TRAIN_SUBJECTS", 2)
 
 
-def test_stream_command_replays_a_generated_stream(capsys, monkeypatch):
+def test_stream_command_replays_a_generated_stream(tmp_path, capsys, monkeypatch):
     _small_model(monkeypatch)
+    monkeypatch.chdir(tmp_path)
     args = _parse(["stream", "--speed", "0", "--actions", "1", "16", "--idle", "3", "3"])
     assert args.handler(args) == 0
     out = capsys.readouterr().out
@@ -32,6 +34,9 @@ def test_stream_command_replays_a_generated_stream(capsys, monkeypatch):
     assert "no action" in out and "  true: 16 (jogging)" in out
     assert " -1" not in out and " x0" not in out
     assert "CPU seconds per second" in out
+    # The figure of the true and recognised segments, in the command's own folder.
+    figure = Path("sksom-output", "stream-generated", "stream_segments.png")
+    assert figure.is_file() and f"  {figure}\n" in out
     assert "segment F1@0.5" in out and "edit score" in out and "mean delay" in out
 
 
@@ -46,17 +51,21 @@ def test_stream_command_scores_an_annotated_recording(tmp_path, capsys, monkeypa
     labels.write_text("".join(f"{label} {s} {e}\n" for s, e, label in stream.segments))
     model = tmp_path / "model.skops"
     args = _parse(["stream", "--speed", "0", "--actions", "1", "16", "--file", str(skeleton),
-                   "--labels", str(labels), "--save-model", str(model)])  # fmt: skip
+                   "--labels", str(labels), "--save-model", str(model),
+                   "--out", str(tmp_path / "figures")])  # fmt: skip
     assert args.handler(args) == 0
     out = capsys.readouterr().out
     assert f"with labels {labels}" in out and "segment F1@0.5" in out
+    assert (tmp_path / "figures" / "stream_segments.png").is_file()
     # The saved recognizer replays the same recording without training.
     args = _parse(["stream", "--speed", "0", "--file", str(skeleton), "--labels", str(labels),
-                   "--model", str(model)])  # fmt: skip
+                   "--model", str(model), "--out", str(tmp_path / "figures")])  # fmt: skip
     assert args.handler(args) == 0
     again = capsys.readouterr().out
     assert "training the stream recognizer" not in again
-    assert again.splitlines()[-1] == out.splitlines()[-1]
+    assert "(replaced the earlier file)" in again  # the figure it wrote over is named
+    scores = [line for line in out.splitlines() if line.startswith("segment F1")]
+    assert scores == [line for line in again.splitlines() if line.startswith("segment F1")]
 
 
 def test_stream_command_names_a_bad_labels_file(tmp_path):

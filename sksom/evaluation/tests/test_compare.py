@@ -72,6 +72,8 @@ def test_figures_draw_every_class(data):
     models = {"chance": make_pipeline(TemporalResampler(), DummyClassifier())}
     results = compare_models(models, data.sequences, data.target, cv=ThesisSplit(1, random_state=0))
     ax = plot_per_class_accuracy(results, action_names=data.action_names)
-    assert len(ax.patches) == len(np.unique(data.target))
+    image = ax.images[0].get_array()  # classes x models, each class's recall
+    assert image.shape == (len(np.unique(data.target)), 1)
+    np.testing.assert_array_equal(image[:, 0], results[0].per_class_accuracy)
     ax = plot_confusion_matrix(results[0], action_names=data.action_names)
     assert ax.images[0].get_array().shape == (8, 8)
