@@ -6,12 +6,13 @@ bad-input suite of ``tests/test_bad_input.py``.
 
 import numpy as np
 import pytest
+from sklearn.exceptions import NotFittedError
 from sklearn.pipeline import Pipeline
 
 from sksom.datasets import make_skeleton_actions
 from sksom.hierarchy import MapLabelClassifier, OrderedVectorEncoder
 from sksom.maps import SOMTransformer
-from sksom.online import OnlineActionRecognizer
+from sksom.online import OnlineActionRecognizer, StreamRecognizer, segment
 from sksom.pipelines import make_preprocessing
 from sksom.skeleton import get_layout
 
@@ -67,3 +68,35 @@ def test_the_stream_and_the_pipeline_share_one_coordinate_limit(recognizer):
     with pytest.raises(ValueError, match=f"coordinate beyond {limit:g}"):
         recognizer.update(implausible[0])
     assert limit == get_layout("msr_action3d").max_coordinate
+
+
+@pytest.fixture(scope="module")
+def two_actions():
+    data = make_skeleton_actions(n_subjects=2, n_repetitions=1, actions=[1, 14], random_state=0)
+    return data.sequences, data.target
+
+
+def test_unfitted_stream_recognizer_update_many_is_not_fitted(two_actions):
+    X, _ = two_actions
+    with pytest.raises(NotFittedError, match="StreamRecognizer"):
+        StreamRecognizer().update_many(X[0])
+
+
+def test_segment_of_no_frames_is_a_clear_error(two_actions):
+    X, y = two_actions
+    recognizer = StreamRecognizer(n_passes=1, random_state=0).fit(X, y)
+    with pytest.raises(ValueError, match="No frame of the stream; at least 1 needed"):
+        segment(recognizer, np.empty((0, 20, 3)))
+
+
+@pytest.mark.parametrize("head", ["neighbours", "map"])
+def test_two_fits_with_one_random_state_are_bit_identical(two_actions, head):
+    X, y = two_actions
+    first, second = (
+        StreamRecognizer(head=head, n_passes=1, random_state=0).fit(X, y) for _ in range(2)
+    )
+    stream = np.concatenate(X)
+    for name, value in vars(first.head_).items():
+        if isinstance(value, np.ndarray):
+            np.testing.assert_array_equal(value, getattr(second.head_, name), err_msg=name)
+    assert (segment(first, stream)[0] == segment(second, stream)[0]).all()

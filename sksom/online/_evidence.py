@@ -15,6 +15,17 @@ transitions between them), each labelled with the class of its frame, so
 it sees partial actions, the ends of one action running into the next, and
 every kind of background frame.
 
+``MapEvidence`` (``head="map"``): the first self-organizing map of the
+hierarchy does the work. Every frame's map activity, divided by its sum, is a
+soft assignment ``q_t`` of the frame to the units; every class, the
+background ("no action") included, is a distribution ``p(u | c)`` over the
+units, learnt from the training frames' assignments (as the offline labelling
+layer :class:`~sksom.hierarchy.MapLikelihoodClassifier` does), so a frame's
+log likelihood under ``c`` is ``log sum_u q_t(u) p(u | c)``. Its mean over
+each trailing window of ``scales`` frames gives one value per class and scale,
+and a multinomial logistic regression on these few values turns them into a
+calibrated posterior.
+
 ``FrameNeighbours`` (``head="neighbours"``): the votes of the ``n_neighbors``
 nearest training-stream frames (Euclidean, on the first principal components
 of the front end's per-frame features, e.g. the moving pose), with half a
@@ -26,7 +37,7 @@ from sklearn.decomposition import PCA
 from sklearn.linear_model import LogisticRegression
 from sklearn.preprocessing import StandardScaler
 
-__all__ = ["FrameNeighbours", "WindowEvidence", "window_features"]
+__all__ = ["FrameNeighbours", "MapEvidence", "WindowEvidence", "window_features"]
 
 # Votes added to every class: no class is ever impossible.
 _PSEUDO_VOTES = 0.5
@@ -67,7 +78,110 @@ def window_features(outputs, first_row, rows, scales, points):
     return outputs[sampled].reshape(len(rows), -1)
 
 
-class WindowEvidence:
+def window_means(values, first_row, rows, scales):
+    """Mean of ``values`` over the trailing windows of every scale ending at ``rows``.
+
+    Windows reaching before their stream's first frame (``first_row``) are
+    cut there. Returns ``(m, len(scales) * n_values)``, scale after scale.
+    """
+    sums = np.concatenate([np.zeros((1, values.shape[1])), np.cumsum(values, axis=0)])
+    means = []
+    for scale in scales:
+        starts = np.maximum(rows - scale + 1, first_row)
+        means.append((sums[rows + 1] - sums[starts]) / (rows + 1 - starts)[:, None])
+    return np.hstack(means)
+
+
+class _Head:
+    """What every head does with the front end's per-frame outputs before its windows."""
+
+    @staticmethod
+    def frame_values(outputs):
+        """The per-frame values a stream keeps for the windows: the outputs themselves."""
+        return outputs
+
+
+class _LinearSoftmax(_Head):
+    """A multinomial logistic regression on features of trailing windows of ``scales`` frames.
+
+    The features are standardised; the scaling is folded into the linear map.
+    """
+
+    @property
+    def lookback(self):
+        """Frames of per-frame values, up to the current one, a frame's evidence uses."""
+        return max(self.scales)
+
+    def fit(self, features, labels):
+        """Fit on the window features and their classes (codes ``0 .. n_classes - 1``)."""
+        scaler = StandardScaler().fit(features)
+        model = LogisticRegression(C=self.C, max_iter=500)
+        model.fit(scaler.transform(features), labels)
+        # Fold the scaling into the linear map: one product per frame online.
+        self.coef_ = (model.coef_ / scaler.scale_).T
+        self.intercept_ = model.intercept_ - scaler.mean_ @ self.coef_
+        self.classes_ = model.classes_
+        return self
+
+    def log_proba(self, features):
+        """Log posterior ``(m, n_classes)`` of every feature vector."""
+        scores = features @ self.coef_ + self.intercept_
+        scores -= scores.max(axis=1, keepdims=True)
+        return scores - np.log(np.exp(scores).sum(axis=1, keepdims=True))
+
+
+class MapEvidence(_LinearSoftmax):
+    """Class evidence from the first map's activity over trailing windows.
+
+    Parameters
+    ----------
+    scales : tuple of int
+        Window lengths in frames.
+    alpha : float
+        Pseudo-frames added to every unit of every class's distribution.
+    C : float
+        Inverse regularisation strength of the logistic regression.
+    """
+
+    def __init__(self, scales, alpha, C):
+        self.scales = tuple(int(s) for s in scales)
+        self.alpha = float(alpha)
+        self.C = float(C)
+
+    @staticmethod
+    def unit_counts(activity, codes, n_classes):
+        """Every class's summed assignments ``(n_classes, n_units)`` over frames of activity."""
+        totals = activity.sum(axis=1, keepdims=True)
+        assignments = np.divide(activity, totals, where=totals > 0,
+                                out=np.zeros(activity.shape))  # fmt: skip
+        membership = (codes[:, None] == np.arange(n_classes)).astype(np.float64)
+        return membership.T @ assignments
+
+    def fit_units(self, counts):
+        """``p(u | c)`` from summed :meth:`unit_counts`; ``log_unit_probabilities_`` too."""
+        counts = np.asarray(counts, dtype=np.float64) + self.alpha
+        self.unit_probabilities_ = counts / counts.sum(axis=1, keepdims=True)
+        return self
+
+    def frame_values(self, activity):
+        """Log likelihood ``(n, n_classes)`` of every frame's soft assignment under every class.
+
+        A frame whose activity is zero everywhere (far from every unit at
+        float32's range) has no evidence: equal values for every class.
+        """
+        activity = np.asarray(activity, dtype=np.float64)
+        totals = activity.sum(axis=1, keepdims=True)
+        likelihood = activity @ self.unit_probabilities_.T
+        with np.errstate(divide="ignore", invalid="ignore"):
+            values = np.log(likelihood / totals)
+        values[~np.isfinite(values).all(axis=1)] = 0.0
+        return values
+
+    def features(self, values, first_row, rows):
+        return window_means(values, first_row, rows, self.scales)
+
+
+class WindowEvidence(_LinearSoftmax):
     """Multinomial logistic regression on multi-scale window vectors.
 
     Parameters
@@ -85,33 +199,11 @@ class WindowEvidence:
         self.points = int(points)
         self.C = float(C)
 
-    @property
-    def lookback(self):
-        """Frames of map outputs, up to the current one, a frame's evidence uses."""
-        return max(self.scales)
-
     def features(self, outputs, first_row, rows):
         return window_features(outputs, first_row, rows, self.scales, self.points)
 
-    def fit(self, features, labels):
-        """Fit on window vectors and their classes (codes ``0 .. n_classes - 1``)."""
-        scaler = StandardScaler().fit(features)
-        model = LogisticRegression(C=self.C, max_iter=500)
-        model.fit(scaler.transform(features), labels)
-        # Fold the scaling into the linear map: one product per frame online.
-        self.coef_ = (model.coef_ / scaler.scale_).T
-        self.intercept_ = model.intercept_ - scaler.mean_ @ self.coef_
-        self.classes_ = model.classes_
-        return self
 
-    def log_proba(self, features):
-        """Log posterior ``(m, n_classes)`` of every window vector."""
-        scores = features @ self.coef_ + self.intercept_
-        scores -= scores.max(axis=1, keepdims=True)
-        return scores - np.log(np.exp(scores).sum(axis=1, keepdims=True))
-
-
-class FrameNeighbours:
+class FrameNeighbours(_Head):
     """Class evidence of a frame: the classes of its nearest training-stream frames.
 
     The frames are projected on their first ``n_components`` principal
@@ -150,7 +242,9 @@ class FrameNeighbours:
         if self.n_components is None or self.n_components >= features.shape[1]:
             self.projection_ = np.eye(features.shape[1])
         else:
-            self.projection_ = PCA(self.n_components).fit(features).components_.T
+            # The covariance solver is deterministic: a fit does not depend on a seed.
+            pca = PCA(self.n_components, svd_solver="covariance_eigh")
+            self.projection_ = pca.fit(features).components_.T
         self.reference_ = (features - self.mean_) @ self.projection_
         self.norms_ = np.einsum("ij,ij->i", self.reference_, self.reference_)
         self.codes_ = np.asarray(labels, dtype=np.int64)

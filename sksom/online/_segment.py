@@ -68,7 +68,7 @@ def segment(recognizer, stream, *, return_shown=False):
             f"{type(recognizer).__name__}."
         )
     front = fresh._front
-    stream = checked_frames(stream, front.frame_shape, 0, "of the stream",
+    stream = checked_frames(stream, front.frame_shape, 0, "of the stream", min_frames=1,
                             max_abs=front.max_coordinate)  # fmt: skip
     chunks = [stream[start : start + _CHUNK] for start in range(0, len(stream), _CHUNK)]
     pieces = [fresh.update_many(chunk) for chunk in chunks]

@@ -7,11 +7,11 @@ import numpy as np
 from sklearn.base import BaseEstimator
 from sklearn.decomposition import PCA
 from sklearn.pipeline import Pipeline
-from sklearn.utils import check_random_state
+from sklearn.utils import Bunch, check_random_state
 from sklearn.utils.validation import check_is_fitted, column_or_1d
 
 from ..maps import SOMTransformer
-from ..pipelines import make_preprocessing
+from ..pipelines import make_action_pipeline, make_preprocessing
 from ..preprocessing import (
     FrameFlattener,
     FrameWise,
@@ -21,7 +21,7 @@ from ..preprocessing import (
 )
 from ..utils._deprecation import DEPRECATED, renamed_parameter
 from ._decoder import DurationViterbi
-from ._evidence import FrameNeighbours, WindowEvidence
+from ._evidence import FrameNeighbours, MapEvidence, WindowEvidence
 from ._frontend import CausalFrontEnd, forward_fill_lost, single_threaded
 from ._recognizer import check_int, checked_frame, checked_frames
 from ._segmenter import LabelSegmenter, runs
@@ -30,7 +30,7 @@ from ._streams import make_action_stream
 __all__ = ["StreamRecognizer", "make_stream_front_end"]
 
 DECODERS = ("hsmm", "hmm", "change")
-HEADS = ("window", "neighbours")
+HEADS = ("map", "window", "neighbours")
 
 # Calls with at most this many frames run numba kernels single-threaded.
 _FEW_FRAMES = 32
@@ -38,11 +38,29 @@ _FEW_FRAMES = 32
 # features searched among 15,000 training frames cost 1-2 ms a frame, 80 components half
 # of it, for nearly the same segmentation (docs/online.md).
 _SEARCH_COMPONENTS = 80
+# Pseudo-frames added to every unit of every class's distribution (the map head), as in
+# MapLikelihoodClassifier's default: a unit a class never visited does not rule it out.
+_UNIT_PSEUDO_FRAMES = 1e-3
 # Training streams are cut into streams of about this many actions.
 _ACTIONS_PER_STREAM = 20
 # The head is fitted on every n-th frame of the training streams: neighbouring frames'
 # windows nearly coincide, and a third of them fit as well in a third of the time.
 _FRAME_STRIDE = 3
+
+
+def _up_to_first_map(pipeline):
+    """The steps of an action pipeline up to its first map (named ``first``), activity out."""
+    names = [name for name, _ in pipeline.steps]
+    if "first" not in names:
+        raise ValueError(
+            f"head='map' needs a pipeline with a first map named 'first' (steps: {names}), "
+            "e.g. make_action_pipeline() or make_action_pipeline(first='growing_grid')."
+        )
+    front = pipeline[: names.index("first") + 1]
+    if getattr(front.steps[-1][1], "output", "activation") != "activation":
+        front = copy.deepcopy(front)
+        front.steps[-1][1].set_params(output="activation")
+    return front
 
 
 def make_stream_front_end(
@@ -300,18 +318,28 @@ class StreamRecognizer(BaseEstimator):
     # -- training ------------------------------------------------------------
 
     def fit(self, X, y, groups=None):
-        """Train the front end (unless given), the head and the decoder on sequences.
+        """Train the front end (unless given), the head and the decoder.
+
+        The training data can be actions cut out of recordings (each joined
+        to the others by generated transitions, ``make_action_stream(
+        idle="realistic")``), whole annotated recordings (their real gaps
+        are the background and the transitions), or both.
 
         Parameters
         ----------
         X : list of array-like of shape (T_i, n_joints, 3)
-            Training action sequences (training subjects only).
-        y : array-like of shape (n_sequences,)
-            Their labels (none equal to ``unknown_label``).
+            Training action sequences and/or recordings (training subjects
+            only).
+        y : array-like of length n_sequences
+            For each element of ``X``: the label of a cut-out action (none
+            equal to ``unknown_label``); or, for a recording, the label of
+            every frame (an array of ``T_i`` labels, ``unknown_label`` for no
+            action) or the list of its actions ``(start, end, label)`` (both
+            frames included, counted from 0; an empty list: no action).
         groups : array-like of shape (n_sequences,), default=None
-            Subject of every sequence: each training stream then holds one
-            subject's actions, as a recording does. None: streams of about
-            20 random sequences.
+            Subject of every element: the cut-out actions of a subject are
+            joined into its own training streams, as a recording would hold
+            them. None: streams of about 20 random actions.
 
         Returns
         -------
@@ -320,51 +348,146 @@ class StreamRecognizer(BaseEstimator):
         self._check_params()
         X = [checked_frames(s, np.shape(s)[1:], 0, f"of sequence {i}", min_frames=1)
              for i, s in enumerate(X)]  # fmt: skip
-        y = column_or_1d(y, warn=True)
+        actions, action_labels, recordings = self._training_data(X, y)
+        rng = check_random_state(self.random_state)
+        cut_X, cut_y = self._all_actions(X, actions, action_labels, recordings)
+        self.classes_ = np.unique(cut_y)
+        self.pipeline_, self.front_end_ = self._fitted_front_end(cut_X, cut_y, rng)
+        streams = [*recordings, *self._training_streams(X, actions, action_labels, groups, rng)]
+        codes = [self._codes(stream.labels) for stream in streams]
+        self._front = CausalFrontEnd(self.front_end_, self.context, classifier=False)
+        if self.head == "map":
+            self.head_ = self._fitted_map_head(streams, codes)
+        else:
+            self.head_ = self._fitted_head(streams, codes)
+        self._fit_decoder(codes)
+        return self.reset()
+
+    def _training_data(self, X, y):
+        """Indices and labels of the cut-out actions, and the recordings as streams."""
         if len(y) != len(X):
             raise ValueError(f"X has {len(X)} sequences but y has {len(y)} labels.")
-        if np.any(y == self.unknown_label):
-            raise ValueError(
-                f"A training label equals unknown_label={self.unknown_label!r}, which the "
-                "recognizer keeps for the background."
-            )
-        rng = check_random_state(self.random_state)
-        if self.pipeline is None:
+        actions, labels, recordings = [], [], []
+        for i, (frames, target) in enumerate(zip(X, y)):
+            if np.ndim(target) == 0:
+                if target == self.unknown_label:
+                    raise ValueError(
+                        f"The label of sequence {i} equals unknown_label={self.unknown_label!r}, "
+                        "which the recognizer keeps for the background; give a recording's "
+                        "labels as an array of one label a frame."
+                    )
+                actions.append(i)
+                labels.append(target)
+            else:
+                recordings.append(
+                    Bunch(frames=frames, labels=self._frame_labels(frames, target, i))
+                )
+        return np.array(actions, dtype=np.int64), np.array(labels), recordings
+
+    def _frame_labels(self, frames, target, index):
+        """Every frame's label of a recording, from its labels or its segment list."""
+        target = np.asarray(target, dtype=object)
+        if target.ndim == 1 and len(target) == len(frames):
+            return np.array(target.tolist())
+        if target.size == 0 or (target.ndim == 2 and target.shape[1] >= 3):
+            labels = np.full(len(frames), self.unknown_label, dtype=object)
+            for start, end, label, *_ in target:
+                if not 0 <= start <= end < len(frames):
+                    raise ValueError(
+                        f"Recording {index}: segment ({start}, {end}, {label!r}) is not within "
+                        f"its {len(frames)} frames (frames are counted from 0, ends included)."
+                    )
+                labels[start : end + 1] = label
+            return np.array(labels.tolist())
+        raise ValueError(
+            f"y[{index}] must be a label (a cut-out action), {len(frames)} labels (one per frame "
+            f"of the recording) or a list of (start, end, label); got shape {target.shape}."
+        )
+
+    def _all_actions(self, X, actions, action_labels, recordings):
+        """Every labelled action: the cut-out ones and those cut out of the recordings."""
+        cut_X, cut_y = [X[i] for i in actions], list(action_labels)
+        for recording in recordings:
+            starts, lengths, labels = runs(recording.labels)
+            for start, length, label in zip(starts, lengths, labels):
+                if label != self.unknown_label:
+                    cut_X.append(recording.frames[start : start + length])
+                    cut_y.append(label)
+        if not cut_X:
+            raise ValueError("The training data holds no action: every frame is background.")
+        return cut_X, np.array(cut_y)
+
+    def _fitted_front_end(self, X, y, rng):
+        """The fitted pipeline and the part of it the stream runs (up to its first map)."""
+        if self.pipeline is not None:
+            check_is_fitted(self.pipeline.steps[-1][1])
+            pipeline = self.pipeline
+        elif self.head == "map":
+            pipeline = make_action_pipeline(layout=self.layout, random_state=rng.randint(2**31 - 1))
+            pipeline.fit(X, y)
+        else:
             kind = "moving_pose" if self.head == "neighbours" else "map"
             front_end = make_stream_front_end(
                 kind, layout=self.layout, random_state=rng.randint(2**31 - 1)
             )
-            self.pipeline_ = front_end.fit(X)
-        else:
-            check_is_fitted(self.pipeline.steps[-1][1])
-            self.pipeline_ = self.pipeline
-        self.classes_ = np.unique(y)
-        streams = self._training_streams(X, y, groups, rng)
-        codes = [self._codes(stream.labels) for stream in streams]
-        self._front = CausalFrontEnd(self.pipeline_, self.context, classifier=False)
+            pipeline = front_end.fit(X)
+        if self.head != "map":
+            return pipeline, pipeline
+        return pipeline, _up_to_first_map(pipeline)
+
+    def _fitted_head(self, streams, codes):
+        """The window or neighbours head, on every third frame of all training streams."""
         if self.head == "neighbours":
-            self.head_ = FrameNeighbours(self.n_neighbors, _SEARCH_COMPONENTS)
+            head = FrameNeighbours(self.n_neighbors, _SEARCH_COMPONENTS)
         else:
-            self.head_ = WindowEvidence(self.scales, self.points, self.C)
+            head = WindowEvidence(self.scales, self.points, self.C)
         outputs, stream_of, observed = self._front.frame_outputs([s.frames for s in streams])
         rows = np.arange(0, len(outputs), _FRAME_STRIDE)
-        features = self.head_.features(outputs, np.searchsorted(stream_of, stream_of)[rows], rows)
-        self.head_.fit(features, np.concatenate(codes)[observed][rows])
-        self._fit_decoder(codes)
-        return self.reset()
+        features = head.features(outputs, np.searchsorted(stream_of, stream_of)[rows], rows)
+        return head.fit(features, np.concatenate(codes)[observed][rows])
 
-    def _training_streams(self, X, y, groups, rng):
+    def _fitted_map_head(self, streams, codes):
+        """The map head: the classes' unit distributions, then its posterior, stream by stream.
+
+        One stream's map activity at a time (frames x units would not fit in
+        memory for all training streams), computed twice: for the unit
+        distributions, then for the window features they give.
+        """
+        head = MapEvidence(self.scales, _UNIT_PSEUDO_FRAMES, self.C)
+        n_codes = len(self.classes_) + 1
+
+        def activity(stream, stream_codes):
+            outputs, _, observed = self._front.frame_outputs([stream.frames])
+            return outputs, stream_codes[observed]
+
+        head.fit_units(sum(
+            MapEvidence.unit_counts(*activity(s, c), n_codes) for s, c in zip(streams, codes)
+        ))  # fmt: skip
+        features, labels = [], []
+        for stream, stream_codes in zip(streams, codes):
+            outputs, observed_codes = activity(stream, stream_codes)
+            rows = np.arange(0, len(outputs), _FRAME_STRIDE)
+            values = head.frame_values(outputs)
+            features.append(head.features(values, np.zeros(len(rows), dtype=np.int64), rows))
+            labels.append(observed_codes[rows])
+        return head.fit(np.concatenate(features), np.concatenate(labels))
+
+    def _training_streams(self, X, actions, labels, groups, rng):
+        """Generated streams of the cut-out actions (none if there are none)."""
+        if not len(actions):
+            return []
         if groups is None:
             groups = rng.permutation(len(X)) // _ACTIONS_PER_STREAM
         groups = column_or_1d(groups)
         if len(groups) != len(X):
             raise ValueError(f"X has {len(X)} sequences but groups has {len(groups)}.")
+        groups = groups[actions]
         streams = []
         for _ in range(self.n_passes):
             for group in np.unique(groups):
                 mine = np.flatnonzero(groups == group)
                 streams.append(make_action_stream(
-                    [X[i] for i in mine], y[mine], idle="realistic",
+                    [X[actions[i]] for i in mine], labels[mine], idle="realistic",
                     background=self.unknown_label, frame_rate=self.frame_rate,
                     random_state=rng.randint(2**31 - 1),
                 ))  # fmt: skip
@@ -372,25 +495,49 @@ class StreamRecognizer(BaseEstimator):
 
     def _codes(self, labels):
         """Class codes of labels: the actions' indices, ``n_classes`` for the background."""
-        codes = np.searchsorted(self.classes_, labels)
-        codes[labels == self.unknown_label] = len(self.classes_)
+        background = labels == self.unknown_label
+        codes = np.searchsorted(self.classes_, np.where(background, self.classes_[0], labels))
+        codes[background] = len(self.classes_)
         return codes
 
     def _fit_decoder(self, codes):
-        """Durations, transitions and start of every class from the training streams."""
-        n = len(self.classes_) + 1
-        durations = [[] for _ in range(n)]
-        switches, starts = np.ones((n, n)), np.ones(n)  # add-one: unseen stays possible
+        """Durations of every class, and transitions that do not learn any order of actions.
+
+        Durations are those of the training streams' runs. Of the transitions
+        only what holds for any order is learnt: how often an action is
+        followed by "no action" rather than straight by another action, and
+        how often each class starts a stream or follows a gap (its share of
+        the actions). The next action after an action is any other, equally
+        likely, so a scripted order of the training recordings is not learnt.
+        """
+        n_actions = len(self.classes_)
+        background = n_actions
+        durations = [[] for _ in range(n_actions + 1)]
+        to_gap, to_action = 1.0, 1.0  # add-one: both stay possible
+        frequency, first_gap = np.ones(n_actions), np.ones(2)
         for stream in codes:
             _, lengths, classes = runs(stream)
             for code, length in zip(classes, lengths):
                 durations[code].append(length)
-            np.add.at(switches, (classes[:-1], classes[1:]), 1)
-            starts[classes[0]] += 1
+            ends = classes[:-1] != background
+            to_gap += np.count_nonzero(classes[1:][ends] == background)
+            to_action += np.count_nonzero(classes[1:][ends] != background)
+            np.add.at(frequency, classes[classes != background], 1)
+            first_gap[int(classes[0] == background)] += 1
+        share = frequency / frequency.sum()
+        switch = np.zeros((n_actions + 1, n_actions + 1))
+        gap = to_gap / (to_gap + to_action)
+        switch[:n_actions, background] = gap
+        switch[:n_actions, :n_actions] = (1 - gap) / max(n_actions - 1, 1)
+        np.fill_diagonal(switch, 0.0)
+        switch[background, :n_actions] = share
+        if n_actions == 1:
+            switch[0, background] = 1.0
         self.shortest_duration_ = np.array([np.percentile(d, 10) if d else 1 for d in durations])
         self.mean_duration_ = np.array([np.mean(d) if d else 1 for d in durations])
-        self.switch_ = switches / switches.sum(axis=1, keepdims=True)
-        self.start_ = starts / starts.sum()
+        self.switch_ = switch
+        start_gap = first_gap[1] / first_gap.sum()
+        self.start_ = np.append((1 - start_gap) * share, start_gap)
 
     def _durations(self):
         """Minimum durations and stay probabilities of the decoder's classes."""
@@ -479,7 +626,8 @@ class StreamRecognizer(BaseEstimator):
         The result, and the state after it, are those of :meth:`update` on
         every frame in turn.
         """
-        return self._labels[self._consume(frames)]
+        shown = self._consume(frames)  # NotFittedError before any fitted attribute is read
+        return self._labels[shown]
 
     def _frame_shape(self):
         # A stream's state exists once fit (or load) has reset it; sklearn's fitted check,
@@ -527,7 +675,9 @@ class StreamRecognizer(BaseEstimator):
         if self._history is not None:
             prepared = np.concatenate([self._history, prepared])
         at = np.arange(len(prepared) - observed.sum(), len(prepared))
-        outputs = self._front.map_outputs(prepared, self._front.window_starts(0, at), at)
+        outputs = self.head_.frame_values(
+            self._front.map_outputs(prepared, self._front.window_starts(0, at), at)
+        )
         if self._outputs is not None:
             outputs = np.concatenate([self._outputs, outputs])
         # The kept outputs start at the stream's first one until lookback have arrived,
@@ -552,7 +702,7 @@ class StreamRecognizer(BaseEstimator):
     def __setstate__(self, state):
         super().__setstate__(state)
         if "head_" in state:
-            self._front = CausalFrontEnd(self.pipeline_, self.context, classifier=False)
+            self._front = CausalFrontEnd(self.front_end_, self.context, classifier=False)
             self.reset()
 
     def fresh(self):
