@@ -198,6 +198,7 @@ COCO_17 = SkeletonLayout(
     n_dims=2,
 )
 # fmt: on
+"""COCO's 17 image keypoints (2-D), as MMPose, YOLO-pose and most 2-D estimators give them."""
 
 # fmt: off
 MEDIAPIPE_POSE = SkeletonLayout(
@@ -228,9 +229,10 @@ MEDIAPIPE_POSE = SkeletonLayout(
     n_dims=3,
 )
 # fmt: on
+"""MediaPipe Pose's 33 landmarks as its metric 3-D world landmarks."""
 
-# The same landmarks in the image (x, y), as MediaPipe's normalised landmarks give them.
 MEDIAPIPE_POSE_2D = replace(MEDIAPIPE_POSE, name="mediapipe_pose_2d", n_dims=2)
+"""MediaPipe Pose's 33 landmarks in the image (x, y), as its normalised landmarks give them."""
 
 # fmt: off
 BODY_25 = SkeletonLayout(
@@ -257,6 +259,7 @@ BODY_25 = SkeletonLayout(
     n_dims=2,
 )
 # fmt: on
+"""OpenPose's 25 BODY_25 keypoints in the image (2-D)."""
 
 # fmt: off
 H36M_17 = SkeletonLayout(
@@ -276,6 +279,7 @@ H36M_17 = SkeletonLayout(
     n_dims=3,
 )
 # fmt: on
+"""The 17 joints of Human3.6M in 3-D, as 3-D lifting models output them."""
 
 register_layout(MSR_ACTION3D, aliases=("msr", "msr-action3d"))
 register_layout(KINECT_V1, aliases=("kinect", "utkinect"))
