@@ -14,6 +14,7 @@ from sksom.maps._kernels import (
     train_online_epoch,
 )
 from sksom.utils import pad_sequences
+from sksom.utils._testing import gamma
 
 
 @pytest.fixture(scope="module")
@@ -495,7 +496,16 @@ def test_inputs_are_not_modified(skeletons):
 
 def test_float32_input_gives_the_float64_result(square):
     som = SOMTransformer(4, 4, n_epochs=2, random_state=0).fit(square)
-    assert_allclose(som.transform(square.astype(np.float32)), som.transform(square), rtol=1e-5)
+    # The cast moves a frame by at most u |x| (u: float32's unit roundoff), hence every
+    # distance (1-Lipschitz in x) and the winner's; the expanded product's float64
+    # rounding, under the square root near a unit, adds sqrt(2 γ_3) (|x| + |w|) to each.
+    # The activity exp(-c (s - s_min) / scale) moves by 2 c shift / scale, relatively.
+    x_norm = np.linalg.norm(square, axis=1).max()
+    w_norm = np.linalg.norm(som.weights_, axis=1).max()
+    shift = np.finfo(np.float32).eps / 2 * x_norm + np.sqrt(2 * gamma(3, "f8")) * (x_norm + w_norm)
+    rtol = 2 * shift * som.activation_contrast / som._activation_scale()
+    assert rtol < 1e-5  # the bound is tight enough to test something
+    assert_allclose(som.transform(square.astype(np.float32)), som.transform(square), rtol=rtol)
 
 
 def test_prototype_output_is_the_winners_weight_vector():
