@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from numpy.testing import assert_allclose, assert_array_equal
+from numpy.testing import assert_allclose
 from sklearn.pipeline import Pipeline
 
 from sksom.datasets import make_skeleton_actions
@@ -29,6 +29,16 @@ def _pair(variant, chunk_frames):
     return chunked, plain
 
 
+def _assert_same_labels(labels, expected, proba):
+    """Labels equal wherever the top two of ``proba`` differ by more than twice the float64
+    tolerance (rtol 1e-9, atol 1e-12) at which the probabilities are compared."""
+    top_two = np.sort(proba, axis=1)[:, -2:]
+    assert_equal_where_decided(
+        labels, expected,
+        margin=top_two[:, 1] - top_two[:, 0], bound=2e-9 * top_two[:, 1] + 2e-12,
+    )  # fmt: skip
+
+
 # "ordered" in one chunk: its second map's training turns the rounding of BLAS on
 # other blocks of frames into other winner decisions, hence another (equally good) map.
 @pytest.mark.parametrize(("variant", "chunk_frames"), [("pyramid", 150), ("ordered", 10**6)])
@@ -46,8 +56,7 @@ def test_chunked_fit_and_predict_equal_the_plain_pipeline(data, variant, chunk_f
     )
     # BLAS rounds a block of frames differently from the whole: equal to rounding.
     assert_allclose(chunked.predict_proba(X), plain.predict_proba(X), rtol=1e-9, atol=1e-12)
-    assert_array_equal(chunked.predict(X), plain.predict(X))
-    assert chunked.score(X, y) == pytest.approx(plain.score(X, y))
+    _assert_same_labels(chunked.predict(X), plain.predict(X), plain.predict_proba(X))
 
 
 @pytest.mark.parametrize("chunk_frames", [1, 97, 10**6])  # 1 frame: a sequence a chunk
@@ -69,8 +78,7 @@ def test_streamed_likelihood_labelling_equals_the_plain_pipeline(data, chunk_fra
     )
     assert_allclose(chunked.decision_function(X), plain.decision_function(X), rtol=1e-9)
     assert_allclose(chunked.predict_proba(X), plain.predict_proba(X), rtol=1e-9, atol=1e-12)
-    assert_array_equal(chunked.predict(X), plain.predict(X))
-    assert chunked.score(X, y) == plain.score(X, y)
+    _assert_same_labels(chunked.predict(X), plain.predict(X), plain.predict_proba(X))
 
 
 def test_streamed_likelihood_never_holds_the_activity_of_a_chunk(data, monkeypatch):
@@ -158,14 +166,9 @@ def test_padded_input_and_no_input_modified(data, dtype):
         # near a unit, is not bounded tightly enough to compare answers; the float64 map is.
         return
     # Chunks of padded input hold other sequences than those of a list (T_max frames each):
-    # BLAS rounds other blocks, in float64 (the module's float64 tolerance), and a label may
-    # differ only where the two best probabilities are within twice that tolerance.
+    # BLAS rounds other blocks, in float64 (the module's float64 tolerance).
     assert_allclose(from_padded, from_list, rtol=1e-9, atol=1e-12)
-    top_two = np.sort(from_list, axis=1)[:, -2:]
-    assert_equal_where_decided(
-        model.classes_[from_padded.argmax(axis=1)], model.predict(X),
-        margin=top_two[:, 1] - top_two[:, 0], bound=2e-9 * top_two[:, 1] + 2e-12,
-    )  # fmt: skip
+    _assert_same_labels(model.predict(padded), model.predict(X), from_list)
 
 
 def test_chunk_frames_is_validated(data):
