@@ -13,7 +13,7 @@ import importlib
 import json
 import os
 import re
-import tempfile
+import secrets
 import zipfile
 from pathlib import Path
 
@@ -89,8 +89,7 @@ def save(model, path):
         "model": type(model).__name__,
         "layouts": _layout_names(model),
     }
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(handle)
+    temporary = _new_temporary(path)
     try:
         sio.dump(model, temporary)
         with zipfile.ZipFile(temporary, "a") as archive:
@@ -100,6 +99,17 @@ def save(model, path):
         os.unlink(temporary)
         raise
     return path
+
+
+def _new_temporary(path):
+    """A new empty file beside ``path``, to be renamed to it once written whole.
+
+    Created with mode 0o666 less the umask, as any file the user writes (not
+    ``mkstemp``'s 0o600: a lab shares its model files).
+    """
+    temporary = path.parent / f".{path.name}.{secrets.token_hex(8)}.tmp"  # O_EXCL: never shared
+    os.close(os.open(temporary, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
+    return temporary
 
 
 def model_info(path):

@@ -113,3 +113,13 @@ def test_data_summarises_the_real_dataset(capsys):
     assert main(["data", "--data", "msr_action3d"]) == 0
     out = capsys.readouterr().out
     assert "566 sequences" in out and "skipped a13_s09_e02" in out
+
+
+def test_subset_names_in_any_case_and_the_data_folder_fix(tmp_path, monkeypatch, capsys):
+    assert main(["data", "--n-subjects", "1", "--subset", "as1"]) == 0
+    assert "8 actions" in capsys.readouterr().out
+    (tmp_path / "msr_action3d").mkdir()
+    monkeypatch.setenv("SKSOM_DATA", str(tmp_path / "msr_action3d"))
+    assert main(["data", "--data", "msr_action3d"]) == 2
+    err = capsys.readouterr().err
+    assert "is the msr_action3d/ folder itself" in err and f"SKSOM_DATA={tmp_path}" in err

@@ -2,7 +2,9 @@
 
 import datetime
 import json
+import os
 import pickle
+import stat
 import zipfile
 
 import numpy as np
@@ -233,3 +235,17 @@ def test_saving_leaves_no_temporary_file(tmp_path):
 )
 def test_only_classes_defined_in_sksom_are_trusted(type_path, trusted):
     assert _is_sksom_class(type_path) is trusted
+
+
+@pytest.mark.parametrize("umask", [0o022, 0o002, 0o077])
+def test_model_files_get_the_permissions_of_any_file_the_user_writes(tmp_path, umask):
+    model = sksom.SOMTransformer(2, 2, n_epochs=1, random_state=0).fit(np.eye(3))
+    previous = os.umask(umask)
+    try:
+        path = sksom.save(model, tmp_path / "model.skops")
+        (tmp_path / "plain.txt").write_text("any file")
+    finally:
+        os.umask(previous)
+    mode = stat.S_IMODE(path.stat().st_mode)
+    assert mode == 0o666 & ~umask == stat.S_IMODE((tmp_path / "plain.txt").stat().st_mode)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["model.skops", "plain.txt"]

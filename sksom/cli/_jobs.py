@@ -181,7 +181,9 @@ def tune(data, title, cv, *, model, n_trials, timeout, storage, study_name, seed
     held-out test sequences play no part in choosing the parameters; the
     refitted best model is then scored on them once.
     """
-    from ..model_selection import OptunaSearchCV  # optuna is the optional tune extra
+    # optuna is the optional tune extra
+    from ..model_selection import OptunaSearchCV
+    from ..model_selection._tuning import format_params
 
     estimator = (
         make_action_pipeline(random_state=seed) if model == "hierarchy" else make_svm_baseline()
@@ -201,6 +203,5 @@ def tune(data, title, cv, *, model, n_trials, timeout, storage, study_name, seed
     echo(f"best inner-CV score {search.best_score_:.4f} after {search.n_trials_} completed trials "
          f"({time.perf_counter() - start:.0f} s); study {search.study_.study_name!r}")  # fmt: skip
     echo(f"held-out test score of the refitted best model: {test_score:.4f}")
-    for name, value in sorted(search.best_params_.items()):
-        echo(f"  {name} = {value!r}")
+    echo("best parameters:\n  " + format_params(search.best_params_, sep="\n  "))
     return search, test_score

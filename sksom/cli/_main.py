@@ -7,6 +7,7 @@ from pathlib import Path
 
 from .. import __version__
 from ..datasets import ACTION_SUBSETS, summarize_dataset
+from ..datasets._msr import subset_name
 from ..skeleton import available_layouts, get_layout
 from ._args import (
     OUTPUT_ROOT,
@@ -117,13 +118,22 @@ def _cmd_layouts(args):
     return 0
 
 
+def _subset(text):
+    """An action subset's name in any case: ``as1`` is ``AS1``."""
+    try:
+        return subset_name(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
 def _add_data_options(parser, *, protocol=True):
     parser.add_argument("--data", choices=["generated", "msr_action3d"], default="generated",
                         help="data set (default: generated; msr_action3d reads $SKSOM_DATA)")  # fmt: skip
     parser.add_argument("--path", type=existing_dir, default=None,
                         help="folder of the MSR *_skeleton3D.txt files (default: $SKSOM_DATA/msr_action3d)")  # fmt: skip
-    parser.add_argument("--subset", choices=sorted(ACTION_SUBSETS), default=None,
-                        help="action subset: AS1-AS3 (cross-subject literature), set1/set2 (thesis)")  # fmt: skip
+    parser.add_argument("--subset", type=_subset, default=None, metavar="{" + ",".join(ACTION_SUBSETS) + "}",
+                        help="action subset, in any case: AS1-AS3 (cross-subject literature), "
+                             "set1/set2 (thesis), all")  # fmt: skip
     parser.add_argument("--cvpr12", action="store_true",
                         help="MSR-Action3D: only the 557 sequences of files_used_in_cvpr12_paper.txt, "
                              "the list most papers report on")  # fmt: skip

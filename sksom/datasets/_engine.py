@@ -17,7 +17,7 @@ from sklearn.utils._param_validation import Interval
 from ..utils import offsets_from_lengths
 from ._actions import ACTIONS, activity
 from ._body import CHANNELS, LAYOUT, LEFT_COUNTERPART, forward_kinematics, sample_bone_lengths
-from ._msr import ACTION_SUBSETS
+from ._msr import ACTION_SUBSETS, subset_name
 
 MIN_FRAMES = 5
 # The parameters every generator built on this engine takes, as validate_params checks them.
@@ -70,12 +70,7 @@ def resolve_actions(actions):
     if actions is None:
         return np.array(sorted(ACTIONS))
     if isinstance(actions, str):
-        if actions not in ACTION_SUBSETS:
-            raise ValueError(
-                f"Unknown action subset {actions!r}; known subsets: "
-                f"{', '.join(ACTION_SUBSETS)}. Give a list for single actions."
-            )
-        return np.array(sorted(ACTION_SUBSETS[actions]))
+        return np.array(sorted(ACTION_SUBSETS[subset_name(actions)]))
     by_name = {a.name: number for number, a in ACTIONS.items()}
     numbers = []
     for action in actions:

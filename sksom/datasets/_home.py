@@ -14,6 +14,8 @@ def dataset_folder(path, subfolder, title):
                 f"SKSOM_DATA to the folder that contains {subfolder}/, or pass path=."
             )
         path = Path(root) / subfolder
+        if not path.is_dir():
+            raise FileNotFoundError(_not_in_root(Path(root), subfolder, title))
     folder = Path(path)
     if folder.is_file():
         raise NotADirectoryError(
@@ -22,3 +24,17 @@ def dataset_folder(path, subfolder, title):
     if not folder.is_dir():
         raise FileNotFoundError(f"{title} folder {folder} does not exist.")
     return folder
+
+
+def _not_in_root(root, subfolder, title):
+    """Why ``$SKSOM_DATA/<subfolder>`` is missing, and the fix."""
+    if root.is_dir() and root.name == subfolder:
+        return (
+            f"SKSOM_DATA={root} is the {subfolder}/ folder itself; set SKSOM_DATA to the "
+            f"folder that contains it: SKSOM_DATA={root.parent}"
+        )
+    return (
+        f"{title} folder {root / subfolder} does not exist: SKSOM_DATA={root} must be the "
+        f"folder that contains {subfolder}/ (or give the {title} folder itself as path=, or "
+        "--path on the command line)."
+    )

@@ -51,6 +51,18 @@ ACTION_SUBSETS = {
 """Named action subsets: ``AS1``-``AS3`` of the cross-subject literature, the
 thesis's ``set1`` (one-arm actions) and ``set2``, and ``all`` 20 actions."""
 
+
+def subset_name(name):
+    """The name of :data:`ACTION_SUBSETS` that ``name`` spells in any case (``"as1"``: ``"AS1"``)."""
+    known = {key.casefold(): key for key in ACTION_SUBSETS}
+    if not isinstance(name, str) or name.casefold() not in known:
+        raise ValueError(
+            f"Unknown action subset {name!r}; known subsets: {', '.join(ACTION_SUBSETS)} "
+            "(in any case). Give a list of action numbers for single actions."
+        )
+    return known[name.casefold()]
+
+
 N_SUBJECTS = 10
 N_EXECUTIONS = 3
 FRAME_RATE = 15.0
@@ -63,7 +75,7 @@ _LOST_TRACKING_POLICIES = ("drop", "keep", "error")
     {
         "path": [str, os.PathLike, None],
         "actions": ["array-like", Integral, None],
-        "subset": [StrOptions(set(ACTION_SUBSETS)), None],
+        "subset": [str, None],
         "subjects": ["array-like", Integral, None],
         "lost_tracking": [StrOptions(set(_LOST_TRACKING_POLICIES))],
         "cvpr12": ["boolean"],
@@ -112,7 +124,7 @@ def load_msr_action3d(
         Action numbers (1-20) to load; all by default. Exclusive with
         ``subset``.
     subset : {"AS1", "AS2", "AS3", "set1", "set2", "all"}, default=None
-        A named action subset from :data:`ACTION_SUBSETS`.
+        A named action subset from :data:`ACTION_SUBSETS`, in any case.
     subjects : array-like of int, default=None
         Subject numbers (1-10) to load; all by default.
     lost_tracking : {"drop", "keep", "error"}, default="drop"
@@ -153,8 +165,8 @@ def load_msr_action3d(
     >>> data.skipped  # doctest: +SKIP
     [('a13_s09_e02', 'all 38 frames are all-zero (tracking lost)')]
     """
-    folder = dataset_folder(path, "msr_action3d", "MSR-Action3D")
     wanted_actions = _selected_actions(actions, subset)
+    folder = dataset_folder(path, "msr_action3d", "MSR-Action3D")
     wanted_subjects = _checked_numbers(subjects, "subjects", N_SUBJECTS)
     files = _list_files(folder)
     if cvpr12:
@@ -182,7 +194,7 @@ def _selected_actions(actions, subset):
     if actions is not None and subset is not None:
         raise ValueError("Give either actions or subset, not both.")
     if subset is not None:
-        return frozenset(ACTION_SUBSETS[subset])
+        return frozenset(ACTION_SUBSETS[subset_name(subset)])
     return _checked_numbers(actions, "actions", len(MSR_ACTION_NAMES))
 
 

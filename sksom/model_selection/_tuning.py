@@ -33,6 +33,27 @@ def _fit_and_score(estimator, X, y, train, test, scorer, fit_params):
     return scorer(estimator, X_test, y_test), fit_time
 
 
+def _outcome(trial, n_folds):
+    """A finished trial in words: its score over its folds, or after how many it stopped."""
+    state = trial.state.name.lower()
+    if trial.state == optuna.trial.TrialState.COMPLETE:
+        return f"score {trial.value:.4f} over {n_folds} folds"
+    if trial.state == optuna.trial.TrialState.PRUNED:
+        return f"pruned after {len(trial.intermediate_values)} of {n_folds} folds"
+    return state
+
+
+def format_params(params, sep=", "):
+    """Parameters as ``name=value`` pairs, numbers rounded to 4 significant digits."""
+    return sep.join(f"{name}={_rounded(value)}" for name, value in sorted(params.items()))
+
+
+def _rounded(value):
+    if isinstance(value, Real) and not isinstance(value, (bool, Integral)):
+        return f"{value:.4g}"
+    return repr(value)
+
+
 def _best_estimator_available(search):
     return search.refit and hasattr(search, "best_estimator_")
 
@@ -318,15 +339,14 @@ class OptunaSearchCV(MetaEstimatorMixin, BaseEstimator):
         def report(study, trial):
             nonlocal finished
             finished += 1
-            state = trial.state.name.lower()
             completed = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
             best = f"{study.best_value:.4f}" if completed else "none yet"
-            value = "" if trial.value is None else f" score {trial.value:.4f}"
             elapsed = time.perf_counter() - start
             left = elapsed / finished * (self.n_trials - finished)
-            print(f"trial {finished} of {self.n_trials} (#{trial.number}, {n_folds} folds): "
-                  f"{state}{value}, best so far {best}; {elapsed:.0f} s, about {left:.0f} s "
-                  f"left {trial.user_attrs.get('params')}", flush=True)  # fmt: skip
+            print(f"trial {finished} of {self.n_trials} (#{trial.number}): "
+                  f"{_outcome(trial, n_folds)}, best so far {best}; {elapsed:.0f} s, about "
+                  f"{left:.0f} s left; {format_params(trial.user_attrs.get('params', {}))}",
+                  flush=True)  # fmt: skip
 
         return report
 

@@ -1,3 +1,4 @@
+import re
 import subprocess
 import sys
 import textwrap
@@ -219,4 +220,26 @@ def test_verbose_search_shows_trial_n_of_n_and_the_best_so_far(capsys):
     _probe_search(None, 2, verbose=1).fit(X, y, groups=subjects)
     out = capsys.readouterr().out
     assert "trial 1 of 2" in out and "trial 2 of 2" in out and "best so far" in out
-    assert "fold 2 of 2 done" in out
+    assert "fold 2 of 2 done" in out and "score " in out and "over 2 folds" in out
+    # Numbers rounded to what matters: no float printed with more than 4 significant digits.
+    assert not re.search(r"\d\.\d{5,}", out), out
+
+
+def test_verbose_search_says_after_how_many_folds_a_trial_was_pruned(capsys):
+    X, y, subjects = _probe_data()
+    OptunaSearchCV(
+        QualityProbe(), {"quality": Categorical((0.1, 0.9))}, n_trials=12, cv=GroupKFold(5),
+        storage=None, pruner=optuna.pruners.MedianPruner(n_startup_trials=2), random_state=0,
+        verbose=1,
+    ).fit(X, y, groups=subjects)  # fmt: skip
+    out = capsys.readouterr().out
+    pruned = [int(n) for n in re.findall(r"pruned after (\d) of 5 folds", out)]
+    assert pruned and all(1 <= n < 5 for n in pruned)
+    assert "pruned" not in out.replace("pruned after", "")  # every pruned trial says when
+
+
+def test_parameters_are_printed_rounded():
+    from sksom.model_selection._tuning import format_params
+
+    text = format_params({"C": 12.345678901, "gamma": 0.000123456789, "kind": "rbf", "n": 40})
+    assert text == "C=12.35, gamma=0.0001235, kind='rbf', n=40"
