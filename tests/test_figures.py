@@ -155,7 +155,7 @@ def test_map_figures_are_readable(matplotlib_agg, tmp_path, fitted_hierarchy):
     _check_readable(ax.figure, tmp_path / "trajectory.png")
     labels = sorted(bar.ax.get_ylabel() for bar in _colorbars(ax.figure))
     assert labels == ["U-matrix (mean distance to neighbours)", "frame (time along the path)"]
-    assert "smoothed over 5 frames" in ax.get_title() and ax.get_title().endswith("hammer")
+    assert "smoothed over 5 frames" in ax.get_title() and "hammer" in ax.get_title()
     ax = plot_class_hits(model, data.sequences, data.target, action_names=data.action_names)
     _check_readable(ax.figure, tmp_path / "class_hits.png")
 

@@ -73,8 +73,8 @@ def plot_trajectory(pipeline, sequence, *, step="first", ax=None, title="", smoo
     ax.plot(*points[0], "o", ms=10, mfc="none", mec="tab:green", mew=2, label="start", zorder=4)
     ax.plot(*points[-1], "s", ms=10, mfc="none", mec="tab:blue", mew=2, label="end", zorder=4)
     ax.legend(loc="upper right", fontsize="small")
-    smoothing = f", smoothed over {smooth} frames" if smooth > 1 else ""
-    ax.set_title(f"First map: the path of winners{smoothing}{' — ' + title if title else ''}")
+    smoothing = f"\nsmoothed over {smooth} frames, on the U-matrix" if smooth > 1 else ""
+    ax.set_title(f"First map: the path of winners{' — ' + title if title else ''}{smoothing}")
     ax.set_xlabel("column")
     ax.set_ylabel("row")
     return ax

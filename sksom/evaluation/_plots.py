@@ -163,7 +163,8 @@ def plot_stream_segments(rows, *, frame_rate=15.0, action_names=None, background
 
     runs = {name: _runs(labels) for name, labels in rows.items()}
     classes = sorted({label for r in runs.values() for *_, label in r if label != background})
-    colours = plt.get_cmap("tab20", max(len(classes), 1))
+    # tab10's colours are the most distinct; tab20 pairs them with lighter ones for more.
+    colours = plt.get_cmap("tab10" if len(classes) <= 10 else "tab20")
     colour = {label: colours(k) for k, label in enumerate(classes)}
     ax = _axes(ax, (9, 2.4 + 0.5 * len(rows)))
     for y, row_runs in enumerate(runs.values()):
@@ -180,6 +181,6 @@ def plot_stream_segments(rows, *, frame_rate=15.0, action_names=None, background
     handles = [Patch(color=colour[label], label=name) for label, name
                in zip(classes, _label_names(classes, action_names), strict=True)]  # fmt: skip
     handles.append(Patch(facecolor="white", edgecolor="k", lw=0.3, label="no action"))
-    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.28),
+    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.12 - 0.25 / len(rows)),
               ncol=min(len(handles), 6), fontsize="small", title="action")  # fmt: skip
     return ax
