@@ -1,6 +1,7 @@
 """The ``sksom`` command: every subcommand runs and says what it did."""
 
 import os
+import re
 import subprocess
 import sys
 from contextlib import chdir as _in_folder
@@ -15,6 +16,14 @@ needs_data = pytest.mark.skipif(
     not os.environ.get("SKSOM_DATA"),
     reason="SKSOM_DATA is not set: real MSR-Action3D tests need it",
 )
+
+
+def _in_words(text):
+    """No bare -1 for "no action", no x0/x1 for speeds, no number with over 5 significant digits."""
+    assert not re.search(r"(^|\s)-1\b", text), "a -1 where words belong"
+    assert not re.search(r"\bx[01]\b", text), "a speed as x0/x1"
+    for whole, fraction in re.findall(r"(\d+)\.(\d+)", text):
+        assert len((whole + fraction).lstrip("0")) <= 5, f"{whole}.{fraction} is not rounded"
 
 
 def test_help_explains_the_commands(capsys):
@@ -63,6 +72,7 @@ def test_demo_trains_tests_and_writes_figures(tmp_path, capsys, monkeypatch):
     for name in written:  # every path written is printed
         assert f"  {folder / name}\n" in captured.out
     assert "replaced" not in captured.out
+    _in_words(captured.out + captured.err)
 
 
 def test_commands_write_their_own_folders_and_name_what_they_replace(tmp_path, capsys):
@@ -89,6 +99,7 @@ def test_compare_prints_one_row_per_model(tmp_path, capsys):
     # The progress lines stay aligned, whatever the length of the models' names.
     progress = [line for line in captured.err.splitlines() if line.startswith("split ")]
     assert len(progress) == 5 and len({line.index(" accuracy ") for line in progress}) == 1
+    _in_words(out + captured.err)
 
 
 def test_tune_resumes_its_study(tmp_path, capsys):
@@ -98,6 +109,8 @@ def test_tune_resumes_its_study(tmp_path, capsys):
     assert main(args) == 0
     out = capsys.readouterr().out
     assert "after 2 completed trials" in out and "held-out test score" in out
+    assert "best parameters:" in out
+    _in_words(out)
     assert main(args) == 0
     assert "after 4 completed trials" in capsys.readouterr().out
 

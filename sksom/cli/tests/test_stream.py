@@ -1,4 +1,5 @@
 import argparse
+import re
 from pathlib import Path
 
 import pytest
@@ -32,7 +33,7 @@ def test_stream_command_replays_a_generated_stream(tmp_path, capsys, monkeypatch
     assert "now: " in out and "segment frames " in out
     # Background in words, the true label beside the shown one, no bare -1 or x0.
     assert "no action" in out and "  true: 16 (jogging)" in out
-    assert " -1" not in out and " x0" not in out
+    assert not re.search(r"(^|\s)-1\b", out) and not re.search(r"\bx[01]\b", out)
     assert "CPU seconds per second" in out
     # The figure of the true and recognised segments, in the command's own folder.
     figure = Path("sksom-output", "stream-generated", "stream_segments.png")

@@ -221,8 +221,10 @@ def test_verbose_search_shows_trial_n_of_n_and_the_best_so_far(capsys):
     out = capsys.readouterr().out
     assert "trial 1 of 2" in out and "trial 2 of 2" in out and "best so far" in out
     assert "fold 2 of 2 done" in out and "score " in out and "over 2 folds" in out
-    # Numbers rounded to what matters: no float printed with more than 4 significant digits.
-    assert not re.search(r"\d\.\d{5,}", out), out
+    # The parameters rounded to what matters: 4 significant digits.
+    qualities = re.findall(r"quality=([0-9.e+-]+)", out)
+    digits = [q.split("e")[0].replace(".", "").lstrip("0") for q in qualities]
+    assert qualities and all(len(d) <= 4 for d in digits), out
 
 
 def test_verbose_search_says_after_how_many_folds_a_trial_was_pruned(capsys):
