@@ -527,7 +527,7 @@ class BaseMap(ClassNamePrefixFeaturesOutMixin, PerFrameMixin, BaseSequenceTransf
             degree += np.bincount(pairs[:, side], minlength=self.n_units_)
         return (totals / np.maximum(degree, 1)).reshape(self.grid_shape_)
 
-    def plot_map(self, values=None, *, ax=None, cmap="viridis", colorbar=True):
+    def plot_map(self, values=None, *, ax=None, cmap="viridis", colorbar=True, label=None):
         """Draw one value per unit at the units' grid positions.
 
         Parameters
@@ -540,6 +540,9 @@ class BaseMap(ClassNamePrefixFeaturesOutMixin, PerFrameMixin, BaseSequenceTransf
             Colour map.
         colorbar : bool, default=True
             Whether to add a colour bar.
+        label : str, default=None
+            The colour bar's label; by default it names the U-matrix, or says
+            "value per unit" for other ``values``.
 
         Returns
         -------
@@ -548,7 +551,8 @@ class BaseMap(ClassNamePrefixFeaturesOutMixin, PerFrameMixin, BaseSequenceTransf
         import matplotlib.pyplot as plt
 
         check_is_fitted(self)
-        values = self.umatrix() if values is None else np.asarray(values)
+        umatrix = values is None
+        values = self.umatrix() if umatrix else np.asarray(values)
         if values.size != self.n_units_:
             raise ValueError(
                 f"values has {values.size} entries but the map has {self.n_units_} units "
@@ -569,7 +573,9 @@ class BaseMap(ClassNamePrefixFeaturesOutMixin, PerFrameMixin, BaseSequenceTransf
         ax.set_xlabel("column")
         ax.set_ylabel("row")
         if colorbar:
-            ax.figure.colorbar(drawn, ax=ax)
+            if label is None:
+                label = "U-matrix (mean distance to neighbours)" if umatrix else "value per unit"
+            ax.figure.colorbar(drawn, ax=ax, label=label)
         return ax
 
     def __sklearn_tags__(self):

@@ -374,8 +374,11 @@ def test_plot_map_draws_one_marker_per_unit(fitted, square):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    ax = fitted.plot_map(fitted.hit_counts(square))
+    ax = fitted.plot_map(fitted.hit_counts(square), label="hits")
     assert ax.collections[0].get_offsets().shape == (30, 2)
+    assert ax.collections[0].colorbar.ax.get_ylabel() == "hits"  # every colour bar labelled
+    ax = fitted.plot_map()
+    assert ax.collections[0].colorbar.ax.get_ylabel() == "U-matrix (mean distance to neighbours)"
     with pytest.raises(ValueError, match="values has 3 entries but the map has 30 units"):
         fitted.plot_map(np.ones(3))
     plt.close("all")
