@@ -16,6 +16,10 @@ of the process). The table shows CPU seconds per second of replay (the
 target of issue #27: at most 0.1) and, with ``--peer``, the ratio of the
 peer's to this tree's from the same run.
 
+Pinned to one core (``taskset -c 0``), the BLAS and OpenMP libraries start no
+other threads, and the code before used no more CPU than this tree's; the
+spinning is that of pools with threads on other cores.
+
 The model is trained once by this tree's command on generated data
 (``--save-model``) and replayed by every row; ``--model`` reuses a saved one.
 The stream is generated from an unseen subject's actions (``--actions``,
@@ -101,7 +105,8 @@ def main(argv=None):
     codes = {"this tree": HERE}
     if args.peer:
         codes["peer"] = Path(args.peer).resolve()
-    print(f"\nsksom stream {' '.join(replay[3:])} (model {model.name}), {os.cpu_count()} cores\n")
+    cores = f"{len(os.sched_getaffinity(0))} of {os.cpu_count()} cores"  # taskset pins it
+    print(f"\nsksom stream {' '.join(replay[3:])} (model {model.name}), on {cores}\n")
     print("| code | run | replayed s | wall s | CPU s | CPU s per replayed s |")
     print("|---|---|---|---|---|---|")
     per_second = {code: [] for code in codes}
