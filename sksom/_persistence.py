@@ -4,17 +4,23 @@ A pickle runs arbitrary code when it is loaded, so sksom never reads one
 silently. :func:`save` writes a `skops <https://skops.readthedocs.io>`_ file
 (a zip archive that describes the objects instead of pickling them) plus a
 small ``sksom.json`` member with the sksom version, the file format and the
-skeleton layout the model was fitted for. :func:`load` trusts only sksom's
-own classes besides what skops trusts by default (numpy, scipy and
-scikit-learn types); any other type in the file must be named by the caller.
+skeleton layout the model was fitted for. :func:`load` trusts, besides what
+skops trusts by default (numpy, scipy and scikit-learn types), only the
+classes sksom registers: its public estimators and the few classes they hold.
+A type a file names is compared with those names before anything is imported,
+so a file cannot make the loader import a module; any other type must be named
+by the caller.
 """
 
-import importlib
+import bz2
+import functools
 import json
+import lzma
 import os
 import re
 import tempfile
 import zipfile
+import zlib
 from pathlib import Path
 
 import skops.io as sio
@@ -25,8 +31,22 @@ __all__ = ["load", "model_info", "save"]
 
 FILE_FORMAT = 1
 _INFO_MEMBER = "sksom.json"
+_SCHEMA_MEMBER = "schema.json"  # skops's description of the objects
 _PICKLE_PROTOCOL_MARK = 0x80  # first byte of every pickle of protocol 2 or later
-_SKSOM_CLASS_PATH = re.compile(r"sksom(\.[A-Za-z_]\w*)+")
+_ZIP_MARK = b"PK\x03\x04"  # first bytes of a zip archive, whose directory is at its end
+# The classes besides the public estimators that sksom's models hold in their parameters or
+# fitted state: a skeleton layout, the stream recognizer's heads, and a search's splitters
+# and search-space types. Names, not imports: a file's types are compared with them.
+_STATE_CLASSES = (
+    "sksom.skeleton._layout.SkeletonLayout",
+    "sksom.online._evidence.FrameNeighbours",
+    "sksom.online._evidence.WindowEvidence",
+    "sksom.model_selection._split.CrossSubjectSplit",
+    "sksom.model_selection._split.ThesisSplit",
+    "sksom.utils._search_space.Categorical",
+    "sksom.utils._search_space.Float",
+    "sksom.utils._search_space.Int",
+)
 
 
 def _sksom_version():
@@ -122,36 +142,109 @@ def model_info(path):
     FileNotFoundError
         The file does not exist.
     ValueError
-        The file is a pickle, or not a model file written by :func:`save`.
+        The file is empty, a pickle (compressed or not), cut short, or not a
+        model file written by :func:`save`; the message names the file and
+        the reason.
     """
     path = Path(path)
     if path.is_dir():
         raise IsADirectoryError(f"{path} is a folder, not a model file.")
     if not path.is_file():
         raise FileNotFoundError(f"Model file {path} does not exist.")
-    with open(path, "rb") as stream:
-        first = stream.read(1)
-    if first and first[0] == _PICKLE_PROTOCOL_MARK:
-        raise ValueError(
-            f"{path} is a pickle (or joblib) file, not an sksom model file. Loading a pickle "
-            "can run arbitrary code, so sksom.load refuses it; if you trust the file, load it "
-            "with joblib.load yourself, or re-save the model with sksom.save."
-        )
-    if not zipfile.is_zipfile(path):
-        raise ValueError(f"{path} is not an sksom model file (sksom.save writes a skops archive).")
-    with zipfile.ZipFile(path) as archive:
-        if _INFO_MEMBER not in archive.namelist():
+    _check_is_a_zip_archive(path)
+    with _open_archive(path) as archive:
+        members = archive.namelist()
+        if _INFO_MEMBER not in members:
             raise ValueError(
                 f"{path} has no {_INFO_MEMBER}: it was not written by sksom.save. A plain skops "
                 "file can be read with skops.io.load after checking its types."
             )
+        if _SCHEMA_MEMBER not in members:
+            raise ValueError(
+                f"{path} has no {_SCHEMA_MEMBER} (the description of the model that skops "
+                "writes): the file is damaged or was not written by sksom.save. Save the model "
+                "again."
+            )
         try:
             info = json.loads(archive.read(_INFO_MEMBER))
-        except ValueError as exc:
+        except (ValueError, zipfile.BadZipFile, zlib.error) as exc:
             raise ValueError(f"{path}: {_INFO_MEMBER} is damaged ({exc}).") from exc
     if not isinstance(info, dict) or "sksom_version" not in info:
         raise ValueError(f"{path}: {_INFO_MEMBER} does not name the sksom version that wrote it.")
     return info
+
+
+def _check_is_a_zip_archive(path):
+    """Refuse, with the reason, a file that is not a whole zip archive (a skops file is one)."""
+    with open(path, "rb") as stream:
+        head = stream.read(4096)
+    if not head:
+        raise ValueError(
+            f"{path} is empty (0 bytes), not an sksom model file: it was probably cut off while "
+            "being written or copied. Save the model again."
+        )
+    kind = _pickle_kind(head)
+    if kind:
+        raise ValueError(
+            f"{path} is {kind}, not an sksom model file. Loading a pickle can run arbitrary "
+            "code, so sksom.load refuses it; if you trust the file, load it with joblib.load "
+            "yourself, and re-save the model with sksom.save."
+        )
+    if zipfile.is_zipfile(path):
+        return
+    if head.startswith(_ZIP_MARK):
+        raise ValueError(
+            f"{path} is a zip archive that is cut short or damaged (its directory, at the end "
+            "of the file, is missing): it was probably truncated while being written or copied. "
+            "Copy or save the model again."
+        )
+    raise ValueError(
+        f"{path} is not an sksom model file: it is neither a skops archive (what sksom.save "
+        "writes) nor a pickle. Check the file's name, or save the model with sksom.save."
+    )
+
+
+def _pickle_kind(head):
+    """What kind of pickle the bytes ``head`` start, or None if they start none."""
+    if head[0] == _PICKLE_PROTOCOL_MARK:
+        return "a pickle (as pickle.dump and joblib.dump write)"
+    # joblib compresses with zlib, gzip, bz2, xz or lzma (compress=...): look inside.
+    decompressors = (
+        zlib.decompressobj(zlib.MAX_WBITS | 32),  # zlib or gzip header
+        bz2.BZ2Decompressor(),
+        lzma.LZMADecompressor(),  # xz or lzma-alone
+    )
+    for decompressor in decompressors:
+        try:
+            start = decompressor.decompress(head, 1)
+        except (zlib.error, OSError, EOFError, lzma.LZMAError):  # not that format
+            continue
+        if start and start[0] == _PICKLE_PROTOCOL_MARK:
+            return "a compressed pickle (as joblib.dump(..., compress=...) writes)"
+    return None
+
+
+def _open_archive(path):
+    try:
+        return zipfile.ZipFile(path)
+    except zipfile.BadZipFile as exc:
+        raise ValueError(f"{path} is a damaged zip archive ({exc}). Save the model again.") from exc
+
+
+def _check_members_intact(path):
+    """Refuse a file whose members fail their checksums, before skops reads any of them."""
+    with _open_archive(path) as archive:
+        try:
+            damaged = archive.testzip()
+        except (zipfile.BadZipFile, zlib.error, EOFError, OSError) as exc:
+            damaged, reason = True, str(exc)
+        else:
+            reason = f"its member {damaged} fails its CRC-32 check"
+    if damaged:
+        raise ValueError(
+            f"{path} is damaged: {reason}. The file changed after it was written (a bad copy "
+            "or download?); copy or save the model again."
+        )
 
 
 def _check_compatible(path, info):
@@ -166,24 +259,44 @@ def _check_compatible(path, info):
         )
 
 
-def _is_sksom_class(type_path):
-    """Whether ``type_path`` names a class defined in sksom itself (not a re-exported name)."""
-    if not _SKSOM_CLASS_PATH.fullmatch(type_path) or ".tests" in type_path:
-        return False
-    module_name, _, name = type_path.rpartition(".")
-    try:
-        obj = getattr(importlib.import_module(module_name), name)
-    except (ImportError, AttributeError):
-        return False
-    return isinstance(obj, type) and obj.__module__ == module_name and obj.__qualname__ == name
+@functools.cache
+def _registered_types():
+    """The sksom classes that :func:`load` trusts, as ``"module.Class"`` names.
+
+    They are sksom's public estimators (``sksom.utils.discovery.all_estimators``)
+    and the few other classes those hold: a skeleton layout, the stream
+    recognizer's heads, a search's splitters and search-space types. A class
+    merely defined somewhere under ``sksom.`` is not among them.
+    """
+    from .utils.discovery import all_estimators  # imports sksom's own sub-packages only
+
+    estimators = {_type_path(cls) for _, cls in all_estimators()}
+    return frozenset(estimators.union(_STATE_CLASSES))
 
 
 def _type_path(t):
     return t if isinstance(t, str) else f"{t.__module__}.{t.__qualname__}"
 
 
+def _read_described_objects(path, read, **options):
+    """``read(path, **options)`` of skops, a description it cannot follow named as damage."""
+    try:
+        return read(file=path, **options)
+    except (KeyError, AttributeError, TypeError, ValueError, IndexError) as exc:
+        raise ValueError(
+            f"{path} is damaged: skops cannot read the model's description in "
+            f"{_SCHEMA_MEMBER} ({type(exc).__name__}: {exc}). Save the model again."
+        ) from exc
+
+
 def load(path, *, trusted=None):
-    """Load a model saved by :func:`save`, trusting only sksom's own types.
+    """Load a model saved by :func:`save`, trusting only the types sksom registers.
+
+    Every type the file names is compared, by name, with the classes sksom
+    registers (its public estimators, as ``sksom.utils.discovery.all_estimators``
+    lists them, and the few classes they hold), what skops trusts by default
+    and ``trusted``, before anything is imported or built: a file cannot make
+    the loader import a module that it names.
 
     Parameters
     ----------
@@ -191,8 +304,8 @@ def load(path, *, trusted=None):
         A file written by :func:`save`.
     trusted : list of str or type, default=None
         Further types the file may hold (``"module.Class"`` names, or the
-        classes themselves), beyond sksom's own classes and what skops trusts
-        by default. Inspect a file's other types with
+        classes themselves), beyond sksom's registered classes and what skops
+        trusts by default. Inspect a file's other types with
         ``skops.io.get_untrusted_types(file=path)`` before trusting them.
 
     Returns
@@ -205,19 +318,22 @@ def load(path, *, trusted=None):
     FileNotFoundError
         The file does not exist.
     ValueError
-        The file is a pickle, is not an sksom model file, or was saved by an
-        incompatible sksom version.
+        The file is empty, a pickle, cut short or damaged, not an sksom model
+        file, or was saved by an incompatible sksom version; the message
+        names the file and the reason.
     TypeError
-        The file holds types that are neither sksom's nor in ``trusted``.
+        The file holds types that are neither registered by sksom nor in
+        ``trusted``.
     """
     info = model_info(path)
     _check_compatible(path, info)
+    _check_members_intact(path)
     extra = {_type_path(t) for t in (trusted or ())}
-    untrusted = sio.get_untrusted_types(file=path)
-    unknown = [t for t in untrusted if t not in extra and not _is_sksom_class(t)]
+    untrusted = _read_described_objects(path, sio.get_untrusted_types)
+    unknown = sorted(set(untrusted) - extra - _registered_types())
     if unknown:
         raise TypeError(
             f"{path} holds types that sksom does not trust: {', '.join(unknown)}. If you trust "
             "them, pass them explicitly: sksom.load(path, trusted=[...])."
         )
-    return sio.load(path, trusted=untrusted)
+    return _read_described_objects(path, sio.load, trusted=untrusted)

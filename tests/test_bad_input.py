@@ -7,9 +7,12 @@ one line.
 """
 
 import dataclasses
+import io
 import pickle
 import warnings
+import zipfile
 
+import joblib
 import numpy as np
 import pytest
 from sklearn.preprocessing import StandardScaler
@@ -18,6 +21,7 @@ import sksom
 from sksom.base import SequenceEstimatorMixin
 from sksom.cli import main
 from sksom.datasets import load_msr_action3d, make_skeleton_actions, read_skeleton_file
+from sksom.features import TemporalResampler
 from sksom.hierarchy import MapLabelClassifier
 from sksom.maps import SOMTransformer
 from sksom.pipelines import make_action_pipeline, make_svm_baseline
@@ -358,18 +362,86 @@ def test_msr_action_out_of_range(msr_folder):
 # -- model files ---------------------------------------------------------------------------
 
 
-def test_model_file_that_is_a_pickle(tmp_path):
-    path = tmp_path / "model.pkl"
-    path.write_bytes(pickle.dumps({"weights": [1, 2]}))
-    with pytest.raises(ValueError, match="is a pickle .*can run arbitrary code"):
-        sksom.load(path)
+def _saved_model(folder):
+    return sksom.save(TemporalResampler(n_frames=3).fit([np.zeros((4, 2))]), folder / "m.skops")
 
 
-def test_model_file_that_is_text(tmp_path):
-    path = tmp_path / "model.skops"
-    path.write_text("weights")
-    with pytest.raises(ValueError, match="is not an sksom model file"):
+def _with_members(folder, members):
+    """A zip archive holding ``members`` ({name: bytes}), as a crafted or damaged file would."""
+    path = folder / "crafted.skops"
+    with zipfile.ZipFile(path, "w") as archive:
+        for name, content in members.items():
+            archive.writestr(name, content)
+    return path
+
+
+def _members(path):
+    with zipfile.ZipFile(path) as archive:
+        return {name: archive.read(name) for name in archive.namelist()}
+
+
+def _flip_a_byte_of_the_schema(data):
+    damaged = bytearray(data)
+    damaged[data.index(b'"__class__"') + 3] ^= 0x20  # inside schema.json's stored bytes
+    return bytes(damaged)
+
+
+MODEL_FILES = {
+    # case: (what the file holds, given a good model file's bytes and members; the reason)
+    "empty": (lambda data, members: b"", r"is empty \(0 bytes\)"),
+    "random bytes": (lambda data, members: bytes(range(256)) * 4, "neither a skops archive"),
+    "text": (lambda data, members: b"weights", "neither a skops archive .*nor a pickle"),
+    "pickle": (lambda data, members: pickle.dumps({"weights": [1, 2]}), "is a pickle .*arbitrary"),
+    "joblib": (lambda data, members: _joblib_bytes(), "is a pickle .*joblib.dump"),
+    "compressed joblib": (
+        lambda data, members: _joblib_bytes(compress=3),
+        "is a compressed pickle .*arbitrary",
+    ),
+    "cut in half": (lambda data, members: data[: len(data) // 2], "cut short or damaged"),
+    "end cut off": (lambda data, members: data[:-10], "cut short or damaged"),
+    "a byte changed": (
+        lambda data, members: _flip_a_byte_of_the_schema(data),
+        "schema.json fails its CRC-32",
+    ),
+    "zip of other files": ({"notes.txt": b"hello"}, "has no sksom.json: it was not written"),
+    "no schema.json": (
+        lambda data, members: {"sksom.json": members["sksom.json"]},
+        "has no schema.json",
+    ),
+    "schema.json not JSON": (
+        lambda data, members: members | {"schema.json": b"{not json"},
+        "skops cannot read the model's description in schema.json",
+    ),
+    "schema.json not a description": (
+        lambda data, members: members | {"schema.json": b"[1, 2]"},
+        "skops cannot read the model's description in schema.json",
+    ),
+    "sksom.json not JSON": (
+        lambda data, members: members | {"sksom.json": b"{"},
+        "sksom.json is damaged",
+    ),
+}
+
+
+def _joblib_bytes(**options):
+    buffer = io.BytesIO()
+    joblib.dump({"weights": [1, 2]}, buffer, **options)
+    return buffer.getvalue()
+
+
+@pytest.mark.parametrize("case", list(MODEL_FILES))
+def test_model_file_that_is_not_a_whole_model_names_the_file_and_the_reason(case, tmp_path):
+    good = _saved_model(tmp_path)
+    content, reason = MODEL_FILES[case]
+    content = content(good.read_bytes(), _members(good)) if callable(content) else content
+    if isinstance(content, dict):
+        path = _with_members(tmp_path, content)
+    else:
+        path = tmp_path / "model.skops"
+        path.write_bytes(content)
+    with pytest.raises(ValueError, match=reason) as error:
         sksom.load(path)
+    assert str(error.value).startswith(str(path))
 
 
 def test_model_file_missing(tmp_path):
@@ -434,7 +506,7 @@ def test_cli_rejects_bad_arguments_at_once(argv, message, capsys, no_training):
     "content, message",
     [
         (b"not a model", "is not an sksom model file"),
-        (pickle.dumps({"a": 1}), "is a pickle (or joblib) file"),
+        (pickle.dumps({"a": 1}), "is a pickle (as pickle.dump and joblib.dump write)"),
     ],
 )
 def test_cli_rejects_a_model_file_that_is_not_a_model(

@@ -27,7 +27,7 @@ ALLOWED = {
     "pipelines": _GROUND | _ESTIMATORS,
     "online": _GROUND | _ESTIMATORS | {"pipelines"},
     "objects": _GROUND | _ESTIMATORS | {"pipelines", "online"},
-    "_persistence": {"skeleton", "__version__"},
+    "_persistence": {"skeleton", "utils", "__version__"},
     "cli": _GROUND | _ESTIMATORS | {"datasets", "model_selection", "evaluation", "pipelines",
                                     "online", "objects", "_persistence", "__version__"},
 }  # fmt: skip

@@ -1,8 +1,11 @@
 """Safe model files: every public estimator and pipeline survives sksom.save / sksom.load."""
 
 import datetime
+import importlib
 import json
 import pickle
+import subprocess
+import sys
 import zipfile
 
 import numpy as np
@@ -13,7 +16,7 @@ from sklearn.preprocessing import FunctionTransformer, StandardScaler
 from sklearn.svm import SVC
 
 import sksom
-from sksom._persistence import _is_sksom_class
+from sksom._persistence import _STATE_CLASSES, _registered_types
 from sksom.datasets import make_object_actions, make_skeleton_actions
 from sksom.features import TemporalPyramid, TemporalResampler
 from sksom.hierarchy import MapLabelClassifier, OrderedVectorEncoder
@@ -31,6 +34,7 @@ from sksom.preprocessing import (
     LinkScaler,
     LostTrackingInterpolator,
 )
+from sksom.utils.discovery import all_estimators
 
 
 @pytest.fixture(scope="module")
@@ -218,18 +222,57 @@ def test_saving_leaves_no_temporary_file(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["m.skops"]
 
 
+def _rewrite_schema(path, change):
+    with zipfile.ZipFile(path) as archive:
+        members = {name: archive.read(name) for name in archive.namelist()}
+    members["schema.json"] = json.dumps(change(json.loads(members["schema.json"]))).encode()
+    with zipfile.ZipFile(path, "w") as archive:
+        for name, content in members.items():
+            archive.writestr(name, content)
+
+
+@pytest.mark.parametrize("module", ["sksom.cli.__main__", "sksom.cli._jobs"])
+def test_a_file_naming_a_module_sksom_does_not_register_is_refused_before_any_import(
+    module, tmp_path
+):
+    # Importing sksom.cli.__main__ used to run the command line with the host's arguments and
+    # exit: the loader imported any sksom.* module a file named to check its class.
+    path = sksom.save(TemporalResampler(n_frames=3).fit([np.zeros((4, 2))]), tmp_path / "m.skops")
+    _rewrite_schema(path, lambda schema: schema | {"__module__": module, "__class__": "Anything"})
+    script = (
+        "import sys, sksom\n"
+        f"try:\n    sksom.load({str(path)!r})\nexcept TypeError as error:\n    print(error)\n"
+        "print(sorted(name for name in sys.modules if name.startswith('sksom.cli')))\n"
+    )
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    refusal, imported = result.stdout.strip().splitlines()
+    assert f"does not trust: {module}.Anything" in refusal and refusal.startswith(str(path))
+    assert imported == "[]"
+
+
+def test_the_registered_classes_are_the_public_estimators_and_the_classes_they_hold():
+    registered = _registered_types()
+    for _, cls in all_estimators():
+        assert f"{cls.__module__}.{cls.__qualname__}" in registered
+    for type_path in _STATE_CLASSES:  # each names a class where it is defined
+        module, _, name = type_path.rpartition(".")
+        cls = getattr(importlib.import_module(module), name)
+        assert isinstance(cls, type) and (cls.__module__, cls.__qualname__) == (module, name)
+    assert len(registered) == len(all_estimators()) + len(_STATE_CLASSES)
+
+
 @pytest.mark.parametrize(
-    "type_path, trusted",
+    "type_path",
     [
-        ("sksom.maps._som.SOMTransformer", True),
-        ("sksom.skeleton._layout.SkeletonLayout", True),
-        ("sksom.maps.SOMTransformer", False),  # a re-export, not where the class lives
-        ("sksom.maps._som.np", False),  # a module imported by sksom
-        ("sksom.cli._jobs.os.system", False),
-        ("sksomething.Evil", False),
-        ("sksom.maps._som.NoSuchName", False),
-        ("sksom.nosuchmodule.Thing", False),
+        "sksom.maps.SOMTransformer",  # a re-export, not where the class lives
+        "sksom.maps._som.np",  # a module imported by sksom
+        "sksom.cli._jobs.os.system",
+        "sksom.evaluation._compare.ModelResult",  # a class of sksom that no model holds
+        "sksom.datasets._ntu.NTUSkeletons",
+        "sksomething.Evil",
+        "sksom.nosuchmodule.Thing",
     ],
 )
-def test_only_classes_defined_in_sksom_are_trusted(type_path, trusted):
-    assert _is_sksom_class(type_path) is trusted
+def test_a_type_sksom_does_not_register_is_not_trusted(type_path):
+    assert type_path not in _registered_types()
