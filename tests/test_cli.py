@@ -1,6 +1,7 @@
 """The ``sksom`` command: every subcommand runs and says what it did."""
 
 import os
+import re
 import subprocess
 import sys
 from importlib.metadata import entry_points
@@ -64,15 +65,45 @@ def test_compare_prints_one_row_per_model(tmp_path, capsys):
     assert (tmp_path / "per_class_accuracy.png").exists()
 
 
-def test_tune_resumes_its_study(tmp_path, capsys):
-    storage = f"sqlite:///{tmp_path / 'study.db'}"
+def test_tune_keeps_its_study_in_its_output_folder_and_names_it(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
     args = ["tune", "--model", "svm", "--n-subjects", "4", "--subset", "AS1", "--trials", "2",
-            "--storage", storage]  # fmt: skip
+            "--out", "results"]  # fmt: skip
     assert main(args) == 0
     out = capsys.readouterr().out
     assert "after 2 completed trials" in out and "held-out test score" in out
+    assert re.search(r"the defaults' inner-CV score \d\.\d{4}", out)
+    database = (tmp_path / "results" / "sksom-studies.db").absolute()
+    assert [p.name for p in tmp_path.iterdir()] == ["results"]  # nothing in the current folder
+    name = re.search(rf"study '([^']+)' kept in {re.escape(str(database))} ", out).group(1)
+    # A run again starts a study of its own; --study-name continues one.
     assert main(args) == 0
+    assert "after 2 completed trials" in capsys.readouterr().out
+    assert main([*args, "--study-name", name]) == 0
     assert "after 4 completed trials" in capsys.readouterr().out
+
+
+def test_tune_warns_when_tuning_does_not_beat_the_defaults(tmp_path, capsys, monkeypatch):
+    from sksom.model_selection import _tuning, search_space
+    from sksom.pipelines import make_svm_baseline
+
+    defaults = make_svm_baseline()
+    tuned = list(search_space(defaults))
+
+    def scores_below_the_defaults(estimator, *data):  # every trial but the defaults' first
+        own = [estimator.get_params()[n] for n in tuned] == [
+            defaults.get_params()[n] for n in tuned
+        ]
+        return (0.75 if own else 0.5), 0.0
+
+    monkeypatch.setattr(_tuning, "_fit_and_score", scores_below_the_defaults)
+    args = ["tune", "--model", "svm", "--n-subjects", "4", "--subset", "AS1", "--trials", "3",
+            "--out", str(tmp_path)]  # fmt: skip
+    assert main(args) == 0
+    out = capsys.readouterr().out
+    assert "best inner-CV score 0.7500" in out and "the defaults' inner-CV score 0.7500" in out
+    assert "warning: tuning did not beat the defaults' inner-CV score; keeping the defaults" in out
+    assert "held-out test score of the defaults" in out
 
 
 def test_missing_real_data_is_a_clear_error(monkeypatch, capsys):

@@ -161,34 +161,51 @@ def _inner_cv(cv, training_subjects):
     return ThesisSplit(n_splits=3, test_size=cv.test_size, random_state=cv.random_state)
 
 
-def tune(data, title, cv, *, model, n_trials, timeout, storage, study_name, seed, echo=print):
-    """Tune on the protocol's training part only, then score the best model on its test part.
+def tune(data, title, cv, *, model, n_trials, timeout, storage, study_name, seed, out, echo=print):
+    """Tune on the protocol's training part only, then score the kept model on its test part.
 
     The search cross-validates inside the first split's training sequences
     (leaving one training subject out for the cross-subject protocol), so the
-    held-out test sequences play no part in choosing the parameters; the
-    refitted best model is then scored on them once.
+    held-out test sequences play no part in choosing the parameters; it starts
+    from the model's defaults and keeps them unless a trial beats their
+    inner-CV score. The kept model is then scored on the test part once. The
+    study is kept in ``storage``, by default the SQLite file
+    ``sksom-studies.db`` in the folder ``out``.
     """
     from ..model_selection import OptunaSearchCV  # optuna is the optional tune extra
 
     estimator = (
         make_action_pipeline(random_state=seed) if model == "hierarchy" else make_svm_baseline()
     )
+    if storage is None:
+        Path(out).mkdir(parents=True, exist_ok=True)
+        database = (Path(out) / "sksom-studies.db").absolute()
+        storage, kept_in = f"sqlite:///{database}", f"{database}"
+    else:
+        kept_in = storage
     train, test = next(iter(cv.split(data.sequences, data.target, data.subject)))
     sequences = [data.sequences[i] for i in train]
     target, subject = np.asarray(data.target)[train], np.asarray(data.subject)[train]
     inner = _inner_cv(cv, subject)
     echo(f"Tuning the {model} on {title}: {len(train)} training sequences, inner CV "
-         f"{type(inner).__name__}, {n_trials} trials, storage {storage}")  # fmt: skip
+         f"{type(inner).__name__}, {n_trials} trials, the defaults first")  # fmt: skip
     start = time.perf_counter()
     search = OptunaSearchCV(
         estimator, n_trials=n_trials, timeout=timeout, cv=inner, storage=storage,
         study_name=study_name, random_state=seed, verbose=1,
     ).fit(sequences, target, groups=subject)  # fmt: skip
     test_score = search.score([data.sequences[i] for i in test], np.asarray(data.target)[test])
+    name = search.study_.study_name
+    own = search.default_score_
+    own = "trial did not complete" if own is None else f"inner-CV score {own:.4f}"
     echo(f"best inner-CV score {search.best_score_:.4f} after {search.n_trials_} completed trials "
-         f"({time.perf_counter() - start:.0f} s); study {search.study_.study_name!r}")  # fmt: skip
-    echo(f"held-out test score of the refitted best model: {test_score:.4f}")
-    for name, value in sorted(search.best_params_.items()):
-        echo(f"  {name} = {value!r}")
+         f"({time.perf_counter() - start:.0f} s); the defaults' {own}")  # fmt: skip
+    echo(f"study {name!r} kept in {kept_in} (--study-name {name} continues it)")
+    kept_defaults = search.best_score_ == search.default_score_
+    if kept_defaults:
+        echo("warning: tuning did not beat the defaults' inner-CV score; keeping the defaults")
+    kept = "the defaults" if kept_defaults else "the best tuned model"
+    echo(f"held-out test score of {kept}, refitted on the training part: {test_score:.4f}")
+    for param, value in sorted(search.best_params_.items()):
+        echo(f"  {param} = {value!r}")
     return search, test_score

@@ -75,7 +75,7 @@ def _cmd_tune(args):
     data, title = _data_args(args)
     tune(
         data, title, _cv(args), model=args.model, n_trials=args.trials, timeout=args.timeout,
-        storage=args.storage, study_name=args.study_name, seed=args.seed,
+        storage=args.storage, study_name=args.study_name, seed=args.seed, out=args.out,
     )  # fmt: skip
     return 0
 
@@ -179,8 +179,10 @@ def build_parser():
     )  # fmt: skip
     tune = _add_command(
         commands, "tune", _cmd_tune, "tune a model with Optuna",
-        "Search the model's parameters with Optuna under the protocol; the study persists in "
-        "--storage and resumes when run again with the same settings. The search "
+        "Search the model's parameters with Optuna under the protocol, starting from the "
+        "model's defaults, which are kept unless a trial beats them. Each run starts a new "
+        "study in the SQLite file sksom-studies.db of --out (or in --storage), named in the "
+        "output; --study-name continues one. The search "
         "cross-validates inside the training part (cross-subject: leave one training subject "
         "out, 5 folds; thesis: 3 folds): a hierarchy trial on MSR-Action3D fits a model of "
         "about 20 s per fold, an SVM trial takes seconds. A line is printed after every fold "
@@ -192,9 +194,15 @@ def build_parser():
     tune.add_argument(
         "--timeout", type=positive_float, default=None, help="stop after this many seconds"
     )
-    tune.add_argument("--storage", default="sqlite:///sksom-studies.db",
-                      help="Optuna storage URL (default: sqlite:///sksom-studies.db)")  # fmt: skip
-    tune.add_argument("--study-name", default=None, help="study name (default: from the settings)")
+    tune.add_argument(
+        "--out", type=output_dir, default="sksom-output",
+        help="folder of the study's SQLite file sksom-studies.db (default: sksom-output)",
+    )  # fmt: skip
+    tune.add_argument("--storage", default=None,
+                      help="Optuna storage URL (default: sksom-studies.db in --out)")  # fmt: skip
+    tune.add_argument(
+        "--study-name", default=None, help="continue this study (default: start a new one)"
+    )
     _add_command(
         commands, "data", _cmd_data, "summarise a data set",
         "Load a data set and print its summary: sequences, frames, subjects, actions, "

@@ -259,9 +259,11 @@ class GrowingGridTransformer(BaseMap):
 
     def _search_space(self):
         return {
-            "max_units": Int(16, 900, log=True),
-            "growth_steps": Int(5, 100, log=True),
-            "fine_tuning_steps": Int(20, 300, log=True),
+            # Wide enough for the grids of make_action_pipeline (up to 3600 units, 3 growth
+            # and 10 fine-tuning steps per unit).
+            "max_units": Int(16, 3600, log=True),
+            "growth_steps": Int(2, 100, log=True),
+            "fine_tuning_steps": Int(5, 300, log=True),
             "learning_rate": Float(0.02, 0.5, log=True),
             "sigma": Float(0.4, 2.0),
             "neighborhood": Categorical(("gaussian", "direct")),

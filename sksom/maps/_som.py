@@ -227,9 +227,10 @@ class SOMTransformer(BaseMap):
         self.random_state = random_state
 
     def _search_space(self):
-        space = {"n_rows": Int(8, 40), "n_columns": Int(8, 40), "n_epochs": Int(5, 30)}
+        # Wide enough for the maps of make_action_pipeline (60 x 60 by default, contrast 4).
+        space = {"n_rows": Int(8, 80), "n_columns": Int(8, 80), "n_epochs": Int(5, 30)}
         if self.output == "activation":
-            space["activation_contrast"] = Float(0.1, 1.0, log=True)
+            space["activation_contrast"] = Float(0.1, 10.0, log=True)
         return space
 
     def _fit(self, batch, y):

@@ -1,6 +1,7 @@
 """Hyper-parameter tuning of any pipeline with Optuna and group-aware cross-validation."""
 
 import hashlib
+import itertools
 import time
 from copy import deepcopy
 from numbers import Integral, Real
@@ -17,11 +18,9 @@ from sklearn.utils._param_validation import HasMethods, Interval, StrOptions
 from sklearn.utils.metaestimators import _safe_split
 from sklearn.utils.validation import check_is_fitted, indexable
 
-from ..utils._search_space import Categorical, Float, Int, search_space
+from ..utils._search_space import Categorical, Int, search_space
 
 __all__ = ["OptunaSearchCV"]
-
-DEFAULT_STORAGE = "sqlite:///sksom-studies.db"
 
 
 def _fit_and_score(estimator, X, y, train, test, scorer, fit_params):
@@ -60,11 +59,15 @@ class OptunaSearchCV(MetaEstimatorMixin, BaseEstimator):
     fold by fold, lets Optuna's pruner stop trials that fall behind. The best
     parameters are refitted on all the data.
 
-    Studies persist: by default they live in a SQLite file in the working
-    directory, under a name derived from the estimator and the search space,
-    so running the same search again continues the same study. Any database
-    URL that Optuna accepts works the same way — a PostgreSQL URL lets
-    several machines work on one study at once (see ``docs/tuning.md``).
+    The estimator's own parameters are the first trial, and they stay the
+    best unless a trial scores strictly higher, so tuning never returns a
+    model that cross-validated worse than the estimator it was given.
+
+    The study lives in memory unless a ``storage`` is given: fitting twice
+    runs two independent searches, as scikit-learn's searches do. With a
+    storage (any database URL that Optuna accepts; a PostgreSQL URL lets
+    several machines work on one study, see ``docs/tuning.md``), each fit
+    starts a new study there unless ``study_name`` names one to continue.
 
     Parameters
     ----------
@@ -76,7 +79,7 @@ class OptunaSearchCV(MetaEstimatorMixin, BaseEstimator):
         :class:`Int`, :class:`Float`, :class:`Categorical`, a list of choices,
         or ``None`` to leave a parameter untuned.
     n_trials : int, default=20
-        Trials to run in this call (a resumed study adds them to its old ones).
+        Trials to run in this call (a continued study adds them to its old ones).
     timeout : float, default=None
         Stop starting new trials after this many seconds.
     cv : int, cross-validation generator or iterable, default=5
@@ -84,12 +87,15 @@ class OptunaSearchCV(MetaEstimatorMixin, BaseEstimator):
         give ``groups`` to ``fit``.
     scoring : str or callable, default=None
         Score to maximise; the estimator's ``score`` by default.
-    storage : str or None, default="sqlite:///sksom-studies.db"
-        Optuna storage URL; ``None`` keeps the study in memory only.
+    storage : str, optuna storage or None, default=None
+        Where the study is kept: ``None`` in memory only, else an Optuna
+        storage URL such as ``"sqlite:///studies.db"``.
     study_name : str, default=None
-        Name of the study in the storage; by default derived from the
-        estimator's parameters and the search space, so that the same search
-        resumes and a different one starts afresh.
+        The study to continue (or to share with other processes) in
+        ``storage``: its trials so far are kept and ``n_trials`` more added;
+        a name the storage does not hold starts that study. By default every
+        fit starts a new study, named after the estimator and the search
+        space with a number that the storage does not hold yet.
     pruner : {"median", "none"} or optuna pruner, default="median"
         Pruning of poor trials fold by fold; ``"median"`` is Optuna's
         ``MedianPruner`` with 5 start-up trials.
@@ -112,9 +118,14 @@ class OptunaSearchCV(MetaEstimatorMixin, BaseEstimator):
     study_ : optuna.Study
         The study, with all its trials (including those of earlier runs).
     best_params_ : dict
-        Best parameters found.
+        Best parameters found: the estimator's own ones unless a trial scored
+        strictly higher.
     best_score_ : float
         Their mean cross-validated score.
+    default_score_ : float or None
+        The mean cross-validated score of the estimator's own parameters (the
+        study's first trial); None if some of them lie outside the search
+        space or their trial did not complete.
     best_estimator_ : estimator
         The estimator refitted with ``best_params_`` (when ``refit=True``).
     cv_results_ : dict of ndarray
@@ -165,7 +176,7 @@ class OptunaSearchCV(MetaEstimatorMixin, BaseEstimator):
         timeout=None,
         cv=5,
         scoring=None,
-        storage=DEFAULT_STORAGE,
+        storage=None,
         study_name=None,
         pruner="median",
         n_jobs=1,
@@ -218,14 +229,13 @@ class OptunaSearchCV(MetaEstimatorMixin, BaseEstimator):
         cv = check_cv(self.cv, y, classifier=_is_classifier(self.estimator))
         splits = list(cv.split(X, y, groups))
         scorer = check_scoring(self.estimator, scoring=self.scoring)
-        self.study_ = self._create_study()
-        if not self.study_.trials:
-            # The estimator's own defaults are the first trial: the search starts from them.
-            defaults = _stored_params(self.search_space_, self.estimator.get_params())
-            if defaults:
-                self.study_.enqueue_trial(defaults, skip_if_exists=True)
-        objective = self._objective(X, y, splits, scorer, fit_params)
         optuna.logging.set_verbosity(optuna.logging.WARNING)
+        self.study_ = self._create_study()
+        # The estimator's own parameters are the first trial: the search starts from them.
+        defaults = _stored_params(self.search_space_, self.estimator.get_params(deep=True))
+        if defaults and not self.study_.trials:
+            self.study_.enqueue_trial(defaults, skip_if_exists=True)
+        objective = self._objective(X, y, splits, scorer, fit_params)
         self.study_.optimize(
             objective,
             n_trials=self.n_trials,
@@ -238,7 +248,8 @@ class OptunaSearchCV(MetaEstimatorMixin, BaseEstimator):
             raise RuntimeError("No trial completed; see the study's failed trials.")
         self.n_trials_ = len(completed)
         self.cv_results_ = _cv_results(completed, len(splits))
-        best = self.study_.best_trial
+        own = defaults if len(defaults) == len(self.search_space_) else None
+        best, self.default_score_ = _best_and_own_score(completed, own)
         self.best_params_ = {
             name: dim.value_of(best.params, name) for name, dim in self.search_space_.items()
         }
@@ -261,11 +272,11 @@ class OptunaSearchCV(MetaEstimatorMixin, BaseEstimator):
             seed = int(np.random.RandomState(seed).randint(2**31))  # RandomState → a seed
         study = optuna.create_study(
             storage=self.storage,
-            study_name=self.study_name or self._default_study_name(),
+            study_name=self.study_name or self._new_study_name(),
             direction="maximize",
             sampler=optuna.samplers.TPESampler(seed=seed),
             pruner=self._make_pruner(),
-            load_if_exists=True,
+            load_if_exists=self.study_name is not None,  # continued only when named
         )
         if study.trials and seed is not None:
             # A resumed study with the first run's seed would draw the first run's trials
@@ -274,10 +285,13 @@ class OptunaSearchCV(MetaEstimatorMixin, BaseEstimator):
             study.sampler = optuna.samplers.TPESampler(seed=int(resumed))
         return study
 
-    def _default_study_name(self):
+    def _new_study_name(self):
+        """The estimator's class, a digest of the search, and the first number not yet taken."""
         description = repr(self.estimator) + repr(sorted(self.search_space_.items()))
         digest = hashlib.sha1(description.encode()).hexdigest()[:10]
-        return f"{type(self.estimator).__name__}-{digest}"
+        stem = f"{type(self.estimator).__name__}-{digest}"
+        taken = set() if self.storage is None else set(optuna.get_all_study_names(self.storage))
+        return next(f"{stem}-{k}" for k in itertools.count(1) if f"{stem}-{k}" not in taken)
 
     def _objective(self, X, y, splits, scorer, fit_params):
         def objective(trial):
@@ -365,41 +379,27 @@ class OptunaSearchCV(MetaEstimatorMixin, BaseEstimator):
         return tags
 
 
-def _in_space(dim, value):
-    if isinstance(value, bool) or not isinstance(value, Real):
-        return False
-    if isinstance(dim, Int):
-        return (
-            float(value).is_integer()
-            and dim.low <= value <= dim.high
-            and ((value - dim.low) % (dim.step or 1) == 0)
-        )
-    return dim.low <= value <= dim.high
+def _best_and_own_score(trials, own):
+    """The best trial, the estimator's own parameters ``own`` winning a tie, and their score."""
+    scores = [trial.value for trial in trials if own is not None and trial.params == own]
+    best = max(trials, key=lambda trial: (trial.value, trial.params == own))
+    return best, scores[0] if scores else None
 
 
 def _stored_params(space, values):
     """Optuna's stored form of those ``values`` that lie inside the search space."""
     stored = {}
     for name, dim in space.items():
-        if name not in values:
+        if name not in values or values[name] not in dim:
             continue
         value = values[name]
-        if isinstance(dim, Categorical):
-            index = next((i for i, c in enumerate(dim.choices) if _same_choice(c, value)), None)
-            if index is not None:
-                stored[name if dim._storable else f"{name}__index"] = (
-                    value if dim._storable else index
-                )
-        elif isinstance(dim, (Int, Float)) and _in_space(dim, value):
+        if isinstance(dim, Categorical) and not dim._storable:
+            stored[f"{name}__index"] = dim.index(value)
+        elif isinstance(dim, Categorical):
+            stored[name] = value
+        else:
             stored[name] = int(value) if isinstance(dim, Int) else float(value)
     return stored
-
-
-def _same_choice(choice, value):
-    try:
-        return type(choice) is type(value) and bool(choice == value)
-    except (TypeError, ValueError):  # e.g. arrays, whose == is elementwise
-        return False
 
 
 def _is_classifier(estimator):

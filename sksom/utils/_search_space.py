@@ -2,6 +2,7 @@
 
 import math
 from dataclasses import dataclass
+from numbers import Real
 
 import numpy as np
 from scipy import stats
@@ -35,6 +36,14 @@ class Int:
 
     def __post_init__(self):
         _check_range(self.low, self.high, self.log)
+
+    def __contains__(self, value):
+        return (
+            _is_number(value)
+            and float(value).is_integer()
+            and self.low <= value <= self.high
+            and (value - self.low) % self.step == 0
+        )
 
     def suggest(self, trial, name):
         return trial.suggest_int(name, self.low, self.high, log=self.log, step=self.step)
@@ -70,6 +79,9 @@ class Float:
 
     def __post_init__(self):
         _check_range(self.low, self.high, self.log)
+
+    def __contains__(self, value):
+        return _is_number(value) and self.low <= value <= self.high
 
     def suggest(self, trial, name):
         return trial.suggest_float(name, self.low, self.high, log=self.log)
@@ -107,6 +119,13 @@ class Categorical:
             raise ValueError("Categorical needs at least one choice.")
         object.__setattr__(self, "choices", tuple(self.choices))
 
+    def __contains__(self, value):
+        return self.index(value) is not None
+
+    def index(self, value):
+        """The position of ``value`` among the choices (same type, equal), or None."""
+        return next((i for i, c in enumerate(self.choices) if _same_choice(c, value)), None)
+
     @property
     def _storable(self):
         # Optuna stores only None, bool, int, float and str choices; others go by index.
@@ -143,6 +162,17 @@ class _LogInt:
         return np.clip(values, self._dim.low, self._dim.high)
 
 
+def _is_number(value):
+    return isinstance(value, Real) and not isinstance(value, bool)
+
+
+def _same_choice(choice, value):
+    try:
+        return type(choice) is type(value) and bool(choice == value)
+    except (TypeError, ValueError):  # e.g. arrays, whose == is elementwise
+        return False
+
+
 def _check_range(low, high, log):
     if not low <= high:
         raise ValueError(f"A range needs low <= high, got [{low}, {high}].")
@@ -166,7 +196,11 @@ def _sklearn_defaults():
     from sklearn.svm import SVC, LinearSVC
 
     return {
-        SVC: {"C": Float(1e-2, 1e3, log=True), "gamma": Float(1e-5, 1e0, log=True)},
+        # gamma's default "scale" (1 / (n_features * X.var())) is a choice beside decades.
+        SVC: {
+            "C": Float(1e-2, 1e3, log=True),
+            "gamma": Categorical(("scale", 1e-5, 1e-4, 1e-3, 1e-2, 1e-1, 1.0)),
+        },
         LinearSVC: {"C": Float(1e-4, 1e2, log=True)},
         LogisticRegression: {"C": Float(1e-4, 1e3, log=True)},
         KNeighborsClassifier: {"n_neighbors": Int(1, 15)},

@@ -5,7 +5,7 @@ import textwrap
 import numpy as np
 import optuna
 import pytest
-from sklearn.base import BaseEstimator, ClassifierMixin
+from sklearn.base import BaseEstimator, ClassifierMixin, clone
 from sklearn.model_selection import GridSearchCV, GroupKFold, RandomizedSearchCV
 from sklearn.neighbors import KNeighborsClassifier
 from sklearn.pipeline import make_pipeline
@@ -75,7 +75,7 @@ def test_search_space_is_collected_from_the_pipeline_steps():
         search_space(_pipeline(), {"kneighborsclassifier__n_neighbors": 3})
 
 
-def test_tuning_runs_on_generated_sequences_and_resumes_from_sqlite(tmp_path, generated):
+def test_tuning_runs_on_generated_sequences_and_continues_a_named_study(tmp_path, generated):
     X, y, subjects = generated
     storage = f"sqlite:///{tmp_path / 'study.db'}"
     search = OptunaSearchCV(
@@ -88,17 +88,55 @@ def test_tuning_runs_on_generated_sequences_and_resumes_from_sqlite(tmp_path, ge
     assert search.predict(X[:4]).shape == (4,)
     assert set(search.best_params_) == set(search.search_space_)
     assert len(search.cv_results_["mean_test_score"]) == 3
-    resumed = OptunaSearchCV(
-        _pipeline(), {"temporalresampler__n_frames": Int(5, 15)}, n_trials=2,
-        cv=GroupKFold(2), storage=storage, random_state=1,
+    # The same search again is a new study in the storage, not a continuation of the first.
+    again = clone(search).fit(X, y, groups=subjects)
+    assert again.study_.study_name != search.study_.study_name and again.n_trials_ == 3
+    # Continuing is asked for by naming the study.
+    continued = (
+        clone(search)
+        .set_params(n_trials=2, study_name=search.study_.study_name, random_state=1)
+        .fit(X, y, groups=subjects)
+    )
+    assert continued.study_.study_name == search.study_.study_name
+    assert continued.n_trials_ == 5
+    assert len(optuna.get_all_study_names(storage)) == 2
+
+
+def test_the_study_stays_in_memory_and_fit_writes_no_file(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    X, y, subjects = _probe_data()
+    search = OptunaSearchCV(
+        QualityProbe(), {"quality": Float(0.0, 1.0)}, n_trials=2, cv=GroupKFold(2)
+    )
+    first = clone(search).fit(X, y, groups=subjects)
+    second = clone(search).fit(X, y, groups=subjects)
+    assert first.study_ is not second.study_
+    assert len(first.study_.trials) == len(second.study_.trials) == 2  # two searches
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_the_estimators_own_parameters_are_the_first_trial_and_kept_unless_beaten():
+    X, y, subjects = _probe_data()
+    # Every other quality scores less than the estimator's own 0.9.
+    search = OptunaSearchCV(
+        QualityProbe(quality=0.9), {"quality": Float(0.0, 0.9)}, n_trials=4, cv=GroupKFold(2),
+        pruner="none", random_state=0,
     ).fit(X, y, groups=subjects)  # fmt: skip
-    assert resumed.study_.study_name == search.study_.study_name
-    assert resumed.n_trials_ == 5
-    other = OptunaSearchCV(
-        _pipeline(), {"temporalresampler__n_frames": Int(5, 16)}, n_trials=1,
-        cv=GroupKFold(2), storage=storage, random_state=1,
+    assert search.study_.trials[0].params == {"quality": 0.9}
+    assert search.default_score_ == search.best_score_ == 0.9
+    assert search.best_params_ == {"quality": 0.9}
+    # A score equal to theirs does not replace them.
+    tie = OptunaSearchCV(
+        _ProbeWithKind(quality=0.5, kind="c"), {"kind": Categorical(("a", "b", "c"))},
+        n_trials=6, cv=GroupKFold(2), pruner="none", random_state=0,
     ).fit(X, y, groups=subjects)  # fmt: skip
-    assert other.study_.study_name != search.study_.study_name and other.n_trials_ == 1
+    assert tie.best_params_ == {"kind": "c"} and tie.default_score_ == 0.5
+    # Own parameters outside the space given: no score of theirs.
+    outside = OptunaSearchCV(
+        QualityProbe(quality=0.95), {"quality": Float(0.0, 0.9)}, n_trials=2, cv=GroupKFold(2),
+        random_state=0,
+    ).fit(X, y, groups=subjects)  # fmt: skip
+    assert outside.default_score_ is None
 
 
 def test_group_aware_cross_validation_never_mixes_subjects():
