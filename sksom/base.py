@@ -19,6 +19,7 @@ from .utils import (
     offsets_from_lengths,
     sequence_kind,
 )
+from .utils._sequences import check_items_are_sequences
 
 __all__ = [
     "BaseSequenceEncoder",
@@ -107,13 +108,20 @@ class SequenceEstimatorMixin:
         layout = self._input_layout(X, reset=reset)
         max_abs, limit_reason = self._value_limit(layout)
         if kind == "table":
-            X = validate_data(
-                self,
-                X,
-                reset=reset,
-                dtype=[np.float64, np.float32],
-                ensure_all_finite=False,
-            )
+            try:
+                X = validate_data(
+                    self,
+                    X,
+                    reset=reset,
+                    dtype=[np.float64, np.float32],
+                    ensure_all_finite=False,
+                )
+            except ValueError:
+                # A list whose first item is 1-D reads as a table; rows of different shapes
+                # mean a list of sequences with a sequence of one dimension: name it.
+                if isinstance(X, (list, tuple)):
+                    check_items_are_sequences(X)
+                raise
             batch = as_sequence_batch(
                 X,
                 ensure_frame_ndim=self._frame_ndim,

@@ -20,13 +20,24 @@ from sklearn.preprocessing import StandardScaler
 import sksom
 from sksom.base import SequenceEstimatorMixin
 from sksom.cli import main
-from sksom.datasets import load_msr_action3d, make_skeleton_actions, read_skeleton_file
+from sksom.datasets import (
+    load_msr_action3d,
+    load_ntu_rgbd,
+    make_skeleton_actions,
+    read_ntu_skeleton,
+    read_skeleton_file,
+)
 from sksom.features import TemporalResampler
 from sksom.hierarchy import MapLabelClassifier
 from sksom.maps import SOMTransformer
 from sksom.pipelines import make_action_pipeline, make_svm_baseline
 from sksom.pipelines._testing import small_action_pipeline
-from sksom.preprocessing import EgoCentricTransformer, FrameWise, LinkScaler
+from sksom.preprocessing import (
+    EgoCentricTransformer,
+    FrameWise,
+    LinkScaler,
+    LostTrackingInterpolator,
+)
 from sksom.skeleton import SkeletonLayout, get_layout
 from sksom.utils.discovery import all_estimators
 
@@ -147,6 +158,54 @@ def test_a_list_of_single_frames_says_what_was_read(skeletons):
     X, _ = skeletons
     with pytest.raises(ValueError, match=rf"read as {len(X[0])} sequences of feature frames"):
         EgoCentricTransformer().fit(list(X[0]))
+
+
+@pytest.mark.parametrize("variant", ["likelihood", "ordered"])
+def test_one_skeleton_array_to_predict_says_how_it_was_read(variant, skeletons):
+    X, y = skeletons
+    model = _fitted_variant(variant, X, y)
+    with pytest.raises(ValueError, match=r"expects \(20, 3\).* X was read as .* pass \[X\]"):
+        model.predict(X[0])
+
+
+def test_one_skeleton_array_to_the_cleaner_says_how_it_was_read(skeletons):
+    X, _ = skeletons
+    one = X[0].copy()
+    one[4] = 0.0  # a frame the sensor lost: read as a "sequence" of 20 lost "frames"
+    with pytest.raises(ValueError, match=r"sequence\(s\) 4 have no good frame.* pass \[X\]"):
+        LostTrackingInterpolator().fit_transform(one)
+
+
+# -- no sequence, and a sequence of one dimension ------------------------------------------
+
+
+def _fitted_variant(variant, X, y):
+    if variant == "ordered":
+        return _small_hierarchy().fit(X, y)
+    return make_action_pipeline(first_n_rows=4, first_n_columns=4, random_state=0).fit(X, y)
+
+
+@pytest.mark.parametrize("variant", ["likelihood", "ordered"])
+def test_no_sequence_to_fit_or_predict_is_named(variant, skeletons):
+    X, y = skeletons
+    unfitted = make_action_pipeline(variant=variant)
+    with pytest.raises(ValueError, match="X contains no sequences; at least one is needed"):
+        unfitted.fit([], [])
+    with pytest.raises(ValueError, match="X contains no sequences; at least one is needed"):
+        _fitted_variant(variant, X, y).predict([])
+
+
+@pytest.mark.parametrize("position", [0, 2], ids=["first", "later"])
+@pytest.mark.parametrize("model", ["hierarchy", "svm", "cleaner"])
+def test_a_one_dimensional_array_among_the_sequences_is_named(model, position, skeletons):
+    X, y = skeletons
+    sequences = list(X[:3])
+    sequences[position] = np.zeros(60)  # one frame's values, without the time axis
+    estimator = {"hierarchy": make_action_pipeline(), "svm": make_svm_baseline(),
+                 "cleaner": LostTrackingInterpolator()}[model]  # fmt: skip
+    message = rf"Sequence {position} has shape \(60,\); a sequence must be time first"
+    with pytest.raises(ValueError, match=message):
+        estimator.fit(sequences, y[:3])
 
 
 # -- pipelines -----------------------------------------------------------------------------
@@ -322,6 +381,61 @@ def test_reader_truncated_frame(tmp_path):
     path.write_text("1 2 3 1\n" * 30)
     with pytest.raises(ValueError, match=r"short.txt.*30"):
         read_skeleton_file(path)
+
+
+def _ntu_lines(n_frames=4):
+    """An NTU .skeleton file of one body, as lines: the frame count, then 28 lines a frame
+    (body count, body values, joint count, 25 joint lines)."""
+    rng = np.random.default_rng(0)
+    lines = [str(n_frames)]
+    for _ in range(n_frames):
+        lines += ["1", "72057594037931691 0 1 1 1 1 0 -0.1 0.05 2", "25"]
+        lines += [" ".join(f"{v:.4f}" for v in rng.normal(size=12)) for _ in range(25)]
+    return lines
+
+
+NTU_FILES = {
+    # case: (the lines, given a good 4-frame file's; what the message must say)
+    "cut inside frame 3's joints": (
+        lambda lines: lines[: 1 + 3 * 28 + 3 + 10],
+        r"ends at line 98, inside the joint lines of frame 3 \(lines 89 to 113\)",
+    ),
+    "negative frame count": (
+        lambda lines: ["-3", *lines[1:]],
+        r"line 1: the number of frames must be 0 or more",
+    ),
+    "negative body count": (
+        lambda lines: [*lines[:29], "-2", *lines[30:]],
+        r"line 30: the body count of frame 1 must be 0 or more; got -2",
+    ),
+    "more frames than the header says": (
+        lambda lines: ["3", *lines[1:]],
+        r"line 86: more text after the last of the 3 frames",
+    ),
+    "trailing garbage": (
+        lambda lines: [*lines, "end of recording"],
+        r"line 114: more text after the last of the 4 frames .*'end of recording'",
+    ),
+}
+
+
+@pytest.mark.parametrize("case", list(NTU_FILES))
+def test_ntu_file_that_breaks_the_format_is_named_at_its_line(case, tmp_path):
+    edit, message = NTU_FILES[case]
+    path = tmp_path / "S001C001P001R001A001.skeleton"
+    path.write_text("\n".join(edit(_ntu_lines())) + "\n")
+    with pytest.raises(ValueError, match=message) as error:
+        read_ntu_skeleton(path)
+    assert str(error.value).startswith(str(path))
+
+
+def test_ntu_load_does_not_skip_a_file_with_a_negative_count(tmp_path):
+    folder = tmp_path / "ntu_rgbd"
+    folder.mkdir()
+    (folder / "S001C001P001R001A001.skeleton").write_text("\n".join(_ntu_lines()) + "\n")
+    (folder / "S001C001P002R001A001.skeleton").write_text("-3\n")
+    with pytest.raises(ValueError, match=r"P002R001A001.skeleton, line 1: the number of frames"):
+        load_ntu_rgbd(folder, lazy=False)
 
 
 @pytest.mark.parametrize("name", ["a21_s01_e01", "a00_s01_e01", "a01_s11_e01", "a01_s01_e00"])

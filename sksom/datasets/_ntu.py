@@ -101,16 +101,23 @@ def _int_at(lines, index, path, what):
         ) from None
 
 
+def _count_at(lines, index, path, what):
+    count = _int_at(lines, index, path, what)
+    if count < 0:
+        raise ValueError(f"{path}, line {index + 1}: {what} must be 0 or more; got {count}.")
+    return count
+
+
 def _body_records(lines, path):
     """Per body appearance ``(frame, tracking id, first joint line)``, from the file's structure.
 
     The loop walks headers only (one step per body and frame); the joint values are
     converted afterwards in one vectorised call.
     """
-    n_frames = _int_at(lines, 0, path, "the number of frames")
+    n_frames = _count_at(lines, 0, path, "the number of frames")
     records, line = [], 1
     for frame in range(n_frames):
-        n_bodies = _int_at(lines, line, path, f"the body count of frame {frame}")
+        n_bodies = _count_at(lines, line, path, f"the body count of frame {frame}")
         line += 1
         for _ in range(n_bodies):
             if line >= len(lines) or len(lines[line].split()) != _BODY_VALUES:
@@ -125,10 +132,20 @@ def _body_records(lines, path):
                     f"{path}, line {line + 2}: frame {frame} has {n_joints} joints; "
                     f"NTU skeletons have {N_JOINTS}."
                 )
+            if line + 2 + N_JOINTS > len(lines):
+                raise ValueError(
+                    f"{path}: the file ends at line {len(lines)}, inside the joint lines of "
+                    f"frame {frame} (lines {line + 3} to {line + 2 + N_JOINTS}): it is cut short."
+                )
             records.append((frame, body_id, line + 2))
             line += 2 + N_JOINTS
-    if line > len(lines):
-        raise ValueError(f"{path}: the file ends inside frame {n_frames - 1}.")
+    extra = next((i for i in range(line, len(lines)) if lines[i].strip()), None)
+    if extra is not None:
+        raise ValueError(
+            f"{path}, line {extra + 1}: more text after the last of the {n_frames} frames that "
+            f"line 1 announces ({lines[extra].strip()[:40]!r}): the frame count is wrong or "
+            "the file has trailing garbage."
+        )
     return n_frames, records
 
 

@@ -387,6 +387,9 @@ def _indexed_chunks(X, chunk_frames):
         yield 0, X
         return
     ends = np.cumsum(_lengths(X))
+    if len(ends) == 0:  # no sequence: one chunk, which the first step refuses by name
+        yield 0, X
+        return
     start = 0
     while start < len(ends):
         reached = (ends[start - 1] if start else 0) + chunk_frames

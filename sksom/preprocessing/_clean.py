@@ -5,6 +5,7 @@ from sklearn.utils._param_validation import StrOptions
 
 from ..base import BaseSequenceTransformer, SkeletonMixin
 from ..utils import lost_frame_mask
+from ..utils._sequences import _one_sequence_hint
 from ._common import LAYOUT_CONSTRAINT, SameFeatureNamesMixin, nearest_good_frame
 
 __all__ = ["LostTrackingInterpolator"]
@@ -97,9 +98,12 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
         hopeless = np.unique(batch.sequence_index[nearest < 0])
         if hopeless.size:
             shown = ", ".join(map(str, hopeless[:10])) + (", ..." if hopeless.size > 10 else "")
+            # One skeleton array (T, J, 3) reads as T sequences of J frames (3,): say so.
+            padded = batch.kind == "padded"
+            hint = _one_sequence_hint(None, batch.frame_shape, 2) if padded else ""
             raise ValueError(
                 f"{type(self).__name__}: sequence(s) {shown} have no good frame (every "
-                "frame is all-zero or non-finite); drop them before cleaning."
+                f"frame is all-zero or non-finite); drop them before cleaning.{hint}"
             )
         repaired = frames.copy()
         repaired[lost] = frames[nearest[lost]]

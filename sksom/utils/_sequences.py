@@ -348,14 +348,23 @@ def _as_float_sequence(seq, i):
     return arr
 
 
+def check_items_are_sequences(X):
+    """Name the first item of the list ``X`` that is not a sequence (fewer than 2 dimensions)."""
+    for i, item in enumerate(X):
+        _as_float_sequence(item, i)
+
+
 def _check_frames(sequences, frame_shape, min_frames, ensure_frame_ndim, first_index=0):
     expected = sequences[0].shape[1:] if frame_shape is None else tuple(frame_shape)
     for i, seq in enumerate(sequences, start=first_index):
         if seq.shape[1:] != expected:
+            # Frames (3,) where (J, 3) are expected: one skeleton array read as J-frame sequences
+            # (counted in the whole X, not in this part of it, so no count).
+            hint = _one_sequence_hint(None, seq.shape[1:], len(expected))
             raise ValueError(
                 f"Sequence {i} has frames of shape {seq.shape[1:]}, but "
                 f"{'the estimator expects' if frame_shape is not None else f'sequence {first_index} has'} "
-                f"{expected}; all frames must have the same shape."
+                f"{expected}; all frames must have the same shape.{hint}"
             )
         if seq.shape[0] < min_frames:
             problem = "is empty" if seq.shape[0] == 0 else f"has {seq.shape[0]} frame(s)"
@@ -369,13 +378,15 @@ def _check_frames(sequences, frame_shape, min_frames, ensure_frame_ndim, first_i
 
 
 def _one_sequence_hint(n_sequences, frame_shape, ensure_frame_ndim):
+    """How one skeleton array was read, when feature frames came where skeleton frames belong."""
     if ensure_frame_ndim != 2 or len(frame_shape) != 1:
         return ""
+    counted = "" if n_sequences is None else f"{n_sequences} "
     return (
-        f" X was read as {n_sequences} sequences of feature frames: one array "
-        "(n_frames, n_joints, 3) is read as that many padded sequences. If X is one "
-        "skeleton sequence, pass [X]; a padded collection of skeleton sequences has "
-        "shape (n_sequences, T_max, n_joints, 3)."
+        f" X was read as {counted}sequences of feature frames: one array "
+        "(n_frames, n_joints, 3) is read as n_frames padded sequences of n_joints frames. "
+        "If X is one skeleton sequence, pass [X]; a padded collection of skeleton sequences "
+        "has shape (n_sequences, T_max, n_joints, 3)."
     )
 
 
