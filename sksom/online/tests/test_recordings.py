@@ -141,3 +141,40 @@ def test_a_pipeline_without_a_first_map_is_refused_for_the_map_head(three_action
     front = make_stream_front_end("moving_pose").fit(d.X)
     with pytest.raises(ValueError, match="needs a pipeline with a first map named 'first'"):
         StreamRecognizer(front, head="map").fit(d.X, d.y)
+
+
+@pytest.fixture(scope="module")
+def looking_ahead(recordings, map_pipeline):
+    train, _ = recordings
+    return StreamRecognizer(map_pipeline, head="map", look_ahead=6, random_state=0).fit(
+        [s.frames for s in train], [s.labels for s in train]
+    )
+
+
+def test_looking_ahead_frame_by_frame_equals_segment_and_chunks(looking_ahead, recordings):
+    _, test = recordings
+    frames = test.frames[:150]
+    labels, segments, shown = segment(looking_ahead, frames, return_shown=True)
+    recognizer = looking_ahead.fresh()
+    one_by_one = np.array([recognizer.update(frame) for frame in frames])
+    np.testing.assert_array_equal(one_by_one, shown)
+    assert [s[:3] for s in recognizer.all_segments()] == [s[:3] for s in segments]
+    chunked = looking_ahead.fresh()
+    for start in range(0, len(frames), 7):
+        chunked.update_many(frames[start : start + 7])
+    assert [s[:3] for s in chunked.all_segments()] == [s[:3] for s in segments]
+
+
+def test_looking_ahead_a_label_is_still_final_after_the_lag(looking_ahead, recordings):
+    _, test = recordings
+    whole = segment(looking_ahead, test.frames)[0]
+    for n in (40, 97, 160):
+        decided = n - looking_ahead.lag
+        np.testing.assert_array_equal(segment(looking_ahead, test.frames[:n])[0][:decided],
+                                      whole[:decided])  # fmt: skip
+
+
+def test_look_ahead_within_the_lag(map_pipeline, three_actions):
+    d = three_actions
+    with pytest.raises(ValueError, match="look_ahead=16 must be at most lag=15"):
+        StreamRecognizer(map_pipeline, head="map", look_ahead=16).fit(d.X, d.y)
