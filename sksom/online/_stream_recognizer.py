@@ -178,14 +178,6 @@ class StreamRecognizer(BaseEstimator):
     lag : int, default=15
         Frames after which a label is final (1 s at 15 fps), ``"hsmm"`` and
         ``"hmm"``.
-    look_ahead : int, default=0
-        Frames of the lag that the evidence of the final labels looks ahead
-        (``"hsmm"`` and ``"hmm"``): the final label of frame ``t`` is decoded
-        from the evidence of a second head, trained to tell the class of the
-        frame ``look_ahead`` frames before the end of its windows, so that
-        an action is dated from windows that cover its start. It is still
-        final at ``t + lag`` (the decoder of the final labels runs with a lag
-        of ``lag - look_ahead``); the label shown at the moment is unchanged.
     evidence_weight : float, default=0.3
         Weight of each frame's log posterior in the decoder of the final
         labels (consecutive frames' windows overlap, so their evidence is not
@@ -230,13 +222,7 @@ class StreamRecognizer(BaseEstimator):
     ----------
     classes_ : ndarray
         The actions' labels.
-    head_ : MapEvidence, FrameNeighbours or WindowEvidence
-        The evidence of the label shown at the moment.
-    final_head_ : MapEvidence, FrameNeighbours or WindowEvidence
-        The evidence of the final labels: ``head_`` itself, or with
-        ``look_ahead`` a head of the same kind trained on earlier frames' classes.
-    look_ahead_ : int
-        ``look_ahead`` at fit.
+    head_ : FrameNeighbours or WindowEvidence
     pipeline_ : sklearn.pipeline.Pipeline
         The fitted pipeline of the front end.
     segments_ : list of Segment
@@ -270,7 +256,6 @@ class StreamRecognizer(BaseEstimator):
         *,
         decoder="hsmm",
         lag=15,
-        look_ahead=0,
         evidence_weight=0.3,
         shown_evidence_weight=0.7,
         duration_fraction=0.5,
@@ -290,7 +275,6 @@ class StreamRecognizer(BaseEstimator):
         self.pipeline = pipeline
         self.decoder = decoder
         self.lag = lag
-        self.look_ahead = look_ahead
         self.evidence_weight = evidence_weight
         self.shown_evidence_weight = shown_evidence_weight
         self.duration_fraction = duration_fraction
@@ -314,12 +298,6 @@ class StreamRecognizer(BaseEstimator):
             raise ValueError(f"head must be one of {HEADS}, got {self.head!r}.")
         check_int("n_neighbors", self.n_neighbors, 1)
         check_int("lag", self.lag, 0)
-        check_int("look_ahead", self.look_ahead, 0)
-        if self.look_ahead > self.lag:
-            raise ValueError(
-                f"look_ahead={self.look_ahead} must be at most lag={self.lag}: a final label "
-                "looks ahead within the lag only."
-            )
         check_int("min_segment_length", self.min_segment_length, 1)
         check_int("points", self.points, 1)
         check_int("context", self.context, 1)
@@ -379,10 +357,9 @@ class StreamRecognizer(BaseEstimator):
         codes = [self._codes(stream.labels) for stream in streams]
         self._front = CausalFrontEnd(self.front_end_, self.context, classifier=False)
         if self.head == "map":
-            self.head_, self.final_head_ = self._fitted_map_head(streams, codes)
+            self.head_ = self._fitted_map_head(streams, codes)
         else:
-            self.head_, self.final_head_ = self._fitted_head(streams, codes)
-        self.look_ahead_ = self.look_ahead
+            self.head_ = self._fitted_head(streams, codes)
         self._fit_decoder(codes)
         return self.reset()
 
@@ -466,25 +443,8 @@ class StreamRecognizer(BaseEstimator):
             head = WindowEvidence(self.scales, self.points, self.C)
         outputs, stream_of, observed = self._front.frame_outputs([s.frames for s in streams])
         rows = np.arange(0, len(outputs), _FRAME_STRIDE)
-        first_row = np.searchsorted(stream_of, stream_of)[rows]
-        features = head.features(outputs, first_row, rows)
-        codes = np.concatenate(codes)[observed]
-        looked_back = np.maximum(rows - self.look_ahead, 0)
-        return self._fitted_heads(
-            head, features, codes[rows], codes[looked_back], rows - self.look_ahead >= first_row
-        )
-
-    def _fitted_heads(self, head, features, codes, earlier_codes, has_earlier):
-        """The head on the frames' classes, and the head of the final labels on earlier frames'.
-
-        ``earlier_codes`` are the classes of the frames ``look_ahead`` before
-        (where ``has_earlier``: the frame is in the same stream).
-        """
-        final = copy.deepcopy(head) if self.look_ahead else None
-        head.fit(features, codes)
-        if final is None:
-            return head, head
-        return head, final.fit(features[has_earlier], earlier_codes[has_earlier])
+        features = head.features(outputs, np.searchsorted(stream_of, stream_of)[rows], rows)
+        return head.fit(features, np.concatenate(codes)[observed][rows])
 
     def _fitted_map_head(self, streams, codes):
         """The map head: the classes' unit distributions, then its posterior, stream by stream.
@@ -503,19 +463,14 @@ class StreamRecognizer(BaseEstimator):
         head.fit_units(sum(
             MapEvidence.unit_counts(*activity(s, c), n_codes) for s, c in zip(streams, codes)
         ))  # fmt: skip
-        features, labels, earlier = [], [], []
+        features, labels = [], []
         for stream, stream_codes in zip(streams, codes):
             outputs, observed_codes = activity(stream, stream_codes)
             rows = np.arange(0, len(outputs), _FRAME_STRIDE)
             values = head.frame_values(outputs)
             features.append(head.features(values, np.zeros(len(rows), dtype=np.int64), rows))
             labels.append(observed_codes[rows])
-            earlier.append(np.where(rows >= self.look_ahead,
-                                    observed_codes[np.maximum(rows - self.look_ahead, 0)], -1))  # fmt: skip
-        earlier = np.concatenate(earlier)
-        return self._fitted_heads(
-            head, np.concatenate(features), np.concatenate(labels), earlier, earlier >= 0
-        )
+        return head.fit(np.concatenate(features), np.concatenate(labels))
 
     def _training_streams(self, X, actions, labels, groups, rng):
         """Generated streams of the cut-out actions (none if there are none)."""
@@ -608,33 +563,21 @@ class StreamRecognizer(BaseEstimator):
         """
         check_is_fitted(self, "head_")
         self._check_params()
-        if self.look_ahead_ > self.lag:
-            raise ValueError(
-                f"The final labels' head was fitted with look_ahead={self.look_ahead_}, more "
-                f"than lag={self.lag}; refit, or keep the lag at least {self.look_ahead_}."
-            )
         self._labels = np.array([*self.classes_.tolist(), self.unknown_label], dtype=object)
         self._background = len(self.classes_)
         self._history = None  # prepared frames of the last context - 1 observed frames
         self._outputs = None  # map outputs of the last lookback - 1 observed frames
         self._held = self._last_evidence = None
         self._pending = np.empty((0, len(self._labels)))  # posteriors of undecided frames
-        # Log posteriors of the last frames that the final head's look-ahead has not reached.
-        self._ahead = np.empty((0, len(self._labels)))
         self._viterbi = self._shown_viterbi = None
         if self.decoder == "change":
             self._segmenter = LabelSegmenter(self._labels, self.min_segment_length)
         else:
-            model = (*self._durations(), self.switch_, self.start_)
-            self._viterbi = DurationViterbi(*model, self.lag - self._look_ahead())
-            self._shown_viterbi = DurationViterbi(*model, self.lag)
+            model = (*self._durations(), self.switch_, self.start_, self.lag)
+            self._viterbi, self._shown_viterbi = DurationViterbi(*model), DurationViterbi(*model)
             self._segmenter = LabelSegmenter(self._labels, 1)
         self._n_frames, self._confidence = 0, 0.0
         return self
-
-    def _look_ahead(self):
-        """Frames the final labels' evidence runs behind the newest frame."""
-        return 0 if self.decoder == "change" else self.look_ahead_
 
     @property
     def n_frames_(self):
@@ -657,15 +600,9 @@ class StreamRecognizer(BaseEstimator):
         segments : list of Segment
         """
         segmenter = copy.deepcopy(self._segmenter)
-        if self._viterbi is not None:
-            # The last frames, which no window looks ahead of, decoded on their own evidence.
-            state = self._viterbi.copy_state()
-            _, decided = self._viterbi.feed(self.evidence_weight * self._ahead)
-            posterior = np.concatenate([self._pending, np.exp(self._ahead)])
-            codes = np.concatenate([decided, self._viterbi.pending()])
-            if len(codes):
-                segmenter.feed(codes, self._confidences(posterior[-len(codes) :], codes))
-            self._viterbi.restore_state(state)
+        if self._viterbi is not None and len(self._pending):
+            pending = self._viterbi.pending()
+            segmenter.feed(pending, self._confidences(self._pending, pending))
         open_segment = segmenter.open_segment()
         return list(segmenter.closed) + ([open_segment] if open_segment is not None else [])
 
@@ -710,25 +647,19 @@ class StreamRecognizer(BaseEstimator):
             max_abs=self._front.max_coordinate,
         )
         with single_threaded(len(frames) <= _FEW_FRAMES):
-            log_posterior, final_log_posterior = self._log_posterior(frames)
+            log_posterior = self._log_posterior(frames)
+        evidence = self.evidence_weight * log_posterior
         if self._viterbi is None:
-            codes = np.argmax(log_posterior, axis=1)
+            codes = np.argmax(evidence, axis=1)
             shown = self._segmenter.feed(codes, self._confidences(np.exp(log_posterior), codes))
         else:
-            # Row j of the final head's evidence is that of frame n_frames + j - look_ahead:
-            # the rows of the frames before the stream's first are dropped.
-            looked_ahead = self._look_ahead()
-            dropped = max(0, min(len(frames), looked_ahead - self.n_frames_))
-            final_log_posterior = final_log_posterior[dropped:]
-            _, decided = self._viterbi.feed(self.evidence_weight * final_log_posterior)
+            _, decided = self._viterbi.feed(evidence)
             # The label of the moment: the newest frame's class on the best path of the same
             # model with less tempered evidence (its own final decisions are not used).
             shown = self._shown_viterbi.feed(self.shown_evidence_weight * log_posterior)[0]
-            pending = np.concatenate([self._pending, np.exp(final_log_posterior)])
+            pending = np.concatenate([self._pending, np.exp(log_posterior)])
             self._segmenter.feed(decided, self._confidences(pending[: len(decided)], decided))
             self._pending = pending[len(decided) :]
-            if looked_ahead:
-                self._ahead = np.concatenate([self._ahead, log_posterior])[-looked_ahead:]
         self._n_frames += len(frames)
         self._confidence = float(np.exp(log_posterior[-1, shown[-1]]))
         return shown
@@ -738,9 +669,8 @@ class StreamRecognizer(BaseEstimator):
         repaired, observed = forward_fill_lost(frames, np.zeros(len(frames), dtype=int), self._held)
         log_posterior = np.full((len(frames), len(self._labels)), -np.inf)
         log_posterior[:, self._background] = 0.0
-        final_log_posterior = log_posterior.copy()
         if not observed.any():
-            return log_posterior, final_log_posterior
+            return log_posterior
         prepared = self._front.prepare(repaired[observed])
         if self._history is not None:
             prepared = np.concatenate([self._history, prepared])
@@ -755,14 +685,10 @@ class StreamRecognizer(BaseEstimator):
         rows = np.arange(len(outputs) - observed.sum(), len(outputs))
         features = self.head_.features(outputs, np.zeros(len(rows), dtype=np.int64), rows)
         log_posterior[observed] = self.head_.log_proba(features)
-        if self.final_head_ is self.head_:
-            final_log_posterior = log_posterior
-        else:
-            final_log_posterior[observed] = self.final_head_.log_proba(features)
         self._held = repaired[-1]
         self._history = prepared[max(0, len(prepared) - self.context + 1) :]
         self._outputs = outputs[max(0, len(outputs) - self.head_.lookback + 1) :]
-        return log_posterior, final_log_posterior
+        return log_posterior
 
     @staticmethod
     def _confidences(posterior, codes):
