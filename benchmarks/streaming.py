@@ -62,8 +62,17 @@ import sys
 import time
 
 import numpy as np
+from sklearn.linear_model import LogisticRegression
+from sklearn.model_selection import LeaveOneGroupOut
+from sklearn.preprocessing import StandardScaler
+from sklearn.utils import Bunch
 
-from sksom.datasets import load_msr_action3d, make_skeleton_actions
+from sksom.datasets import (
+    PRECOG_TRAIN_PERSONS,
+    load_msr_action3d,
+    load_precog,
+    make_skeleton_actions,
+)
 from sksom.online import (
     OnlineActionRecognizer,
     StreamRecognizer,
@@ -83,7 +92,12 @@ SHOWN_WEIGHTS = (0.3, 0.5, 0.7, 1.0, 1.5)
 # The delay target of issue #12: 1 s at 15 fps.
 MAX_DELAY = 15.0
 # The window head's own choice by the same procedure (docs/online.md).
-WINDOW_HEAD = {"head": "window", "C": 0.1, "duration_fraction": 0.5, "evidence_weight": 0.2}
+WINDOW_HEAD = {
+    "head": "window", "scales": (5, 15, 45), "C": 0.1, "duration_fraction": 0.5,
+    "evidence_weight": 0.2,
+}  # fmt: skip
+# The k-NN head, the default before the map head (docs/online.md).
+NEIGHBOURS_HEAD = {"head": "neighbours"}
 COLUMNS = [
     "frame acc", "no action", "F1@0.5", "edit", "pred/true", "delay", "detected", "shown acc",
     "shown no action",
@@ -243,9 +257,207 @@ def print_table(rows):
         print(f"{name:<{width}}" + "".join(f"{cell:>17}" for cell in cells))
 
 
+# -- PRECOG: real continuous recordings ------------------------------------------
+
+
+class WindowReference:
+    """The plain reference: a window logistic regression with a background class, fixed-lag Viterbi.
+
+    Every frame's features are the hip-centred joint positions at the frame and
+    ``OFFSETS`` frames before it (a trailing window, clipped at the stream's
+    start), standardised; a multinomial logistic regression over the actions
+    and "no action" gives each frame's posterior, and a plain HMM (each class
+    stays with the probability of its mean training duration, leaves to any
+    other class equally likely) decodes it with a fixed lag of ``LAG`` frames.
+    Trained on the same recordings as the recognizers.
+    """
+
+    OFFSETS = (0, 4, 8, 12, 16)
+    LAG = 15
+
+    def fit(self, recordings, labels):
+        self.classes_ = np.unique(np.concatenate(labels))  # -1 (no action) first
+        features = np.concatenate([self._features(r) for r in recordings])
+        codes = np.searchsorted(self.classes_, np.concatenate(labels))
+        self.scaler_ = StandardScaler().fit(features)
+        self.model_ = LogisticRegression(C=1.0, max_iter=1000)
+        self.model_.fit(self.scaler_.transform(features), codes)
+        lengths = [[] for _ in self.classes_]
+        for y in labels:
+            change = np.flatnonzero(np.diff(y)) + 1
+            for start, end in zip(np.r_[0, change], np.r_[change, len(y)]):
+                lengths[np.searchsorted(self.classes_, y[start])].append(end - start)
+        self.stay_ = np.array([1 - 1 / max(np.mean(n), 1 + 1e-9) for n in lengths])
+        return self
+
+    def _features(self, frames):
+        centred = frames - frames[:, :1]  # joint 0 is the hip centre (Kinect v1)
+        rows = np.arange(len(frames))
+        sampled = [centred[np.maximum(rows - offset, 0)] for offset in self.OFFSETS]
+        return np.concatenate(sampled, axis=1).reshape(len(frames), -1)
+
+    def segment(self, frames):
+        from sksom.online._decoder import DurationViterbi
+
+        n = len(self.classes_)
+        log_posterior = self.model_.predict_log_proba(
+            self.scaler_.transform(self._features(frames))
+        )
+        viterbi = DurationViterbi(np.ones(n, dtype=np.int64), self.stay_,
+                                  np.full((n, n), 1 / (n - 1)), np.full(n, 1 / n), self.LAG)  # fmt: skip
+        shown, decided = viterbi.feed(log_posterior)
+        codes = np.concatenate([decided, viterbi.pending()])
+        labels = self.classes_[codes]
+        return labels, labels_to_segments(labels), self.classes_[shown]
+
+
+def labels_to_segments(labels):
+    """``(start, end, label)`` of the runs of labels other than -1."""
+    change = np.flatnonzero(labels[1:] != labels[:-1]) + 1
+    starts, ends = np.r_[0, change], np.r_[change - 1, len(labels) - 1]
+    return [(int(s), int(e), labels[s]) for s, e in zip(starts, ends) if labels[s] != -1]
+
+
+def recording_scores(labels, segments, shown, true_labels, true_segments):
+    stream = Bunch(labels=true_labels, segments=true_segments)
+    found = [s[:3] for s in segments if s[2] != -1]
+    return stream_scores(stream, np.asarray(labels), found, np.asarray(shown))
+
+
+def scored_recordings(model, items):
+    """Scores of a fitted recognizer (or the reference) on every recording of ``items``."""
+    per_recording = []
+    for frames, true_labels, true_segments in items:
+        if isinstance(model, WindowReference):
+            labels, segments, shown = model.segment(frames)
+        else:
+            labels, segments, shown = segment(model, frames, return_shown=True)
+        per_recording.append(recording_scores(labels, segments, shown, true_labels, true_segments))
+    return per_recording
+
+
+def shuffled_order(frames, labels, segments, rng):
+    """The recording with its actions in a random order, every gap left where it was."""
+    if len(segments) < 2:
+        return frames, labels, segments
+    gaps, cursor = [], 0
+    for start, end, _ in segments:
+        gaps.append((cursor, start))
+        cursor = end + 1
+    order = rng.permutation(len(segments))
+    pieces, new_labels, new_segments, at = [], [], [], 0
+    for position, index in enumerate(order):
+        gap = slice(*gaps[position])
+        start, end, label = segments[index]
+        pieces += [frames[gap], frames[start : end + 1]]
+        new_labels += [labels[gap], labels[start : end + 1]]
+        at += gap.stop - gap.start
+        new_segments.append((at, at + end - start, label))
+        at += end - start + 1
+    pieces.append(frames[cursor:])
+    new_labels.append(labels[cursor:])
+    return np.concatenate(pieces), np.concatenate(new_labels), new_segments
+
+
+def precog_models(args):
+    """The rows of the PRECOG table: name -> a function fitting it on recordings."""
+
+    def recognizer(**settings):
+        return lambda X, y: StreamRecognizer(layout="kinect_v1", random_state=args.seed,
+                                             **settings).fit(X, y)  # fmt: skip
+
+    return {
+        "StreamRecognizer() (default: the map head)": recognizer(),
+        "StreamRecognizer(head='neighbours') (k-NN votes, no map)": recognizer(head="neighbours"),
+        "plain reference (window logistic regression + fixed-lag Viterbi)": (
+            lambda X, y: WindowReference().fit(X, y)
+        ),
+    }
+
+
+def precog_split_rows(data, args, train, test):
+    """Every model fitted on the ``train`` recordings and scored on the ``test`` ones."""
+    X = [data.frames[i] for i in train]
+    y = [data.labels[i] for i in train]
+    items = [(data.frames[i], data.labels[i], data.segments[i]) for i in test]
+    rows = {}
+    for name, fit in precog_models(args).items():
+        start = time.perf_counter()
+        model = fit(X, y)
+        print(f"  {name}: fitted in {time.perf_counter() - start:.0f} s", flush=True)
+        rows[name] = scored_recordings(model, items)
+        if name.startswith("StreamRecognizer()"):
+            rng = np.random.default_rng(args.seed)
+            shuffled = [shuffled_order(*item, rng) for item in items]
+            rows["the default, test actions in a shuffled order"] = scored_recordings(
+                model, shuffled
+            )
+            default = model
+    return rows, default
+
+
+def offline_upper_bound(data, train, test, seed):
+    """Each true action of the test recordings classified whole by the default hierarchy."""
+    cut = [(data.frames[i][s : e + 1], label, i) for i in train for s, e, label in data.segments[i]]
+    pipeline = make_action_pipeline(layout="kinect_v1", random_state=seed)
+    pipeline.fit([c[0] for c in cut], [c[1] for c in cut])
+    pieces = [(data.frames[i][s : e + 1], label) for i in test for s, e, label in data.segments[i]]
+    predicted = pipeline.predict([p[0] for p in pieces])
+    return float(np.mean(predicted == np.array([p[1] for p in pieces])))
+
+
+def precog_main(args):
+    data = load_precog()
+    n_frames = sum(len(f) for f in data.frames)
+    print(
+        f"PRECOG 2016: {len(data.frames)} recordings of {len(np.unique(data.person))} persons, "
+        f"{sum(len(s) for s in data.segments)} actions, {n_frames} frames, "
+        f"{np.mean(np.concatenate(data.labels) == -1):.0%} no action; skipped "
+        f"{[i for i, _ in data.skipped]}"
+    )
+    train = np.flatnonzero(np.isin(data.person, PRECOG_TRAIN_PERSONS))
+    test = np.flatnonzero(~np.isin(data.person, PRECOG_TRAIN_PERSONS))
+    if args.latency_only:
+        default = precog_models(args)["StreamRecognizer() (default: the map head)"](
+            [data.frames[i] for i in train], [data.labels[i] for i in train]
+        )
+        latency(default.fresh(), data.frames[test[0]][:100])  # compiled kernels loaded
+        print_latency(default, [Bunch(frames=data.frames[i]) for i in test], args)
+        return 0
+    print("\nPersons 1-6 train (whole recordings), 7-12 test (scored once; mean ± sd over the "
+          f"{len(test)} test recordings):")  # fmt: skip
+    rows, default = precog_split_rows(data, args, train, test)
+    print_table({name: mean_scores(per) for name, per in rows.items()})
+    print(
+        "offline, each true test action classified whole by make_action_pipeline(): "
+        f"accuracy {offline_upper_bound(data, train, test, args.seed):.3f}"
+    )
+    print(f"default settings: {default.get_params(deep=False)}")
+    if args.lopo:
+        print("\nLeave one person out over all 12 persons (mean ± sd over the 12 left-out "
+              "persons of their recordings' mean):")  # fmt: skip
+        folds = {}
+        for fold_train, fold_test in LeaveOneGroupOut().split(data.frames, groups=data.person):
+            print(f" person {data.person[fold_test[0]]} left out", flush=True)
+            fold_rows, _ = precog_split_rows(data, args, fold_train, fold_test)
+            for name, per in fold_rows.items():
+                means = mean_scores(per)
+                folds.setdefault(name, []).append({c: means[c][0] for c in COLUMNS})
+        print_table({name: mean_scores(per) for name, per in folds.items()})
+    print_latency(default, [Bunch(frames=data.frames[i]) for i in test], args)
+    return 0
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--generated", action="store_true", help="use make_skeleton_actions")
+    parser.add_argument(
+        "--data", choices=["msr_action3d", "precog"], default="msr_action3d",
+        help="msr_action3d: streams built from its cut-out actions; precog: real recordings",
+    )  # fmt: skip
+    parser.add_argument(
+        "--lopo", action="store_true", help="precog: also leave one person out over all 12"
+    )
     parser.add_argument("--subset", default=None, help="action subset, e.g. AS1 (default: all)")
     parser.add_argument(
         "--idle",
@@ -272,6 +484,11 @@ def main(argv=None):
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
 
+    if args.data == "precog" and not args.generated:
+        if not os.environ.get("SKSOM_DATA"):
+            print("SKSOM_DATA is not set: skipping the PRECOG streaming benchmark.")
+            return 0
+        return precog_main(args)
     data, title = load(args)
     if data is None:
         print(
@@ -313,6 +530,7 @@ def main(argv=None):
         print_latency(recognizer, streams, args)
         return 0
     window_head = StreamRecognizer(random_state=args.seed, **WINDOW_HEAD).fit(X, y, groups)
+    neighbours = StreamRecognizer(random_state=args.seed, **NEIGHBOURS_HEAD).fit(X, y, groups)
     pipeline = ordered_hierarchy(args.seed).fit(X, y)
     windowed = fit_on_windows(pipeline, X, y)
     print(
@@ -325,6 +543,7 @@ def main(argv=None):
         rows[f"StreamRecognizer, decoder={decoder}"] = scored(
             with_settings(recognizer, decoder=decoder), streams
         )
+    rows["StreamRecognizer, head=neighbours (k-NN votes, no map)"] = scored(neighbours, streams)
     rows["StreamRecognizer, head=window, decoder=hsmm"] = scored(window_head, streams)
     rows["earlier recognizer (key windows, change rule)"] = scored(
         OnlineActionRecognizer(windowed), streams

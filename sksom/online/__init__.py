@@ -1,9 +1,10 @@
 """Online recognition and segmentation of unsegmented skeleton streams.
 
-:class:`StreamRecognizer` segments real streams: a causal front end (the
-first map of a fitted action pipeline), a background ("no action") class and
-a head on windows at several scales trained on streams with realistic
-transitions, and a duration-aware fixed-lag decoder. The earlier
+:class:`StreamRecognizer` segments real streams: a causal front end up to
+the first self-organizing map of an action pipeline, a head on that map's
+activity over trailing windows at several scales with a background ("no
+action") class, trained on annotated recordings and/or on cut-out actions
+joined by realistic transitions, and a duration-aware fixed-lag decoder. The earlier
 :class:`OnlineActionRecognizer` classifies windows of key activations with
 the pipeline's second layer and emits segments by a change rule.
 :func:`segment` does either offline, :func:`make_action_stream` builds
@@ -16,7 +17,7 @@ from ._recognizer import OnlineActionRecognizer
 from ._segment import segment
 from ._segmenter import Segment
 from ._stream_recognizer import StreamRecognizer, make_stream_front_end
-from ._streams import make_action_stream
+from ._streams import make_action_stream, reorder_actions
 from ._windows import fit_on_windows, key_windows
 
 __all__ = [
@@ -30,6 +31,7 @@ __all__ = [
     "key_windows",
     "make_action_stream",
     "make_stream_front_end",
+    "reorder_actions",
     "segment",
     "segment_f1",
 ]

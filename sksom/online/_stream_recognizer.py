@@ -25,7 +25,7 @@ from ._evidence import FrameNeighbours, MapEvidence, WindowEvidence
 from ._frontend import CausalFrontEnd, forward_fill_lost, single_threaded
 from ._recognizer import check_int, checked_frame, checked_frames
 from ._segmenter import LabelSegmenter, runs
-from ._streams import make_action_stream
+from ._streams import make_action_stream, reorder_actions
 
 __all__ = ["StreamRecognizer", "make_stream_front_end"]
 
@@ -138,10 +138,16 @@ class StreamRecognizer(BaseEstimator):
     :class:`OnlineActionRecognizer` and :func:`make_stream_front_end`), then:
 
     1. **Evidence** (:mod:`~sksom.online._evidence`) for the actions and the
-       background: ``head="neighbours"``, the votes of the ``n_neighbors``
-       nearest training-stream frames; ``head="window"``, a multinomial
-       logistic regression on the front end's outputs sampled at ``points``
-       frames over each trailing window of ``scales`` frames.
+       background: ``head="map"`` (default), the first self-organizing map
+       of the hierarchy: every frame's map activity is a soft assignment to
+       the units, every class and the background a distribution over them
+       (as :class:`~sksom.hierarchy.MapLikelihoodClassifier` has it offline),
+       and the means of the frames' log likelihoods over trailing windows of
+       ``scales`` frames go through a multinomial logistic regression;
+       ``head="neighbours"``, the votes of the ``n_neighbors`` nearest
+       training-stream frames in moving-pose features (no map);
+       ``head="window"``, a multinomial logistic regression on the front
+       end's outputs sampled at ``points`` frames over each trailing window.
     2. **Decoder.** ``"hsmm"``: fixed-lag Viterbi over an explicit-duration
        HMM of the classes (:mod:`~sksom.online._decoder`), each class lasting
        at least ``duration_fraction`` times the 10th percentile of its
@@ -149,13 +155,15 @@ class StreamRecognizer(BaseEstimator):
        ``"change"``: the change rule of :class:`OnlineActionRecognizer` on
        the frame-wise most likely class.
 
-    :meth:`fit` learns everything from training sequences: it builds
+    :meth:`fit` learns everything from annotated recordings (their real
+    gaps are the background) and/or cut-out actions, which it joins into
     training streams (``make_action_stream(idle="realistic")``, so about
-    half of their frames are transitions between actions), fits the front
-    end's pipeline on the sequences unless one is given, the head on every
-    third frame of the streams (each frame labelled with its true class,
-    ``unknown_label`` in gaps), and the decoder's class durations,
-    transitions and start probabilities from the streams' true segments.
+    half of their frames are transitions between actions); it fits the
+    front end's pipeline on the actions unless one is given, the head on
+    every third frame of the streams (each frame labelled with its true
+    class, ``unknown_label`` in gaps), and the decoder's class durations
+    from the streams' true segments, with transitions that learn no order
+    of the actions (:meth:`fit`).
 
     **Causality.** The label a decoder gives frame ``t`` is final at frame
     ``t + lag`` and depends on frames up to ``t + lag`` only (``"change"``:
@@ -172,8 +180,13 @@ class StreamRecognizer(BaseEstimator):
         A fitted pipeline whose steps up to its first map (and any projection
         after it, up to an encoder if it has one) are the front end: an
         action pipeline, or a front end of :func:`make_stream_front_end`.
-        None: :meth:`fit` fits ``make_stream_front_end("moving_pose")``
-        (``head="window"``: ``"map"``) on the training sequences.
+        ``head="map"``: an action pipeline with a first map named ``first``
+        (a SOM or a growing grid, e.g. ``make_action_pipeline(first=
+        "growing_grid")``), whose steps up to that map, with activity output,
+        are the front end. None: :meth:`fit` fits ``make_action_pipeline()``
+        on the training actions (``head="map"``),
+        ``make_stream_front_end("moving_pose")`` (``"neighbours"``) or
+        ``make_stream_front_end("map")`` (``"window"``).
     decoder : {"hsmm", "hmm", "change"}, default="hsmm"
     lag : int, default=15
         Frames after which a label is final (1 s at 15 fps), ``"hsmm"`` and
@@ -193,24 +206,29 @@ class StreamRecognizer(BaseEstimator):
         that the ``"hsmm"`` decoder makes its minimum duration.
     min_segment_length : int, default=5
         Frames a new label must persist, ``"change"`` only.
-    head : {"window", "neighbours"}, default="neighbours"
-        The evidence: a logistic regression on windows of map outputs at
-        several scales, or the votes of the nearest training-stream frames.
+    head : {"map", "neighbours", "window"}, default="map"
+        The evidence, see above: the first map's class distributions over
+        trailing windows, the votes of the nearest training-stream frames,
+        or a logistic regression on windows of map outputs.
     n_neighbors : int, default=10
         Voting training frames, ``head="neighbours"``.
-    scales : tuple of int, default=(5, 15, 45)
-        Trailing windows of the head, in frames, ``head="window"``.
+    scales : tuple of int, default=(3, 9, 27, 81)
+        Trailing windows of the head, in frames, ``head="map"`` and
+        ``"window"`` (chosen for the map head by leave-one-person-out on
+        PRECOG's training persons, docs/online.md).
     points : int, default=4
         Frames sampled per window.
     C : float, default=0.1
-        Inverse regularisation of the head's logistic regression.
+        Inverse regularisation of the head's logistic regression (``"map"``
+        and ``"window"``).
     context : int, default=40
         Frames the preprocessing sees.
     frame_rate : float, default=15.0
         Frames per second of the training streams' transitions.
     n_passes : int, default=2
         Training streams built from every training sequence (in different
-        orders, with different transitions).
+        orders, with different transitions), and copies of every training
+        recording, each with its actions in a random order (its gaps kept).
     unknown_label : int, default=-1
         Label of the background ("no action"), shown outside segments.
     layout : str or SkeletonLayout, default="msr_action3d"
@@ -260,9 +278,9 @@ class StreamRecognizer(BaseEstimator):
         shown_evidence_weight=0.7,
         duration_fraction=0.5,
         min_segment_length=5,
-        head="neighbours",
+        head="map",
         n_neighbors=10,
-        scales=(5, 15, 45),
+        scales=(3, 9, 27, 81),
         points=4,
         C=0.1,
         context=40,
@@ -353,7 +371,10 @@ class StreamRecognizer(BaseEstimator):
         cut_X, cut_y = self._all_actions(X, actions, action_labels, recordings)
         self.classes_ = np.unique(cut_y)
         self.pipeline_, self.front_end_ = self._fitted_front_end(cut_X, cut_y, rng)
-        streams = [*recordings, *self._training_streams(X, actions, action_labels, groups, rng)]
+        streams = [
+            *self._reordered(recordings, rng),
+            *self._training_streams(X, actions, action_labels, groups, rng),
+        ]
         codes = [self._codes(stream.labels) for stream in streams]
         self._front = CausalFrontEnd(self.front_end_, self.context, classifier=False)
         if self.head == "map":
@@ -471,6 +492,22 @@ class StreamRecognizer(BaseEstimator):
             features.append(head.features(values, np.zeros(len(rows), dtype=np.int64), rows))
             labels.append(observed_codes[rows])
         return head.fit(np.concatenate(features), np.concatenate(labels))
+
+    def _reordered(self, recordings, rng):
+        """``n_passes`` copies of every recording, each with its actions in a random order.
+
+        The real gaps and durations stay; the order of the actions, which a
+        script may fix, does not, so that the head's windows, which reach
+        into the action before, cannot learn it.
+        """
+        return [
+            Bunch(**dict(zip(("frames", "labels"), reorder_actions(
+                recording.frames, recording.labels, background=self.unknown_label,
+                random_state=rng.randint(2**31 - 1),
+            ))))
+            for _ in range(self.n_passes)
+            for recording in recordings
+        ]  # fmt: skip
 
     def _training_streams(self, X, actions, labels, groups, rng):
         """Generated streams of the cut-out actions (none if there are none)."""

@@ -6,7 +6,7 @@ from sklearn.utils import Bunch, check_random_state
 from ._frontend import lost_frames
 from ._transitions import realistic_gaps
 
-__all__ = ["make_action_stream"]
+__all__ = ["make_action_stream", "reorder_actions"]
 
 
 def _idle_lengths(idle, n_gaps, rng):
@@ -125,3 +125,48 @@ def make_action_stream(
         segments=segments,
         order=order,
     )
+
+
+def reorder_actions(frames, labels, *, background=-1, random_state=None):
+    """A recording with its actions in a random order, its gaps kept in their order.
+
+    The actions (runs of labels other than ``background``) are permuted among
+    the places of the actions; the gaps before, between and after them stay
+    (the n-th gap is still the n-th), so the recording keeps its real gaps
+    and durations but not the order of its actions (a scripted order is not
+    there to be learnt). Where an action now follows a gap or an action it
+    was not recorded after, the pose jumps.
+
+    Parameters
+    ----------
+    frames : ndarray of shape (n_frames, ...)
+    labels : ndarray of shape (n_frames,)
+    background : int, default=-1
+    random_state : int, RandomState instance or None, default=None
+
+    Returns
+    -------
+    frames, labels : ndarray
+        New arrays of the same shapes.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from sksom.online import reorder_actions
+    >>> labels = np.array([-1, 1, 1, -1, 2, -1, -1, 3, 3, 3])
+    >>> frames = np.arange(10.0)[:, None]
+    >>> new_frames, new_labels = reorder_actions(frames, labels, random_state=1)
+    >>> new_labels.tolist(), new_frames.ravel().tolist()
+    ([-1, 1, 1, -1, 3, 3, 3, -1, -1, 2], [0.0, 1.0, 2.0, 3.0, 7.0, 8.0, 9.0, 5.0, 6.0, 4.0])
+    """
+    labels = np.asarray(labels)
+    change = np.flatnonzero(labels[1:] != labels[:-1]) + 1
+    starts, ends = np.r_[0, change], np.r_[change, len(labels)]
+    pieces = [slice(start, end) for start, end in zip(starts, ends)]
+    is_action = np.array([labels[p.start] != background for p in pieces])
+    actions = [p for p, action in zip(pieces, is_action) if action]
+    order = check_random_state(random_state).permutation(len(actions))
+    moved = iter([actions[i] for i in order])
+    placed = [next(moved) if action else p for p, action in zip(pieces, is_action)]
+    rows = np.concatenate([np.arange(p.start, p.stop) for p in placed])
+    return np.asarray(frames)[rows], labels[rows]

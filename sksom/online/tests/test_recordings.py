@@ -3,7 +3,13 @@
 import numpy as np
 import pytest
 
-from sksom.online import StreamRecognizer, make_action_stream, segment, segment_f1
+from sksom.online import (
+    StreamRecognizer,
+    make_action_stream,
+    reorder_actions,
+    segment,
+    segment_f1,
+)
 from sksom.pipelines import make_action_pipeline
 
 SMALL_MAP = {"first_n_rows": 6, "first_n_columns": 6}
@@ -141,3 +147,23 @@ def test_a_pipeline_without_a_first_map_is_refused_for_the_map_head(three_action
     front = make_stream_front_end("moving_pose").fit(d.X)
     with pytest.raises(ValueError, match="needs a pipeline with a first map named 'first'"):
         StreamRecognizer(front, head="map").fit(d.X, d.y)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_reorder_actions_moves_whole_actions_and_keeps_the_gaps(seed):
+    rng = np.random.default_rng(seed)
+    lengths = rng.integers(1, 6, size=9)
+    labels = np.repeat(np.where(np.arange(9) % 2 == seed % 2, -1, rng.integers(1, 4, 9)), lengths)
+    frames = np.arange(len(labels), dtype=float)[:, None] * np.ones((1, 3))
+    new_frames, new_labels = reorder_actions(frames, labels, random_state=seed)
+
+    # the gaps stay, in their order, between the same numbers of actions
+    np.testing.assert_array_equal(new_frames[new_labels == -1], frames[labels == -1])
+    is_gap = np.r_[True, np.diff(labels == -1) != 0]
+    assert (labels[is_gap] == -1).tolist() == (
+        new_labels[np.r_[True, np.diff(new_labels == -1) != 0]] == -1
+    ).tolist()
+    assert sorted(new_frames[:, 0].tolist()) == frames[:, 0].tolist()  # every frame once
+    # every frame keeps its own label: whole actions move
+    np.testing.assert_array_equal(labels[new_frames[:, 0].astype(int)], new_labels)
+    assert not np.shares_memory(new_frames, frames)

@@ -57,11 +57,18 @@ def by_decoder(front_end, data):
     X, y, groups, *_ = data
     fitted = {
         decoder: StreamRecognizer(
-            front_end, head="window", decoder=decoder, n_passes=3, random_state=0
+            front_end,
+            head="window",
+            scales=(5, 15, 45),
+            decoder=decoder,
+            n_passes=3,
+            random_state=0,
         ).fit(X, y, groups)
         for decoder in DECODERS
     }
-    fitted["neighbours"] = StreamRecognizer(n_passes=3, random_state=0).fit(X, y, groups)
+    fitted["neighbours"] = StreamRecognizer(head="neighbours", n_passes=3, random_state=0).fit(
+        X, y, groups
+    )
     return fitted
 
 
