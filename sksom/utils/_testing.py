@@ -79,7 +79,7 @@ def assert_equal_where_decided(actual, desired, margin, bound, min_decided=0.5):
         i = wrong[0]
         raise AssertionError(
             f"{wrong.size} decision(s) differ although their margin exceeds the rounding "
-            f"bound; the first at {i}: {actual.flat[i]!r} against {desired.flat[i]!r}, "
+            f"bound; the first at {i}: {actual.flat[i].item()!r} against {desired.flat[i].item()!r}, "
             f"margin {margin.flat[i]:.3g}."
         )
     if decided.mean() < min_decided:
