@@ -27,8 +27,11 @@ gives only the last frames of its window that the steps after it need (its
 own look-back added to theirs), so with declared look-backs a frame costs the
 same whatever the ``context``.
 
-Lost-tracking frames (all zeros) are replaced by the last good frame since
-the stream started; before the first good frame nothing is observed.
+Lost-tracking frames (all zeros, or no joint left) are replaced by the last
+good frame since the stream started; before the first good frame nothing is
+observed. A single missing joint (NaN) holds its own last seen position; one
+not seen yet in the stream is left to the pipeline's cleaning step, which
+puts it on its parent joint.
 """
 
 from contextlib import contextmanager
@@ -38,7 +41,12 @@ import numpy as np
 from sklearn.utils.validation import check_is_fitted
 
 from ..base import BaseSequenceEncoder, BaseSequenceTransformer, last_frames, window_rows
-from ..utils import MAX_FEATURE_MAGNITUDE, SequenceBatch, offsets_from_lengths
+from ..utils import (
+    MAX_FEATURE_MAGNITUDE,
+    SequenceBatch,
+    lost_skeleton_frame_mask,
+    offsets_from_lengths,
+)
 
 __all__ = ["CausalFrontEnd", "forward_fill_lost", "key_mask", "lost_frames", "single_threaded"]
 
@@ -66,12 +74,20 @@ def single_threaded(active=True):
 
 
 def lost_frames(frames):
-    """Mask of lost-tracking frames: every value is exactly zero."""
+    """Mask of lost-tracking frames: every value is exactly zero; in skeleton frames, also
+    every joint missing (NaN) or the rest zero (:func:`~sksom.utils.lost_skeleton_frame_mask`)."""
+    if frames.ndim == 3:
+        return lost_skeleton_frame_mask(frames)[0]
     return ~frames.reshape(frames.shape[0], -1).any(axis=1)
 
 
 def forward_fill_lost(frames, starts, previous_good=None):
     """Hold the last good frame of the same stream over lost-tracking frames.
+
+    In skeleton frames ``(n, J, C)`` a single missing joint (NaN) holds its
+    own last seen position in the stream (causal, as
+    ``LostTrackingInterpolator(method="hold")``); a joint not seen yet stays
+    NaN for the pipeline's cleaning step.
 
     Parameters
     ----------
@@ -98,7 +114,25 @@ def forward_fill_lost(frames, starts, previous_good=None):
         borrowed = ~observed & (starts == 0)
         repaired[borrowed] = previous_good
         observed |= borrowed
+    if frames.ndim == 3:
+        _hold_missing_joints(repaired, starts, previous_good)
     return repaired, observed
+
+
+def _hold_missing_joints(frames, starts, previous_good):
+    """Every NaN joint of ``frames`` (n, J, C), in place, at its last seen position."""
+    missing = np.isnan(frames).any(axis=2)
+    if not missing.any():
+        return
+    index = np.arange(len(frames))[:, None]
+    held = np.maximum.accumulate(np.where(missing, -1, index), axis=0)
+    seen = held >= starts[:, None]
+    joints = np.broadcast_to(np.arange(frames.shape[1]), missing.shape)
+    fill = missing & seen
+    frames[fill] = frames[held[fill], joints[fill]]
+    if previous_good is not None:
+        before = missing & ~seen & (starts == 0)[:, None]
+        frames[before] = previous_good[joints[before]]
 
 
 def _coordinate_limit(steps):

@@ -16,12 +16,13 @@ _FEW_FRAMES = 32
 
 
 def checked_frames(frames, frame_shape, first_index, where, min_frames=0, *,
-                   max_abs=MAX_FEATURE_MAGNITUDE):  # fmt: skip
+                   max_abs=MAX_FEATURE_MAGNITUDE, allow_missing=False):  # fmt: skip
     """``frames`` as a float array ``(n, *frame_shape)``, or a ValueError naming the bad frame.
 
     ``where`` completes the message (``"of the stream"``); frames are counted
     from ``first_index``. ``max_abs`` is the largest plausible coordinate (the
-    front end's ``max_coordinate``: its skeleton layout's).
+    front end's ``max_coordinate``: its skeleton layout's). ``allow_missing``:
+    NaN marks a missing joint (a recognizer that holds it), only inf is bad.
     """
     frames = _as_numbers(frames, first_index, where)
     if frames.ndim != len(frame_shape) + 1 or frames.shape[1:] != frame_shape:
@@ -31,11 +32,13 @@ def checked_frames(frames, frame_shape, first_index, where, min_frames=0, *,
         )
     if len(frames) < min_frames:
         raise ValueError(f"No frame {where}; at least {min_frames} needed.")
-    bad = ~np.isfinite(frames.reshape(len(frames), -1)).all(axis=1)
+    values = frames.reshape(len(frames), -1)
+    bad = np.isinf(values).any(axis=1) if allow_missing else ~np.isfinite(values).all(axis=1)
     if bad.any():
         raise ValueError(
-            f"Frame {first_index + int(np.argmax(bad))} {where} contains NaN or inf; mark "
-            "lost tracking with an all-zero frame instead."
+            f"Frame {first_index + int(np.argmax(bad))} {where} contains "
+            + ("inf; mark a missing joint with NaN" if allow_missing else "NaN or inf; mark")
+            + " lost tracking with an all-zero frame instead."
         )
     huge = np.abs(frames.reshape(len(frames), -1)).max(axis=1, initial=0.0) > max_abs
     if huge.any():

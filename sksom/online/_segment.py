@@ -68,8 +68,10 @@ def segment(recognizer, stream, *, return_shown=False):
             f"{type(recognizer).__name__}."
         )
     front = fresh._front
+    # A StreamRecognizer holds a missing joint (NaN) at its last seen position.
     stream = checked_frames(stream, front.frame_shape, 0, "of the stream",
-                            max_abs=front.max_coordinate)  # fmt: skip
+                            max_abs=front.max_coordinate,
+                            allow_missing=isinstance(fresh, StreamRecognizer))  # fmt: skip
     chunks = [stream[start : start + _CHUNK] for start in range(0, len(stream), _CHUNK)]
     pieces = [fresh.update_many(chunk) for chunk in chunks]
     shown = np.concatenate(pieces) if pieces else np.empty(0, dtype=object)

@@ -12,6 +12,7 @@ from sklearn.utils.validation import check_is_fitted, column_or_1d
 
 from ..maps import SOMTransformer
 from ..pipelines import make_preprocessing
+from ..pipelines._preprocessing import default_link_scaling
 from ..preprocessing import (
     FrameFlattener,
     FrameWise,
@@ -19,6 +20,7 @@ from ..preprocessing import (
     LostTrackingInterpolator,
     MovingPoseDescriptor,
 )
+from ..skeleton import get_layout
 from ..utils._deprecation import DEPRECATED, renamed_parameter
 from ._decoder import DurationViterbi
 from ._evidence import FrameNeighbours, WindowEvidence
@@ -90,9 +92,10 @@ def make_stream_front_end(
     pipeline : sklearn.pipeline.Pipeline
     """
     if kind == "moving_pose":
+        links = default_link_scaling(None if layout is None else get_layout(layout))
         return Pipeline([
             ("clean", LostTrackingInterpolator(layout=layout)),
-            ("links", LinkScaler(layout=None)),
+            *([("links", LinkScaler(layout=None))] if links else []),
             ("moving_pose", MovingPoseDescriptor()),
             ("flatten", FrameFlattener()),
         ])  # fmt: skip
@@ -318,7 +321,8 @@ class StreamRecognizer(BaseEstimator):
         self : StreamRecognizer
         """
         self._check_params()
-        X = [checked_frames(s, np.shape(s)[1:], 0, f"of sequence {i}", min_frames=1)
+        X = [checked_frames(s, np.shape(s)[1:], 0, f"of sequence {i}", min_frames=1,
+                            allow_missing=True)
              for i, s in enumerate(X)]  # fmt: skip
         y = column_or_1d(y, warn=True)
         if len(y) != len(X):
@@ -467,8 +471,10 @@ class StreamRecognizer(BaseEstimator):
         Raises
         ------
         TypeError, ValueError
-            If the frame is not numbers, has the wrong shape, holds NaN / inf
-            or absurd coordinates; the state is left as it was.
+            If the frame is not numbers, has the wrong shape, holds inf or
+            absurd coordinates; the state is left as it was. A joint given as
+            NaN is missing in this frame: it holds its last seen position (a
+            frame with no joint left is lost tracking).
         """
         frame = checked_frame(frame, self._frame_shape(), self.n_frames_)
         return self.update_many(frame[np.newaxis])[0]
@@ -497,6 +503,7 @@ class StreamRecognizer(BaseEstimator):
             "of the stream",
             min_frames=1,
             max_abs=self._front.max_coordinate,
+            allow_missing=True,
         )
         with single_threaded(len(frames) <= _FEW_FRAMES):
             log_posterior = self._log_posterior(frames)

@@ -8,6 +8,7 @@ from ..features import TemporalPyramid
 from ..hierarchy import MapLabelClassifier, MapLikelihoodClassifier, OrderedVectorEncoder
 from ..maps import GrowingGridTransformer, SOMTransformer
 from ..preprocessing import FrameWise
+from ..skeleton import get_layout
 from ..utils._deprecation import DEPRECATED, renamed_parameter
 from ._chunked import SequencePipeline
 from ._preprocessing import make_preprocessing
@@ -42,6 +43,17 @@ _VARIANT_DEFAULTS["thesis"] = {
     "encoding": "coordinates",
     "length": "max",
 }
+
+
+def _activity_ego(layout):
+    """The ego frame of the variants labelled from every frame's activity: none in 3-D.
+
+    2-D keypoints get the frame in the image plane: by leave-one-subject-out on
+    MSR-Action3D's training subjects seen by a pinhole camera, 0.833 with it
+    against 0.819 without (``benchmarks/pose_estimators.py --part select``).
+    """
+    two_d = layout is not None and get_layout(layout).n_dims == 2
+    return "robust" if two_d else None
 
 
 def _check_grid_size(step, options):
@@ -298,7 +310,7 @@ def make_action_pipeline(
     options = _variant_options(variant, given)
     activity = variant in ("likelihood", "pyramid")  # labelled from every frame's activity
     if activity:
-        preprocessing.setdefault("ego", None)
+        preprocessing.setdefault("ego", _activity_ego(preprocessing.get("layout", "msr_action3d")))
     steps = make_preprocessing(
         dynamics=options["dynamics"], standardize=standardize, **preprocessing
     )

@@ -10,6 +10,7 @@ from ..preprocessing import (
     MovingPoseDescriptor,
 )
 from ..skeleton import get_layout
+from ._preprocessing import default_link_scaling
 
 __all__ = ["make_moving_pose_baseline"]
 
@@ -67,7 +68,8 @@ def make_moving_pose_baseline(
     clean : bool, default=True
         Interpolate lost-tracking (all-zero) frames.
     link_scaling : bool or None, default=None
-        Rescale the limbs; by default whenever the layout has bones.
+        Rescale the limbs; by default whenever the layout has bones and is
+        3-D (as :func:`make_preprocessing`).
 
     Returns
     -------
@@ -80,7 +82,7 @@ def make_moving_pose_baseline(
     ['clean', 'links', 'moving_pose', 'flatten', 'vote']
     """
     if link_scaling is None:
-        link_scaling = layout is not None and len(get_layout(layout).bones) > 0
+        link_scaling = default_link_scaling(None if layout is None else get_layout(layout))
     steps = []
     if clean:
         steps.append(("clean", LostTrackingInterpolator(layout=None)))

@@ -25,6 +25,19 @@ def _has_ego_roles(layout):
     return all(layout.has_role(role) for role in _EGO_ROLES)
 
 
+def default_link_scaling(layout):
+    """Whether a layout's skeletons get link scaling by default: 3-D layouts with bones.
+
+    In 2-D keypoints a bone's length in the image is its length times its
+    foreshortening: the only trace of the depth the image lost. Scaling it to
+    a standard length removes it; left out on MSR-Action3D seen by a pinhole
+    camera, the default hierarchy scores 0.819 against 0.778 with it, by
+    leave-one-subject-out on the training subjects
+    (``benchmarks/pose_estimators.py --part select``).
+    """
+    return layout is not None and len(layout.bones) > 0 and layout.n_dims != 2
+
+
 def _ego_method(ego, layout):
     """The thesis's frame needs an origin off the hip line; on it (a pose estimator's hip
     centre, the midpoint of its hips) the robust frame takes its place."""
@@ -39,7 +52,7 @@ def make_preprocessing(
     clean=True,
     ego="thesis",
     per_sequence=True,
-    link_scaling=True,
+    link_scaling=None,
     joints=None,
     n_joints=None,
     dynamics=(0, 1, 2),
@@ -82,9 +95,11 @@ def make_preprocessing(
         instead of per frame. A per-frame frame turns with the torso, which
         hides bending and twisting actions; a per-sequence frame removes the
         camera's viewpoint but keeps the body's own motion.
-    link_scaling : bool, default=True
+    link_scaling : bool or None, default=None
         Rescale every bone to the training subjects' mean length (for
-        layouts with bones).
+        layouts with bones). ``None``: for 3-D layouts with bones, not for
+        2-D ones, whose bones' lengths in the image carry the depth the image
+        lost (measured in ``docs/pose_estimators.md``).
     joints : str, list or None, default=None
         Attention: joints or groups to keep (e.g. ``"arms"``); ``None`` keeps all
         unless ``n_joints`` is given.
@@ -136,6 +151,8 @@ def make_preprocessing(
         steps.append(
             ("ego", EgoCentricTransformer(layout=None, method=method, per_sequence=per_sequence))
         )
+    if link_scaling is None:
+        link_scaling = default_link_scaling(skeleton)
     if link_scaling and skeleton is not None and len(skeleton.bones):
         steps.append(("links", LinkScaler(layout=None)))
     if joints is not None or n_joints is not None:

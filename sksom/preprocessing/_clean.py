@@ -1,33 +1,41 @@
-"""Repair of frames where the sensor lost track of the body."""
+"""Repair of frames where the sensor lost track of the body, and of single missing joints."""
 
 import numpy as np
 from sklearn.utils._param_validation import StrOptions
 
-from ..base import BaseSequenceTransformer, SkeletonMixin
-from ..utils import lost_frame_mask
+from ..base import BaseSequenceTransformer, SkeletonMixin, last_frames
+from ..utils import lost_frame_mask, lost_skeleton_frame_mask, offsets_from_lengths
 from ._common import LAYOUT_CONSTRAINT, SameFeatureNamesMixin, nearest_good_frame
 
 __all__ = ["LostTrackingInterpolator"]
 
 
 class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenceTransformer):
-    """Replace lost-tracking frames by interpolation from the good frames around them.
+    """Replace lost-tracking frames and missing joints from the good frames around them.
 
     A frame is *lost* when all its values are zero (what depth sensors record
-    when they lose the person) or when any value is NaN or inf. Each lost
-    frame is rebuilt from the nearest good frames of its own sequence, never
-    from a neighbouring sequence: linearly between the good frames before and
-    after it, or by copying the nearest good frame (``method="nearest"``, and
-    always at the ends of a sequence, where there is only one side).
+    when they lose the person). In skeleton frames ``(T, J, C)`` a single
+    *joint* is missing in a frame when any of its coordinates is NaN or inf
+    (what a pose estimator's low confidence, an occlusion or the image's edge
+    leave; see :func:`~sksom.utils.mark_missing_joints` for confidences), and
+    a frame with no joint left is lost. Every missing joint is rebuilt from
+    its own track in its own sequence, never from a neighbouring sequence:
+    linearly between its good values before and after (``"linear"``), by
+    copying the nearest one (``"nearest"``), or by holding the last one before
+    (``"hold"``, causal: what a live stream can do); at the ends of a sequence
+    the only side there is. A joint that is missing in every frame of its
+    sequence sits on its parent in the layout's tree (a bone of length zero,
+    which link scaling keeps at zero), a root on the mean of the frame's other
+    joints. In feature frames ``(T, F)`` a frame with any NaN or inf is lost.
+    The output never holds NaN or inf.
 
-    Works on any frames: raw skeletons ``(T, J, 3)`` or feature frames
-    ``(T, F)``. Put it first in a pipeline, before any step that computes
-    with the joint positions.
+    Put it first in a pipeline, before any step that computes with the joint
+    positions.
 
     Parameters
     ----------
-    method : {"linear", "nearest"}, default="linear"
-        How lost frames inside a sequence are filled.
+    method : {"linear", "nearest", "hold"}, default="linear"
+        How missing joints and lost frames inside a sequence are filled.
     layout : str, SkeletonLayout or None, default="msr_action3d"
         Layout of skeleton frames that carry none (see
         :class:`~sksom.utils.SkeletonSequences`): it names the output
@@ -60,6 +68,15 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
            [2., 2.],
            [3., 3.],
            [4., 4.]])
+
+    A joint missing in one frame of a skeleton comes from its own track:
+
+    >>> from sksom.skeleton import SkeletonLayout
+    >>> arm = SkeletonLayout("arm", ["shoulder", "hand"], [None, 0], n_dims=2)
+    >>> frames = np.array([[[0.0, 0], [1, 0]], [[0, 1], [np.nan, np.nan]], [[0, 2], [3, 2]]])
+    >>> LostTrackingInterpolator(layout=arm).fit_transform([frames])[0][1]
+    array([[0., 1.],
+           [2., 1.]])
     """
 
     _ensure_finite = False
@@ -67,7 +84,7 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
     _layout_required = False
 
     _parameter_constraints = {
-        "method": [StrOptions({"linear", "nearest"})],
+        "method": [StrOptions({"linear", "nearest", "hold"})],
         "layout": [*LAYOUT_CONSTRAINT, None],
     }
 
@@ -80,7 +97,9 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
 
         A good frame is its own output; a lost last frame would borrow the
         nearest good one, arbitrarily far back, so a caller running this on a
-        stream's last frames holds the last good frame over lost ones first.
+        stream's last frames holds the last good frame over lost ones first
+        (and every missing joint over its last seen position, as the online
+        front end does).
 
         Returns
         -------
@@ -88,30 +107,105 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
         """
         return 1
 
+    def transform_last(self, batch, n_frames=1):
+        """The last ``n_frames`` frames of every sequence, each repaired on its own.
+
+        Online, after the caller held lost frames and seen joints, a frame
+        can only be left with joints not seen yet in its stream; each frame is
+        cleaned as a sequence of one (those joints on their parents), so that
+        no output frame depends on a later one, as :meth:`look_back` says.
+
+        Parameters
+        ----------
+        batch : SequenceBatch
+            Validated sequences whose lost frames were held.
+        n_frames : int, default=1
+
+        Returns
+        -------
+        tail : SequenceBatch
+        """
+        tail = last_frames(batch, n_frames)
+        alone = self._transform(tail.with_frames(tail.frames, np.arange(tail.n_frames + 1)))
+        return tail.with_frames(alone.frames)
+
     def _transform(self, batch):
         frames = batch.frames
+        if frames.ndim == 3:
+            return batch.with_frames(self._repaired_joints(batch))
         lost = lost_frame_mask(frames)
         if not lost.any():
             return batch.with_frames(frames.copy())
-        previous, following, nearest = nearest_good_frame(~lost, batch.offsets)
-        hopeless = np.unique(batch.sequence_index[nearest < 0])
+        self._check_hopeless(batch, lost)
+        return batch.with_frames(_filled(frames, ~lost, batch.offsets, self.method))
+
+    def _repaired_joints(self, batch):
+        """Skeleton frames with every missing joint filled from its own track."""
+        frames = batch.frames
+        n_frames, n_joints = frames.shape[:2]
+        lost, missing = lost_skeleton_frame_mask(frames)
+        absent = missing | lost[:, None]
+        if not absent.any():
+            return frames.copy()
+        self._check_hopeless(batch, lost)
+        # Every joint's track in every sequence as a sequence of its own, joint after joint.
+        tracks = np.ascontiguousarray(np.swapaxes(frames, 0, 1))
+        offsets = offsets_from_lengths(np.tile(batch.lengths, n_joints))
+        good = ~absent.T.ravel()
+        flat = tracks.reshape(n_joints * n_frames, -1)
+        repaired = _filled(flat, good, offsets, self.method)
+        repaired = np.swapaxes(repaired.reshape(tracks.shape), 0, 1).copy()
+        seen = np.add.reduceat(good.reshape(n_joints, n_frames), batch.offsets[:-1], axis=1)
+        never = seen == 0
+        if never.any():  # (joint, sequence) tracks with no good value
+            self._place_unseen(repaired, np.repeat(never, batch.lengths, axis=1).T, batch)
+        return repaired
+
+    def _place_unseen(self, frames, unseen, batch):
+        """Joints never seen in their sequence on their parent, roots on the others' mean."""
+        layout = batch.layout
+        parents = layout.parents if layout is not None else (-1,) * frames.shape[1]
+        order = layout.topological_order() if layout is not None else range(frames.shape[1])
+        seen = ~unseen
+        count = seen.sum(axis=1, keepdims=True)
+        centroid = np.where(seen[..., None], frames, 0).sum(axis=1) / count
+        for joint in order:
+            rows = unseen[:, joint]
+            parent = parents[joint]
+            frames[rows, joint] = frames[rows, parent] if parent >= 0 else centroid[rows]
+
+    def _check_hopeless(self, batch, lost):
+        hopeless = np.unique(batch.sequence_index[nearest_good_frame(~lost, batch.offsets)[2] < 0])
         if hopeless.size:
             shown = ", ".join(map(str, hopeless[:10])) + (", ..." if hopeless.size > 10 else "")
             raise ValueError(
                 f"{type(self).__name__}: sequence(s) {shown} have no good frame (every "
                 "frame is all-zero or non-finite); drop them before cleaning."
             )
-        repaired = frames.copy()
-        repaired[lost] = frames[nearest[lost]]
-        if self.method == "linear":
-            inside = np.flatnonzero(lost & (previous >= 0) & (following >= 0))
-            repaired[inside] = _interpolate(frames, previous[inside], following[inside], inside)
-        return batch.with_frames(repaired)
 
     def __sklearn_tags__(self):
         tags = super().__sklearn_tags__()
         tags.input_tags.allow_nan = True
         return tags
+
+
+def _filled(frames, good, offsets, method):
+    """``frames`` with every frame that is not ``good`` filled from its own sequence's good ones.
+
+    Frames of a sequence without a good frame stay as they are.
+    """
+    previous, following, nearest = nearest_good_frame(good, offsets)
+    fill = ~good & (nearest >= 0)
+    repaired = frames.copy()
+    if method == "hold":
+        source = np.where(previous >= 0, previous, following)
+        repaired[fill] = frames[source[fill]]
+        return repaired
+    repaired[fill] = frames[nearest[fill]]
+    if method == "linear":
+        inside = np.flatnonzero(fill & (previous >= 0) & (following >= 0))
+        repaired[inside] = _interpolate(frames, previous[inside], following[inside], inside)
+    return repaired
 
 
 def _interpolate(frames, before, after, at):

@@ -1,5 +1,6 @@
 """Utilities: the sequence contract and its helpers."""
 
+from ._missing import mark_missing_joints
 from ._sequences import (
     MAX_FEATURE_MAGNITUDE,
     SequenceBatch,
@@ -10,6 +11,7 @@ from ._sequences import (
     check_sequences,
     check_targets,
     lost_frame_mask,
+    lost_skeleton_frame_mask,
     offsets_from_lengths,
     pack_sequences,
     pad_sequences,
@@ -28,6 +30,8 @@ __all__ = [
     "check_sequences",
     "check_targets",
     "lost_frame_mask",
+    "lost_skeleton_frame_mask",
+    "mark_missing_joints",
     "offsets_from_lengths",
     "pack_sequences",
     "pad_sequences",

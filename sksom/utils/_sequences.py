@@ -48,6 +48,7 @@ __all__ = [
     "check_sequences",
     "check_targets",
     "lost_frame_mask",
+    "lost_skeleton_frame_mask",
     "offsets_from_lengths",
     "pack_sequences",
     "pad_sequences",
@@ -651,6 +652,41 @@ def lost_frame_mask(frames):
     """
     flat = frames.reshape(frames.shape[0], -1)
     return ~np.isfinite(flat).all(axis=1) | ~flat.any(axis=1)
+
+
+def lost_skeleton_frame_mask(frames):
+    """Skeleton frames with no tracked joint: every joint missing or all the rest zero.
+
+    A joint is missing when any of its coordinates is NaN or inf (a pose
+    estimator's joint it did not find); a frame is lost when no joint is left,
+    or when the joints left are all exactly zero (a depth sensor's lost
+    tracking), whichever marks it.
+
+    Parameters
+    ----------
+    frames : ndarray of shape (n_frames, J, C)
+
+    Returns
+    -------
+    lost : ndarray of bool of shape (n_frames,)
+    missing : ndarray of bool of shape (n_frames, J)
+        The missing joints.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from sksom.utils import lost_skeleton_frame_mask
+    >>> frames = np.ones((3, 2, 2))
+    >>> frames[1, 0] = np.nan  # one joint missing
+    >>> frames[2] = [[np.nan, np.nan], [0.0, 0.0]]  # no joint left
+    >>> lost, missing = lost_skeleton_frame_mask(frames)
+    >>> lost.tolist(), missing.sum(axis=1).tolist()
+    ([False, False, True], [0, 1, 1])
+    """
+    missing = ~np.isfinite(frames).all(axis=2)
+    present = np.where(missing[..., None], 0, frames)
+    lost = ~present.reshape(len(frames), -1).any(axis=1)
+    return lost, missing
 
 
 def unpack_sequences(frames, offsets):

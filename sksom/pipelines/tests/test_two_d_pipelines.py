@@ -44,7 +44,7 @@ def test_coco_keypoints_through_the_hierarchy_and_the_baselines(image_keypoints,
     X, y = image_keypoints
     coco = [s[:, _COCO_COLUMNS] for s in X]
     names = [name for name, _ in make_preprocessing(layout=COCO_17)]
-    assert names[:3] == ["clean", "ego", "links"]
+    assert names[:3] == ["clean", "ego", "dynamics"]  # no link scaling of image bones
     for model in (
         make_action_pipeline(layout=COCO_17, first_n_rows=6, first_n_columns=6, random_state=0),
         make_svm_baseline(layout=COCO_17),

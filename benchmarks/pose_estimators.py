@@ -1,0 +1,242 @@
+"""What 2-D keypoints and missing joints cost: MSR-Action3D through a pinhole camera, joints removed.
+
+Usage::
+
+    SKSOM_DATA=/path/to/data python benchmarks/pose_estimators.py               # MSR and PRECOG
+    SKSOM_DATA=/path/to/data python benchmarks/pose_estimators.py --part msr    # MSR only
+    SKSOM_DATA=/path/to/data python benchmarks/pose_estimators.py --seeds 0 1 2
+    SKSOM_DATA=/path/to/data python benchmarks/pose_estimators.py --part select  # 2-D choices
+
+MSR-Action3D, cross-subject (train on subjects 1, 3, 5, 7, 9, test once on the
+others; every setting is a default, none chosen on the test subjects):
+
+- ``3-D``: the sensor's skeletons (metres), the ``msr_action3d`` layout;
+- ``2-D``: the same joints through a pinhole camera at the sensor, ``(x / z,
+  y / z)``, with a 2-D copy of the layout (``n_dims=2``), as a pose estimator
+  on the sensor's colour image would see them;
+- ``... 10 % / 30 % missing``: joints removed (NaN) in the training and the
+  test sequences, in runs of 4-12 frames (as occlusions are) placed at random
+  in every joint's track until about that fraction of the joint-frames is
+  gone (the fraction reached is printed); the cleaning step fills them from
+  the joint's own track.
+
+Models: the default hierarchy (``make_action_pipeline``), the SVM baseline and
+the Moving Pose baseline, each with the layout of the data. Every row is the
+mean ± std over ``--seeds`` (the model's ``random_state`` and the removal of
+joints; the baselines are deterministic, so their spread on complete data is 0).
+
+``--part select`` compares the 2-D preprocessing choices by leave-one-subject-out
+on the training subjects only (the test subjects are not read).
+
+PRECOG 2016 (``--part precog``): the ``StreamRecognizer`` trained on the
+labelled actions cut out of the recordings of persons 1-6 and run on the
+continuous recordings of persons 7-12, complete and with joints removed as
+above (training and test); frame accuracy on the action frames and segment F1
+at IoU 0.5, mean ± std over the seeds.
+"""
+
+import argparse
+import dataclasses
+import time
+
+import numpy as np
+from sklearn.model_selection import LeaveOneGroupOut, cross_val_score
+
+from sksom.datasets import cut_out_actions, load_msr_action3d, load_precog
+from sksom.datasets._precog import PRECOG_TRAIN_PERSONS
+from sksom.online import StreamRecognizer, frame_accuracy, segment, segment_f1
+from sksom.pipelines import make_action_pipeline, make_moving_pose_baseline, make_svm_baseline
+
+TRAIN_SUBJECTS = (1, 3, 5, 7, 9)
+RUN_LENGTHS = (4, 12)  # frames of a run of a missing joint: uniform in this range
+
+
+def pinhole(sequences):
+    """Image coordinates ``(x / z, y / z)`` of a camera at the sensor; lost frames stay NaN."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return [s[..., :2] / s[..., 2:] for s in sequences]
+
+
+def remove_in_runs(sequences, fraction, rng):
+    """Copies of the sequences with runs of every joint's track set to NaN.
+
+    Runs of ``RUN_LENGTHS`` frames start at random frames, as many per track
+    as cover ``fraction`` of it on average once overlaps are counted (``n =
+    -(T + L_max - 1) / L * log(1 - fraction)`` for runs of mean length ``L``
+    that may start up to ``L_max - 1`` frames before the track).
+    """
+    mean_length = np.mean(RUN_LENGTHS)
+    reach = RUN_LENGTHS[1] - 1
+    removed = []
+    for seq in sequences:
+        n_frames, n_joints = seq.shape[:2]
+        n_runs = rng.poisson(-(n_frames + reach) / mean_length * np.log1p(-fraction), size=n_joints)
+        joints = np.repeat(np.arange(n_joints), n_runs)
+        # Runs may start before the first frame, so the ends of a track are covered as often.
+        starts = rng.integers(-RUN_LENGTHS[1] + 1, n_frames, size=len(joints))
+        lengths = rng.integers(RUN_LENGTHS[0], RUN_LENGTHS[1] + 1, size=len(joints))
+        ends = np.clip(starts + lengths, 0, n_frames + 1)
+        starts = np.clip(starts, 0, None)
+        missing = np.zeros((n_frames + 2, n_joints), dtype=np.int64)
+        np.add.at(missing, (starts, joints), 1)
+        np.add.at(missing, (ends, joints), -1)
+        copy = np.array(seq, dtype=np.float64)
+        copy[missing.cumsum(axis=0)[:n_frames] > 0] = np.nan
+        removed.append(copy)
+    return removed
+
+
+def missing_fraction(sequences):
+    return np.mean(np.concatenate([np.isnan(s).any(axis=2).ravel() for s in sequences]))
+
+
+def msr_conditions(data, fractions, seed):
+    """(name, sequences, layout) of every MSR condition, joints removed with ``seed``."""
+    layout_2d = dataclasses.replace(data.layout, name="msr_action3d_2d", n_dims=2)
+    for dims, sequences, layout in (
+        ("3-D", data.sequences, data.layout),
+        ("2-D", pinhole(data.sequences), layout_2d),
+    ):
+        yield dims, sequences, layout
+        for fraction in fractions:
+            rng = np.random.default_rng([seed, round(100 * fraction)])
+            yield f"{dims} {fraction:.0%} missing", remove_in_runs(sequences, fraction, rng), layout
+
+
+def msr_models(layout, seed):
+    return {
+        "hierarchy": make_action_pipeline(layout=layout, random_state=seed),
+        "SVM": make_svm_baseline(layout=layout, random_state=seed),
+        "Moving Pose": make_moving_pose_baseline(layout=layout),
+    }
+
+
+def run_msr(seeds, fractions):
+    data = load_msr_action3d()
+    train = np.isin(data.subject, TRAIN_SUBJECTS)
+    scores, reached = {}, {}
+    for seed in seeds:
+        for name, sequences, layout in msr_conditions(data, fractions, seed):
+            X_train = [s for s, t in zip(sequences, train, strict=True) if t]
+            X_test = [s for s, t in zip(sequences, train, strict=True) if not t]
+            reached.setdefault(name, []).append(missing_fraction(sequences))
+            for model_name, model in msr_models(layout, seed).items():
+                start = time.perf_counter()
+                model.fit(X_train, data.target[train])
+                score = model.score(X_test, data.target[~train])
+                scores.setdefault((name, model_name), []).append(score)
+                print(f"  seed {seed} {name:<18s} {model_name:<12s} {score:.3f} "
+                      f"({time.perf_counter() - start:.0f} s)", flush=True)  # fmt: skip
+    _print_table(
+        "MSR-Action3D cross-subject (train 1,3,5,7,9 / test 2,4,6,8,10), accuracy",
+        scores, reached, seeds,
+    )  # fmt: skip
+
+
+def _print_table(title, scores, reached, seeds, columns=("accuracy",)):
+    print(f"\n{title}, mean ± std over seeds {', '.join(map(str, seeds))}")
+    models = list(dict.fromkeys(model for _, model in scores))
+    print(f"| data | joints missing | {' | '.join(models)} |")
+    print("|---|---|" + "---|" * len(models))
+    for name in reached:
+        complete = name.split()[0]
+        cells = []
+        for model in models:
+            values = np.asarray(scores[name, model])
+            cell = f"{values.mean():.3f} ± {values.std():.3f}"
+            if name != complete:
+                cell += f" ({100 * (values.mean() - np.mean(scores[complete, model])):+.1f})"
+            cells.append(cell)
+        print(f"| {name} | {100 * np.mean(reached[name]):.1f} % | {' | '.join(cells)} |")
+
+
+# The 2-D preprocessing choices compared inside the training subjects (--select).
+CHOICES_2D = {
+    "no ego frame, link scaling (the 3-D default)": {"ego": None, "link_scaling": True},
+    "no ego frame, no link scaling": {"ego": None, "link_scaling": False},
+    "ego frame in the image, link scaling": {"ego": "robust", "link_scaling": True},
+    "ego frame in the image, no link scaling (the 2-D default)": {
+        "ego": "robust",
+        "link_scaling": False,
+    },
+}
+
+
+def run_select(seeds):
+    """The 2-D choices by leave-one-subject-out on the training subjects only."""
+    data = load_msr_action3d()
+    train = np.isin(data.subject, TRAIN_SUBJECTS)
+    X = [s for s, t in zip(pinhole(data.sequences), train, strict=True) if t]
+    layout = dataclasses.replace(data.layout, name="msr_action3d_2d", n_dims=2)
+    print("\n2-D choices, leave-one-subject-out on the training subjects 1, 3, 5, 7, 9")
+    print("| preprocessing | inner accuracy (mean ± std over folds and seeds) |")
+    print("|---|---|")
+    for name, options in CHOICES_2D.items():
+        scores = [
+            cross_val_score(
+                make_action_pipeline(layout=layout, random_state=seed, **options), X,
+                data.target[train], groups=data.subject[train], cv=LeaveOneGroupOut(),
+            )
+            for seed in seeds
+        ]  # fmt: skip
+        print(f"| {name} | {np.mean(scores):.3f} ± {np.std(scores):.3f} |", flush=True)
+
+
+def run_precog(seeds, fractions):
+    data = load_precog()
+    train = np.isin(data.person, PRECOG_TRAIN_PERSONS)
+    actions = cut_out_actions(data)
+    train_actions = np.isin(actions.subject, PRECOG_TRAIN_PERSONS)
+    test_frames = [f for f, t in zip(data.frames, train, strict=True) if not t]
+    test_labels = [lab for lab, t in zip(data.labels, train, strict=True) if not t]
+    test_segments = [s for s, t in zip(data.segments, train, strict=True) if not t]
+    accuracy, f1, reached = {}, {}, {}
+    for seed in seeds:
+        for fraction in (0.0, *fractions):
+            name = "3-D" if fraction == 0 else f"3-D {fraction:.0%} missing"
+            rng = np.random.default_rng([seed, round(100 * fraction)])
+            X = [s for s, t in zip(actions.sequences, train_actions, strict=True) if t]
+            streams = test_frames
+            if fraction:
+                X, streams = (
+                    remove_in_runs(X, fraction, rng),
+                    remove_in_runs(streams, fraction, rng),
+                )
+            reached.setdefault(name, []).append(missing_fraction(streams))
+            start = time.perf_counter()
+            recognizer = StreamRecognizer(layout=data.layout, random_state=seed).fit(
+                X, actions.target[train_actions], actions.subject[train_actions]
+            )
+            found = [segment(recognizer, stream) for stream in streams]
+            labels = np.concatenate([labels for labels, _ in found])
+            accuracy.setdefault((name, "frame accuracy"), []).append(
+                frame_accuracy(np.concatenate(test_labels), labels)
+            )
+            f1.setdefault((name, "segment F1"), []).append(
+                np.mean([segment_f1(true, got) for true, (_, got) in zip(test_segments, found)])
+            )
+            print(f"  seed {seed} {name:<18s} frame accuracy {accuracy[name, 'frame accuracy'][-1]:.3f} "
+                  f"segment F1 {f1[name, 'segment F1'][-1]:.3f} ({time.perf_counter() - start:.0f} s)",
+                  flush=True)  # fmt: skip
+    _print_table(
+        "PRECOG 2016, StreamRecognizer, train persons 1-6 / test recordings of persons 7-12",
+        {**accuracy, **f1}, reached, seeds,
+    )  # fmt: skip
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--part", choices=["msr", "precog", "all", "select"], default="all")
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    parser.add_argument("--fractions", type=float, nargs="+", default=[0.1, 0.3])
+    args = parser.parse_args()
+    if args.part == "select":
+        run_select(args.seeds)
+    if args.part in ("msr", "all"):
+        run_msr(args.seeds, args.fractions)
+    if args.part in ("precog", "all"):
+        run_precog(args.seeds, args.fractions)
+
+
+if __name__ == "__main__":
+    main()
