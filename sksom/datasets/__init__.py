@@ -1,4 +1,4 @@
-"""Datasets: the real MSR-Action3D, NTU RGB+D and PRECOG loaders, skeleton file readers and the built-in generators."""
+"""Datasets: the real MSR-Action3D, NTU RGB+D and PRECOG loaders, skeleton and pose-estimator file readers and the built-in generators."""
 
 from ._files import load_sequences, save_sequences
 from ._generator import make_skeleton_actions
@@ -14,6 +14,7 @@ from ._ntu import (
     write_ntu_skeleton,
 )
 from ._object_actions import OBJECT_ACTIONS, make_object_actions
+from ._pose_files import read_keypoint_array, read_landmark_csv, read_openpose_folder
 from ._precog import PRECOG_ACTION_NAMES, PRECOG_TRAIN_PERSONS, cut_out_actions, load_precog
 from ._readers import read_skeleton_file
 from ._recordings import read_annotated_recording, read_segments
@@ -38,7 +39,10 @@ __all__ = [
     "make_skeleton_actions",
     "parse_ntu_name",
     "read_annotated_recording",
+    "read_keypoint_array",
+    "read_landmark_csv",
     "read_ntu_skeleton",
+    "read_openpose_folder",
     "read_segments",
     "read_skeleton_file",
     "save_sequences",

@@ -333,6 +333,7 @@ class StreamRecognizer(BaseEstimator):
                 "recognizer keeps for the background."
             )
         rng = check_random_state(self.random_state)
+        X = self._joints_held(X)
         if self.pipeline is None:
             kind = "moving_pose" if self.head == "neighbours" else "map"
             front_end = make_stream_front_end(
@@ -462,6 +463,19 @@ class StreamRecognizer(BaseEstimator):
             segmenter.feed(pending, self._confidences(self._pending, pending))
         open_segment = segmenter.open_segment()
         return list(segmenter.closed) + ([open_segment] if open_segment is not None else [])
+
+    def _joints_held(self, X):
+        """Training sequences with every missing (NaN) joint held as a stream holds it.
+
+        The training streams are built from these sequences (transitions
+        between them included), so they must be complete; holding each joint
+        at its last seen position is what the stream does to the frames it is
+        given, so training and stream see the same repairs.
+        """
+        if not any(np.isnan(s).any() for s in X):
+            return X
+        layout = self.layout if self.pipeline is None else None
+        return list(LostTrackingInterpolator(method="hold", layout=layout).fit_transform(X))
 
     # -- consuming frames --------------------------------------------------------
 

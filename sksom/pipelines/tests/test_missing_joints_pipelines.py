@@ -80,3 +80,15 @@ def test_the_stream_recognizer_takes_frames_with_missing_joints(actions):
     by_frame = [fresh.update(frame) for frame in frames]
     np.testing.assert_array_equal(one_call, by_frame)
     assert set(one_call) <= {*y, recognizer.unknown_label}
+
+
+def test_the_stream_recognizer_learns_from_sequences_with_missing_joints(actions):
+    X, y = actions
+    damaged = _with_missing_joints(X, np.random.default_rng(2), 0.2)
+    recognizer = StreamRecognizer(random_state=0).fit(damaged, y)
+    stream = make_action_stream(X, y, random_state=0)
+    shown = recognizer.fresh().update_many(stream.frames)
+    # Its training streams are built from the sequences: a NaN there would leave only
+    # the background, which is what it showed before the training joints were held.
+    assert set(shown) - {recognizer.unknown_label}
+    assert np.isnan(damaged[0]).any(), "the training sequences must not be modified"
