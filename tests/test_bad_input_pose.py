@@ -39,3 +39,12 @@ def test_3d_frames_with_a_2d_layout_are_an_error_that_names_the_step_and_layout(
 def test_a_2d_copy_of_a_3d_layout_is_the_fix_the_message_names():
     flat = dataclasses.replace(MSR_ACTION3D, name="msr_2d", n_dims=2)
     assert LinkScaler(layout=flat).fit(_walks(20, 2)).layout_in_.n_dims == 2
+
+
+def test_realistic_gaps_need_depth_and_say_so():
+    from sksom.online import make_action_stream
+
+    with pytest.raises(ValueError, match=r"3-D frame; these frames have 2 coordinates.*idle as frames"):  # fmt: skip
+        make_action_stream(_walks(17, 2, n_sequences=2), [0, 1], idle="realistic")
+    stream = make_action_stream(_walks(17, 2, n_sequences=2), [0, 1], idle=(3, 5), random_state=0)
+    assert stream.frames.shape[1:] == (17, 2)

@@ -28,6 +28,7 @@ from ._frontend import CausalFrontEnd, forward_fill_lost, single_threaded
 from ._recognizer import check_int, checked_frame, checked_frames
 from ._segmenter import LabelSegmenter, runs
 from ._streams import make_action_stream
+from ._transitions import _LONGEST_GAP_S, _SHORTEST_GAP_S
 
 __all__ = ["StreamRecognizer", "make_stream_front_end"]
 
@@ -369,11 +370,18 @@ class StreamRecognizer(BaseEstimator):
             for group in np.unique(groups):
                 mine = np.flatnonzero(groups == group)
                 streams.append(make_action_stream(
-                    [X[i] for i in mine], y[mine], idle="realistic",
+                    [X[i] for i in mine], y[mine], idle=self._idle(X),
                     background=self.unknown_label, frame_rate=self.frame_rate,
                     random_state=rng.randint(2**31 - 1),
                 ))  # fmt: skip
         return streams
+
+    def _idle(self, X):
+        """The training streams' gaps: realistic ones in 3-D; in 2-D, which has no depth to
+        walk and turn in, plain transitions of the realistic gaps' range of lengths."""
+        if np.shape(X[0])[-1] == 3:
+            return "realistic"
+        return (round(_SHORTEST_GAP_S * self.frame_rate), round(_LONGEST_GAP_S * self.frame_rate))
 
     def _codes(self, labels):
         """Class codes of labels: the actions' indices, ``n_classes`` for the background."""

@@ -134,6 +134,12 @@ def realistic_gaps(sequences, frame_rate, rng):
     """
     if not frame_rate > 0:
         raise ValueError(f"frame_rate must be > 0, got {frame_rate!r}.")
+    if sequences and np.shape(sequences[0])[-1] != 3:
+        raise ValueError(
+            "idle='realistic' walks and turns the body between actions in the sensor's 3-D "
+            f"frame; these frames have {np.shape(sequences[0])[-1]} coordinates per joint "
+            "(2-D keypoints have no depth to turn in): give idle as frames or a range."
+        )
     offsets, yaws = _placements(len(sequences), rng)
     placed = sequences[:1] + [_placed(*args) for args in zip(sequences[1:], offsets[1:], yaws[1:])]
     lengths = _gap_lengths(len(sequences) - 1, frame_rate, rng)
