@@ -12,6 +12,7 @@ from sklearn.utils.validation import check_is_fitted, column_or_1d
 
 from ..maps import SOMTransformer
 from ..pipelines import make_action_pipeline, make_preprocessing
+from ..pipelines._preprocessing import default_link_scaling
 from ..preprocessing import (
     FrameFlattener,
     FrameWise,
@@ -19,6 +20,7 @@ from ..preprocessing import (
     LostTrackingInterpolator,
     MovingPoseDescriptor,
 )
+from ..skeleton import get_layout
 from ..utils._deprecation import DEPRECATED, renamed_parameter
 from ._decoder import DurationViterbi
 from ._evidence import FrameNeighbours, MapEvidence, WindowEvidence
@@ -26,6 +28,7 @@ from ._frontend import CausalFrontEnd, forward_fill_lost, single_threaded
 from ._recognizer import check_int, checked_frame, checked_frames
 from ._segmenter import LabelSegmenter, runs
 from ._streams import make_action_stream, reorder_actions
+from ._transitions import _LONGEST_GAP_S, _SHORTEST_GAP_S
 
 __all__ = ["StreamRecognizer", "make_stream_front_end"]
 
@@ -107,10 +110,11 @@ def make_stream_front_end(
     -------
     pipeline : sklearn.pipeline.Pipeline
     """
+    links = default_link_scaling(None if layout is None else get_layout(layout))
     if kind == "moving_pose":
         return Pipeline([
             ("clean", LostTrackingInterpolator(layout=layout)),
-            ("links", LinkScaler(layout=None)),
+            *([("links", LinkScaler(layout=None))] if links else []),
             ("moving_pose", MovingPoseDescriptor()),
             ("flatten", FrameFlattener()),
         ])  # fmt: skip
@@ -364,8 +368,10 @@ class StreamRecognizer(BaseEstimator):
         self : StreamRecognizer
         """
         self._check_params()
-        X = [checked_frames(s, np.shape(s)[1:], 0, f"of sequence {i}", min_frames=1)
+        X = [checked_frames(s, np.shape(s)[1:], 0, f"of sequence {i}", min_frames=1,
+                            allow_missing=True)
              for i, s in enumerate(X)]  # fmt: skip
+        X = self._joints_held(X)
         actions, action_labels, recordings = self._training_data(X, y)
         rng = check_random_state(self.random_state)
         cut_X, cut_y = self._all_actions(X, actions, action_labels, recordings)
@@ -524,11 +530,33 @@ class StreamRecognizer(BaseEstimator):
             for group in np.unique(groups):
                 mine = np.flatnonzero(groups == group)
                 streams.append(make_action_stream(
-                    [X[actions[i]] for i in mine], labels[mine], idle="realistic",
+                    [X[actions[i]] for i in mine], labels[mine], idle=self._idle(X),
                     background=self.unknown_label, frame_rate=self.frame_rate,
                     random_state=rng.randint(2**31 - 1),
                 ))  # fmt: skip
         return streams
+
+    def _idle(self, X):
+        """The training streams' gaps: realistic ones in 3-D; in 2-D, which has no depth to
+        walk and turn in, plain transitions of the realistic gaps' range of lengths."""
+        if np.shape(X[0])[-1] == 3:
+            return "realistic"
+        return (round(_SHORTEST_GAP_S * self.frame_rate), round(_LONGEST_GAP_S * self.frame_rate))
+
+    def _joints_held(self, X):
+        """Training sequences with every missing (NaN) joint held as a stream holds it.
+
+        The training streams are built from these sequences (transitions
+        between them included), so they must be complete; holding each joint
+        at its last seen position is what the stream does to the frames it is
+        given, so training and stream see the same repairs.
+        """
+        if not any(np.isnan(s).any() for s in X):
+            return X
+        layout = self.layout if self.pipeline is None else None
+        return list(LostTrackingInterpolator(method="hold", layout=layout).fit_transform(X))
+
+    # -- consuming frames --------------------------------------------------------
 
     def _codes(self, labels):
         """Class codes of labels: the actions' indices, ``n_classes`` for the background."""
@@ -651,8 +679,10 @@ class StreamRecognizer(BaseEstimator):
         Raises
         ------
         TypeError, ValueError
-            If the frame is not numbers, has the wrong shape, holds NaN / inf
-            or absurd coordinates; the state is left as it was.
+            If the frame is not numbers, has the wrong shape, holds inf or
+            absurd coordinates; the state is left as it was. A joint given as
+            NaN is missing in this frame: it holds its last seen position (a
+            frame with no joint left is lost tracking).
         """
         frame = checked_frame(frame, self._frame_shape(), self.n_frames_)
         return self.update_many(frame[np.newaxis])[0]
@@ -682,6 +712,7 @@ class StreamRecognizer(BaseEstimator):
             "of the stream",
             min_frames=1,
             max_abs=self._front.max_coordinate,
+            allow_missing=True,
         )
         with single_threaded(len(frames) <= _FEW_FRAMES):
             log_posterior = self._log_posterior(frames)
