@@ -181,8 +181,7 @@ def tune(data, title, cv, *, model, n_trials, timeout, storage, study_name, seed
     held-out test sequences play no part in choosing the parameters; the
     refitted best model is then scored on them once.
     """
-    # optuna is the optional tune extra
-    from ..model_selection import OptunaSearchCV
+    from ..model_selection import OptunaSearchCV  # optuna is the optional tune extra
     from ..model_selection._tuning import format_params
 
     estimator = (

@@ -206,7 +206,7 @@ def _replay(recognizer, frames, frame_rate, speed, names, true_labels=None):
     seconds = len(frames) / frame_rate
     print(
         f"replayed {seconds:.1f} s of stream in {wall:.1f} s using {cpu:.1f} s of CPU "
-        f"({cpu / seconds:.2f} CPU seconds per second of stream)"
+        f"({cpu / max(seconds, 1e-9):.2f} CPU seconds per second of stream)"
     )
     return shown
 
@@ -302,7 +302,9 @@ def add_stream_command(subparsers):
         "running label when it changes and every segment as it closes. Without --model, "
         "a model is first trained on generated data (about a minute: 72 s measured on a "
         "shared 2-core machine; --save-model keeps it for --model next time); without "
-        "--file, the stream is generated from an unseen subject's actions.",
+        "--file, the stream is generated from an unseen subject's actions. When the truth is "
+        "known (a generated stream, or --labels), the true label is shown beside the "
+        "recognised one, the recognition is scored, and a figure of both over time is written.",
     )
     stream.add_argument(
         "--model",

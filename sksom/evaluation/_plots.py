@@ -28,7 +28,7 @@ def plot_per_class_accuracy(results, *, action_names=None, ax=None):
     """Every model's per-class accuracy, side by side: a classes × models heat map.
 
     Each cell holds the class's accuracy (recall) under one model, written
-    in it; a column is a model, with its mean accuracy under its name.
+    in it; a column is a model, its mean accuracy in parentheses after its name.
 
     Parameters
     ----------
