@@ -201,8 +201,7 @@ def tune(data, title, cv, *, model, n_trials, timeout, storage, study_name, seed
     study is kept in ``storage``, by default the SQLite file
     ``sksom-studies.db`` in the folder ``out``.
     """
-    # optuna is the optional tune extra
-    from ..model_selection import OptunaSearchCV
+    from ..model_selection import OptunaSearchCV  # optuna is the optional tune extra
     from ..model_selection._tuning import format_params
 
     estimator = (
