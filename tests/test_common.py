@@ -234,9 +234,12 @@ def test_list_and_padded_input_agree(estimator, skeleton_data):
 
 
 @pytest.mark.parametrize("estimator", _sequence_instances(), ids=_id)
-def test_input_is_not_modified_and_fits_are_deterministic(estimator, skeleton_data):
+def test_input_is_not_modified_and_fits_are_deterministic(
+    estimator, skeleton_data, tmp_path, monkeypatch
+):
     X, y = _data_for(estimator, skeleton_data)
     before = [s.copy() for s in X]
+    monkeypatch.chdir(tmp_path)
 
     _, first = _fitted_output(estimator, X, y)
     _, second = _fitted_output(estimator, X, y)
@@ -244,6 +247,7 @@ def test_input_is_not_modified_and_fits_are_deterministic(estimator, skeleton_da
     for seq, original in zip(X, before):
         np.testing.assert_array_equal(seq, original)
     _assert_same_output(first, second)
+    assert list(tmp_path.iterdir()) == []  # nothing written into the current folder
 
 
 @pytest.mark.parametrize(
