@@ -81,6 +81,7 @@ from sksom.online import (
     fit_on_windows,
     frame_accuracy,
     make_action_stream,
+    reorder_actions,
     segment,
     segment_f1,
 )
@@ -336,29 +337,6 @@ def scored_recordings(model, items):
     return per_recording
 
 
-def shuffled_order(frames, labels, segments, rng):
-    """The recording with its actions in a random order, every gap left where it was."""
-    if len(segments) < 2:
-        return frames, labels, segments
-    gaps, cursor = [], 0
-    for start, end, _ in segments:
-        gaps.append((cursor, start))
-        cursor = end + 1
-    order = rng.permutation(len(segments))
-    pieces, new_labels, new_segments, at = [], [], [], 0
-    for position, index in enumerate(order):
-        gap = slice(*gaps[position])
-        start, end, label = segments[index]
-        pieces += [frames[gap], frames[start : end + 1]]
-        new_labels += [labels[gap], labels[start : end + 1]]
-        at += gap.stop - gap.start
-        new_segments.append((at, at + end - start, label))
-        at += end - start + 1
-    pieces.append(frames[cursor:])
-    new_labels.append(labels[cursor:])
-    return np.concatenate(pieces), np.concatenate(new_labels), new_segments
-
-
 def precog_models(args):
     """The rows of the PRECOG table: name -> a function fitting it on recordings."""
 
@@ -387,8 +365,11 @@ def precog_split_rows(data, args, train, test):
         print(f"  {name}: fitted in {time.perf_counter() - start:.0f} s", flush=True)
         rows[name] = scored_recordings(model, items)
         if name.startswith("StreamRecognizer()"):
-            rng = np.random.default_rng(args.seed)
-            shuffled = [shuffled_order(*item, rng) for item in items]
+            reordered = [
+                reorder_actions(frames, labels, random_state=args.seed + k)
+                for k, (frames, labels, _) in enumerate(items)
+            ]
+            shuffled = [(f, y, labels_to_segments(y)) for f, y in reordered]
             rows["the default, test actions in a shuffled order"] = scored_recordings(
                 model, shuffled
             )

@@ -4,10 +4,13 @@ import time
 
 import joblib
 import numpy as np
+from sklearn.utils import Bunch
 
 from .._persistence import load, model_info, save
 from ..datasets import (
     MSR_ACTION_NAMES,
+    PRECOG_TRAIN_PERSONS,
+    load_precog,
     make_skeleton_actions,
     read_annotated_recording,
     read_skeleton_file,
@@ -175,8 +178,37 @@ def _print_segment(segment, names):
     )
 
 
+def _precog(args):
+    """Persons 1-6's whole recordings train; ``--recording`` of persons 7-12 is replayed."""
+    data = load_precog()
+    train = np.isin(data.person, PRECOG_TRAIN_PERSONS)
+    held_out = data.ids[~train].tolist()
+    name = args.recording or held_out[0]
+    if name not in held_out:
+        raise ValueError(
+            f"--recording {name}: not a recording of the held-out persons 7-12 (the model "
+            f"trains on persons 1-6); choose one of {', '.join(held_out[:6])}, ..."
+        )
+    print(f"training the stream recognizer on the {int(train.sum())} recordings of PRECOG's "
+          "persons 1-6 (their real gaps are the background) ...", flush=True)  # fmt: skip
+    model = StreamRecognizer(layout="kinect_v1", random_state=args.seed).fit(
+        [f for f, keep in zip(data.frames, train) if keep],
+        [y for y, keep in zip(data.labels, train) if keep],
+    )
+    i = data.ids.tolist().index(name)
+    truth = Bunch(labels=data.labels[i], segments=data.segments[i])
+    return model, data.frames[i], truth, data.action_names, f"PRECOG recording {name}"
+
+
 def _cmd_stream(args):
     _check_inputs(args)
+    if args.data == "precog":
+        model, frames, truth, names, about = _precog(args)
+        recognizer = model.fresh()
+        print(f"{about}, {len(frames)} frames at {args.frame_rate:g} fps x{args.speed:g}")
+        shown_labels = _replay(recognizer, frames, args.frame_rate, args.speed, names)
+        _print_final_scores(recognizer, truth, len(frames), shown_labels)
+        return 0
     data, X, y, groups, shown, target = _generated(args)
     model, about_model = _model(args, data, X, y, groups)
     frames, truth, about_source = _source(args, shown, target)
@@ -188,12 +220,16 @@ def _cmd_stream(args):
     )
     shown_labels = _replay(recognizer, frames, args.frame_rate, args.speed, names)
     if truth is not None:
-        segments = recognizer.all_segments()
-        labels = np.full(len(frames), -1, dtype=object)
-        for found in segments:
-            labels[found.start_frame : found.end_frame + 1] = found.label
-        _print_scores(truth, labels, segments, shown_labels)
+        _print_final_scores(recognizer, truth, len(frames), shown_labels)
     return 0
+
+
+def _print_final_scores(recognizer, truth, n_frames, shown_labels):
+    segments = recognizer.all_segments()
+    labels = np.full(n_frames, -1, dtype=object)
+    for found in segments:
+        labels[found.start_frame : found.end_frame + 1] = found.label
+    _print_scores(truth, labels, segments, shown_labels)
 
 
 def add_stream_command(subparsers):
@@ -254,6 +290,19 @@ def add_stream_command(subparsers):
         default=None,
         help="skeleton text file to replay (MSR-Action3D format: one joint "
         "'x y z c' per line, 20 lines a frame)",
+    )
+    stream.add_argument(
+        "--data",
+        choices=["generated", "precog"],
+        default="generated",
+        help="generated: train on generated subjects, replay an unseen one; precog: train "
+        "on PRECOG's persons 1-6 ($SKSOM_DATA/precog) and replay a recording of persons 7-12",
+    )
+    stream.add_argument(
+        "--recording",
+        default=None,
+        help="--data precog: the recording to replay, e.g. Seq1_7 (default: the first "
+        "held-out one)",
     )
     stream.add_argument(
         "--actions",

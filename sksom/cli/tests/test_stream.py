@@ -1,4 +1,6 @@
 import argparse
+import os
+from pathlib import Path
 
 import pytest
 
@@ -73,3 +75,25 @@ def test_stream_command_rejects_a_missing_model_file(tmp_path, capsys):
         _parse(["stream", "--model", str(tmp_path / "missing.skops")])
     assert exit_info.value.code == 2
     assert "missing.skops does not exist" in capsys.readouterr().err
+
+
+needs_precog = pytest.mark.skipif(
+    not os.environ.get("SKSOM_DATA") or not (Path(os.environ["SKSOM_DATA"]) / "precog").is_dir(),
+    reason="SKSOM_DATA is not set (or has no precog/): the PRECOG replay needs it",
+)
+
+
+@needs_precog
+def test_stream_command_replays_a_held_out_precog_recording(capsys):
+    args = _parse(["stream", "--data", "precog", "--recording", "Seq3_9", "--speed", "0"])
+    assert args.handler(args) == 0
+    out = capsys.readouterr().out
+    assert "recordings of PRECOG's persons 1-6" in out and "PRECOG recording Seq3_9" in out
+    assert "segment F1@0.5" in out and "5 true" in out
+
+
+@needs_precog
+def test_stream_command_refuses_a_training_recording():
+    args = _parse(["stream", "--data", "precog", "--recording", "Seq1_1", "--speed", "0"])
+    with pytest.raises(ValueError, match="not a recording of the held-out persons 7-12"):
+        args.handler(args)
