@@ -6,6 +6,19 @@ Usage::
     SKSOM_DATA=/path/to/data python benchmarks/streaming.py --select   # + the choice of settings
     SKSOM_DATA=/path/to/data python benchmarks/streaming.py --latency-only  # update's time only
     python benchmarks/streaming.py --generated                         # no real data needed
+    SKSOM_DATA=/path/to/data python benchmarks/streaming.py --data precog [--lopo]
+
+PRECOG 2016 (``--data precog``): real continuous recordings. Persons 1-6's whole
+recordings train every model (their real gaps are the background), persons
+7-12's recordings are scored once; ``--lopo`` adds leave-one-person-out over all
+12 persons (mean ± sd over the left-out persons). Rows: the default
+``StreamRecognizer()`` (the map head), the same on the test recordings with
+their actions reordered (``reorder_actions``: its gaps kept; a model that
+learnt the scripted orders would lose here), the k-NN head, and the plain
+reference (:class:`WindowReference`: window logistic regression with a
+background class and a fixed-lag Viterbi on the same recordings); the
+offline upper bound (each true test action classified whole by
+``make_action_pipeline()``) and the latency.
 
 Cross-subject protocol. Training subjects 1, 3, 5, 7, 9; for every test
 subject (2, 4, 6, 8, 10) its sequences are concatenated in a random order
