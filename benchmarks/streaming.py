@@ -12,9 +12,9 @@ PRECOG 2016 (``--data precog``): real continuous recordings. Persons 1-6's whole
 recordings train every model (their real gaps are the background), persons
 7-12's recordings are scored once; ``--lopo`` adds leave-one-person-out over all
 12 persons (mean ± sd over the left-out persons). Rows: the default
-``StreamRecognizer()`` (the map head), the same on the test recordings with
-their actions reordered (``reorder_actions``: its gaps kept; a model that
-learnt the scripted orders would lose here), the k-NN head, and the plain
+``StreamRecognizer()`` (the k-NN head) and ``head="map"``, each also on the
+test recordings with their actions reordered (``reorder_actions``: its gaps
+kept; a model that learnt the scripted orders would lose there), and the plain
 reference (:class:`WindowReference`: window logistic regression with a
 background class and a fixed-lag Viterbi on the same recordings); the
 offline upper bound (each true test action classified whole by
@@ -110,8 +110,8 @@ WINDOW_HEAD = {
     "head": "window", "scales": (5, 15, 45), "C": 0.1, "duration_fraction": 0.5,
     "evidence_weight": 0.2,
 }  # fmt: skip
-# The k-NN head, the default before the map head (docs/online.md).
-NEIGHBOURS_HEAD = {"head": "neighbours"}
+# The map head with its own windows (docs/online.md).
+MAP_HEAD = {"head": "map"}
 COLUMNS = [
     "frame acc", "no action", "F1@0.5", "edit", "pred/true", "delay", "detected", "shown acc",
     "shown no action",
@@ -350,6 +350,10 @@ def scored_recordings(model, items):
     return per_recording
 
 
+DEFAULT_ROW = "StreamRecognizer() (default: k-NN votes, no map)"
+MAP_ROW = "StreamRecognizer(head='map') (the map head)"
+
+
 def precog_models(args):
     """The rows of the PRECOG table: name -> a function fitting it on recordings."""
 
@@ -358,8 +362,8 @@ def precog_models(args):
                                              **settings).fit(X, y)  # fmt: skip
 
     return {
-        "StreamRecognizer() (default: the map head)": recognizer(),
-        "StreamRecognizer(head='neighbours') (k-NN votes, no map)": recognizer(head="neighbours"),
+        DEFAULT_ROW: recognizer(),
+        MAP_ROW: recognizer(head="map"),
         "plain reference (window logistic regression + fixed-lag Viterbi)": (
             lambda X, y: WindowReference().fit(X, y)
         ),
@@ -377,15 +381,16 @@ def precog_split_rows(data, args, train, test):
         model = fit(X, y)
         print(f"  {name}: fitted in {time.perf_counter() - start:.0f} s", flush=True)
         rows[name] = scored_recordings(model, items)
-        if name.startswith("StreamRecognizer()"):
+        if name in (DEFAULT_ROW, MAP_ROW):
             reordered = [
                 reorder_actions(frames, labels, random_state=args.seed + k)
                 for k, (frames, labels, _) in enumerate(items)
             ]
             shuffled = [(f, y, labels_to_segments(y)) for f, y in reordered]
-            rows["the default, test actions in a shuffled order"] = scored_recordings(
+            rows[f"  the same, test actions reordered ({name.split()[0]})"] = scored_recordings(
                 model, shuffled
             )
+        if name == DEFAULT_ROW:
             default = model
     return rows, default
 
@@ -412,11 +417,14 @@ def precog_main(args):
     train = np.flatnonzero(np.isin(data.person, PRECOG_TRAIN_PERSONS))
     test = np.flatnonzero(~np.isin(data.person, PRECOG_TRAIN_PERSONS))
     if args.latency_only:
-        default = precog_models(args)["StreamRecognizer() (default: the map head)"](
-            [data.frames[i] for i in train], [data.labels[i] for i in train]
-        )
-        latency(default.fresh(), data.frames[test[0]][:100])  # compiled kernels loaded
-        print_latency(default, [Bunch(frames=data.frames[i]) for i in test], args)
+        # The default (k-NN head) and the map head, timed in one run.
+        models = precog_models(args)
+        streams = [Bunch(frames=data.frames[i]) for i in test]
+        for name in list(models)[:2]:
+            model = models[name]([data.frames[i] for i in train], [data.labels[i] for i in train])
+            latency(model.fresh(), data.frames[test[0]][:100])  # compiled kernels loaded
+            print(f"\n{name}:", end="")
+            print_latency(model, streams, args)
         return 0
     print("\nPersons 1-6 train (whole recordings), 7-12 test (scored once; mean ± sd over the "
           f"{len(test)} test recordings):")  # fmt: skip
@@ -524,7 +532,7 @@ def main(argv=None):
         print_latency(recognizer, streams, args)
         return 0
     window_head = StreamRecognizer(random_state=args.seed, **WINDOW_HEAD).fit(X, y, groups)
-    neighbours = StreamRecognizer(random_state=args.seed, **NEIGHBOURS_HEAD).fit(X, y, groups)
+    map_head = StreamRecognizer(random_state=args.seed, **MAP_HEAD).fit(X, y, groups)
     pipeline = ordered_hierarchy(args.seed).fit(X, y)
     windowed = fit_on_windows(pipeline, X, y)
     print(
@@ -537,7 +545,7 @@ def main(argv=None):
         rows[f"StreamRecognizer, decoder={decoder}"] = scored(
             with_settings(recognizer, decoder=decoder), streams
         )
-    rows["StreamRecognizer, head=neighbours (k-NN votes, no map)"] = scored(neighbours, streams)
+    rows["StreamRecognizer, head=map, decoder=hsmm"] = scored(map_head, streams)
     rows["StreamRecognizer, head=window, decoder=hsmm"] = scored(window_head, streams)
     rows["earlier recognizer (key windows, change rule)"] = scored(
         OnlineActionRecognizer(windowed), streams

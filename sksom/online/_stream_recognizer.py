@@ -41,6 +41,10 @@ _SEARCH_COMPONENTS = 80
 # Pseudo-frames added to every unit of every class's distribution (the map head), as in
 # MapLikelihoodClassifier's default: a unit a class never visited does not rule it out.
 _UNIT_PSEUDO_FRAMES = 1e-3
+# The trailing windows (frames) of each head when scales=None: the map head's chosen by
+# leave-one-person-out on PRECOG's training persons, the window head's on MSR-Action3D's
+# training subjects (docs/online.md).
+_HEAD_SCALES = {"map": (3, 9, 27, 81), "window": (5, 15, 45), "neighbours": (1,)}
 # Training streams are cut into streams of about this many actions.
 _ACTIONS_PER_STREAM = 20
 # The head is fitted on every n-th frame of the training streams: neighbouring frames'
@@ -138,14 +142,14 @@ class StreamRecognizer(BaseEstimator):
     :class:`OnlineActionRecognizer` and :func:`make_stream_front_end`), then:
 
     1. **Evidence** (:mod:`~sksom.online._evidence`) for the actions and the
-       background: ``head="map"`` (default), the first self-organizing map
+       background: ``head="map"``, the first self-organizing map
        of the hierarchy: every frame's map activity is a soft assignment to
        the units, every class and the background a distribution over them
        (as :class:`~sksom.hierarchy.MapLikelihoodClassifier` has it offline),
        and the means of the frames' log likelihoods over trailing windows of
        ``scales`` frames go through a multinomial logistic regression;
-       ``head="neighbours"``, the votes of the ``n_neighbors`` nearest
-       training-stream frames in moving-pose features (no map);
+       ``head="neighbours"`` (default), the votes of the ``n_neighbors``
+       nearest training-stream frames in moving-pose features (no map);
        ``head="window"``, a multinomial logistic regression on the front
        end's outputs sampled at ``points`` frames over each trailing window.
     2. **Decoder.** ``"hsmm"``: fixed-lag Viterbi over an explicit-duration
@@ -206,16 +210,17 @@ class StreamRecognizer(BaseEstimator):
         that the ``"hsmm"`` decoder makes its minimum duration.
     min_segment_length : int, default=5
         Frames a new label must persist, ``"change"`` only.
-    head : {"map", "neighbours", "window"}, default="map"
+    head : {"neighbours", "map", "window"}, default="neighbours"
         The evidence, see above: the first map's class distributions over
         trailing windows, the votes of the nearest training-stream frames,
         or a logistic regression on windows of map outputs.
     n_neighbors : int, default=10
         Voting training frames, ``head="neighbours"``.
-    scales : tuple of int, default=(3, 9, 27, 81)
+    scales : tuple of int, default=None
         Trailing windows of the head, in frames, ``head="map"`` and
-        ``"window"`` (chosen for the map head by leave-one-person-out on
-        PRECOG's training persons, docs/online.md).
+        ``"window"``. None: the head's own, ``(3, 9, 27, 81)`` for the map
+        head (chosen by leave-one-person-out on PRECOG's training persons)
+        and ``(5, 15, 45)`` for the window head (docs/online.md).
     points : int, default=4
         Frames sampled per window.
     C : float, default=0.1
@@ -278,9 +283,9 @@ class StreamRecognizer(BaseEstimator):
         shown_evidence_weight=0.7,
         duration_fraction=0.5,
         min_segment_length=5,
-        head="map",
+        head="neighbours",
         n_neighbors=10,
-        scales=(3, 9, 27, 81),
+        scales=None,
         points=4,
         C=0.1,
         context=40,
@@ -320,8 +325,9 @@ class StreamRecognizer(BaseEstimator):
         check_int("points", self.points, 1)
         check_int("context", self.context, 1)
         check_int("n_passes", self.n_passes, 1)
-        if not self.scales or any(
-            not isinstance(s, Integral) or isinstance(s, bool) or s < 1 for s in self.scales
+        scales = self._scales()
+        if not scales or any(
+            not isinstance(s, Integral) or isinstance(s, bool) or s < 1 for s in scales
         ):
             raise ValueError(f"scales must be window lengths >= 1 frame, got {self.scales!r}.")
         for name in ("evidence_weight", "shown_evidence_weight", "C", "frame_rate"):
@@ -383,6 +389,10 @@ class StreamRecognizer(BaseEstimator):
             self.head_ = self._fitted_head(streams, codes)
         self._fit_decoder(codes)
         return self.reset()
+
+    def _scales(self):
+        """``scales``, or the head's own windows when it is None."""
+        return _HEAD_SCALES.get(self.head) if self.scales is None else self.scales
 
     def _training_data(self, X, y):
         """Indices and labels of the cut-out actions, and the recordings as streams."""
@@ -461,7 +471,7 @@ class StreamRecognizer(BaseEstimator):
         if self.head == "neighbours":
             head = FrameNeighbours(self.n_neighbors, _SEARCH_COMPONENTS)
         else:
-            head = WindowEvidence(self.scales, self.points, self.C)
+            head = WindowEvidence(self._scales(), self.points, self.C)
         outputs, stream_of, observed = self._front.frame_outputs([s.frames for s in streams])
         rows = np.arange(0, len(outputs), _FRAME_STRIDE)
         features = head.features(outputs, np.searchsorted(stream_of, stream_of)[rows], rows)
@@ -474,7 +484,7 @@ class StreamRecognizer(BaseEstimator):
         memory for all training streams), computed twice: for the unit
         distributions, then for the window features they give.
         """
-        head = MapEvidence(self.scales, _UNIT_PSEUDO_FRAMES, self.C)
+        head = MapEvidence(self._scales(), _UNIT_PSEUDO_FRAMES, self.C)
         n_codes = len(self.classes_) + 1
 
         def activity(stream, stream_codes):
