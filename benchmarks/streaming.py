@@ -375,10 +375,10 @@ def precog_split_rows(data, args, train, test):
     X = [data.frames[i] for i in train]
     y = [data.labels[i] for i in train]
     items = [(data.frames[i], data.labels[i], data.segments[i]) for i in test]
-    rows = {}
+    rows, fitted = {}, {}
     for name, fit in precog_models(args).items():
         start = time.perf_counter()
-        model = fit(X, y)
+        model = fitted[name] = fit(X, y)
         print(f"  {name}: fitted in {time.perf_counter() - start:.0f} s", flush=True)
         rows[name] = scored_recordings(model, items)
         if name in (DEFAULT_ROW, MAP_ROW):
@@ -392,7 +392,27 @@ def precog_split_rows(data, args, train, test):
             )
         if name == DEFAULT_ROW:
             default = model
-    return rows, default
+    return rows, default, fitted
+
+
+def draw_recording(models, data, index, path):
+    """The figure of docs/online.md: a test recording's true and recognised segments over time."""
+    try:
+        from sksom.evaluation import plot_stream_segments
+    except ImportError:  # the figure function of issue #27
+        raise SystemExit("--figure needs sksom.evaluation.plot_stream_segments") from None
+    import matplotlib
+
+    matplotlib.use("Agg")
+    rows = {"true": data.labels[index]}
+    for name, model in models.items():
+        rows[name] = segment(model, data.frames[index])[0]
+    ax = plot_stream_segments(
+        rows, frame_rate=25.0, action_names=data.action_names,
+        title=f"PRECOG {data.ids[index]} (person {data.person[index]}, held out)",
+    )  # fmt: skip
+    ax.figure.savefig(path, dpi=120, bbox_inches="tight")
+    print(f"figure written to {path}")
 
 
 def offline_upper_bound(data, train, test, seed):
@@ -428,7 +448,10 @@ def precog_main(args):
         return 0
     print("\nPersons 1-6 train (whole recordings), 7-12 test (scored once; mean ± sd over the "
           f"{len(test)} test recordings):")  # fmt: skip
-    rows, default = precog_split_rows(data, args, train, test)
+    rows, default, fitted = precog_split_rows(data, args, train, test)
+    if args.figure:
+        shown = {"k-NN head (default)": fitted[DEFAULT_ROW], "map head": fitted[MAP_ROW]}
+        draw_recording(shown, data, test[0], args.figure)
     print_table({name: mean_scores(per) for name, per in rows.items()})
     print(
         "offline, each true test action classified whole by make_action_pipeline(): "
@@ -441,7 +464,7 @@ def precog_main(args):
         folds = {}
         for fold_train, fold_test in LeaveOneGroupOut().split(data.frames, groups=data.person):
             print(f" person {data.person[fold_test[0]]} left out", flush=True)
-            fold_rows, _ = precog_split_rows(data, args, fold_train, fold_test)
+            fold_rows, *_ = precog_split_rows(data, args, fold_train, fold_test)
             for name, per in fold_rows.items():
                 means = mean_scores(per)
                 folds.setdefault(name, []).append({c: means[c][0] for c in COLUMNS})
@@ -459,6 +482,9 @@ def main(argv=None):
     )  # fmt: skip
     parser.add_argument(
         "--lopo", action="store_true", help="precog: also leave one person out over all 12"
+    )
+    parser.add_argument(
+        "--figure", default=None, help="precog: draw the first test recording's segments here"
     )
     parser.add_argument("--subset", default=None, help="action subset, e.g. AS1 (default: all)")
     parser.add_argument(
