@@ -6,6 +6,19 @@ Usage::
     SKSOM_DATA=/path/to/data python benchmarks/streaming.py --select   # + the choice of settings
     SKSOM_DATA=/path/to/data python benchmarks/streaming.py --latency-only  # update's time only
     python benchmarks/streaming.py --generated                         # no real data needed
+    SKSOM_DATA=/path/to/data python benchmarks/streaming.py --data precog [--lopo]
+
+PRECOG 2016 (``--data precog``): real continuous recordings. Persons 1-6's whole
+recordings train every model (their real gaps are the background), persons
+7-12's recordings are scored once; ``--lopo`` adds leave-one-person-out over all
+12 persons (mean ± sd over the left-out persons). Rows: the default
+``StreamRecognizer()`` (the k-NN head) and ``head="map"``, each also on the
+test recordings with their actions reordered (``reorder_actions``: its gaps
+kept; a model that learnt the scripted orders would lose there), and the plain
+reference (:class:`WindowReference`: window logistic regression with a
+background class and a fixed-lag Viterbi on the same recordings); the
+offline upper bound (each true test action classified whole by
+``make_action_pipeline()``) and the latency.
 
 Cross-subject protocol. Training subjects 1, 3, 5, 7, 9; for every test
 subject (2, 4, 6, 8, 10) its sequences are concatenated in a random order
@@ -81,6 +94,7 @@ from sksom.online import (
     fit_on_windows,
     frame_accuracy,
     make_action_stream,
+    reorder_actions,
     segment,
     segment_f1,
 )
@@ -96,8 +110,8 @@ WINDOW_HEAD = {
     "head": "window", "scales": (5, 15, 45), "C": 0.1, "duration_fraction": 0.5,
     "evidence_weight": 0.2,
 }  # fmt: skip
-# The k-NN head, the default before the map head (docs/online.md).
-NEIGHBOURS_HEAD = {"head": "neighbours"}
+# The map head with its own windows (docs/online.md).
+MAP_HEAD = {"head": "map"}
 COLUMNS = [
     "frame acc", "no action", "F1@0.5", "edit", "pred/true", "delay", "detected", "shown acc",
     "shown no action",
@@ -336,27 +350,8 @@ def scored_recordings(model, items):
     return per_recording
 
 
-def shuffled_order(frames, labels, segments, rng):
-    """The recording with its actions in a random order, every gap left where it was."""
-    if len(segments) < 2:
-        return frames, labels, segments
-    gaps, cursor = [], 0
-    for start, end, _ in segments:
-        gaps.append((cursor, start))
-        cursor = end + 1
-    order = rng.permutation(len(segments))
-    pieces, new_labels, new_segments, at = [], [], [], 0
-    for position, index in enumerate(order):
-        gap = slice(*gaps[position])
-        start, end, label = segments[index]
-        pieces += [frames[gap], frames[start : end + 1]]
-        new_labels += [labels[gap], labels[start : end + 1]]
-        at += gap.stop - gap.start
-        new_segments.append((at, at + end - start, label))
-        at += end - start + 1
-    pieces.append(frames[cursor:])
-    new_labels.append(labels[cursor:])
-    return np.concatenate(pieces), np.concatenate(new_labels), new_segments
+DEFAULT_ROW = "StreamRecognizer() (default: k-NN votes, no map)"
+MAP_ROW = "StreamRecognizer(head='map') (the map head)"
 
 
 def precog_models(args):
@@ -367,8 +362,8 @@ def precog_models(args):
                                              **settings).fit(X, y)  # fmt: skip
 
     return {
-        "StreamRecognizer() (default: the map head)": recognizer(),
-        "StreamRecognizer(head='neighbours') (k-NN votes, no map)": recognizer(head="neighbours"),
+        DEFAULT_ROW: recognizer(),
+        MAP_ROW: recognizer(head="map"),
         "plain reference (window logistic regression + fixed-lag Viterbi)": (
             lambda X, y: WindowReference().fit(X, y)
         ),
@@ -380,20 +375,44 @@ def precog_split_rows(data, args, train, test):
     X = [data.frames[i] for i in train]
     y = [data.labels[i] for i in train]
     items = [(data.frames[i], data.labels[i], data.segments[i]) for i in test]
-    rows = {}
+    rows, fitted = {}, {}
     for name, fit in precog_models(args).items():
         start = time.perf_counter()
-        model = fit(X, y)
+        model = fitted[name] = fit(X, y)
         print(f"  {name}: fitted in {time.perf_counter() - start:.0f} s", flush=True)
         rows[name] = scored_recordings(model, items)
-        if name.startswith("StreamRecognizer()"):
-            rng = np.random.default_rng(args.seed)
-            shuffled = [shuffled_order(*item, rng) for item in items]
-            rows["the default, test actions in a shuffled order"] = scored_recordings(
+        if name in (DEFAULT_ROW, MAP_ROW):
+            reordered = [
+                reorder_actions(frames, labels, random_state=args.seed + k)
+                for k, (frames, labels, _) in enumerate(items)
+            ]
+            shuffled = [(f, y, labels_to_segments(y)) for f, y in reordered]
+            rows[f"  the same, test actions reordered ({name.split()[0]})"] = scored_recordings(
                 model, shuffled
             )
+        if name == DEFAULT_ROW:
             default = model
-    return rows, default
+    return rows, default, fitted
+
+
+def draw_recording(models, data, index, path):
+    """The figure of docs/online.md: a test recording's true and recognised segments over time."""
+    try:
+        from sksom.evaluation import plot_stream_segments
+    except ImportError:  # the figure function of issue #27
+        raise SystemExit("--figure needs sksom.evaluation.plot_stream_segments") from None
+    import matplotlib
+
+    matplotlib.use("Agg")
+    rows = {"true": data.labels[index]}
+    for name, model in models.items():
+        rows[name] = segment(model, data.frames[index])[0]
+    ax = plot_stream_segments(
+        rows, frame_rate=25.0, action_names=data.action_names,
+        title=f"PRECOG {data.ids[index]} (person {data.person[index]}, held out)",
+    )  # fmt: skip
+    ax.figure.savefig(path, dpi=120, bbox_inches="tight")
+    print(f"figure written to {path}")
 
 
 def offline_upper_bound(data, train, test, seed):
@@ -418,15 +437,21 @@ def precog_main(args):
     train = np.flatnonzero(np.isin(data.person, PRECOG_TRAIN_PERSONS))
     test = np.flatnonzero(~np.isin(data.person, PRECOG_TRAIN_PERSONS))
     if args.latency_only:
-        default = precog_models(args)["StreamRecognizer() (default: the map head)"](
-            [data.frames[i] for i in train], [data.labels[i] for i in train]
-        )
-        latency(default.fresh(), data.frames[test[0]][:100])  # compiled kernels loaded
-        print_latency(default, [Bunch(frames=data.frames[i]) for i in test], args)
+        # The default (k-NN head) and the map head, timed in one run.
+        models = precog_models(args)
+        streams = [Bunch(frames=data.frames[i]) for i in test]
+        for name in list(models)[:2]:
+            model = models[name]([data.frames[i] for i in train], [data.labels[i] for i in train])
+            latency(model.fresh(), data.frames[test[0]][:100])  # compiled kernels loaded
+            print(f"\n{name}:", end="")
+            print_latency(model, streams, args)
         return 0
     print("\nPersons 1-6 train (whole recordings), 7-12 test (scored once; mean ± sd over the "
           f"{len(test)} test recordings):")  # fmt: skip
-    rows, default = precog_split_rows(data, args, train, test)
+    rows, default, fitted = precog_split_rows(data, args, train, test)
+    if args.figure:
+        shown = {"k-NN head (default)": fitted[DEFAULT_ROW], "map head": fitted[MAP_ROW]}
+        draw_recording(shown, data, test[0], args.figure)
     print_table({name: mean_scores(per) for name, per in rows.items()})
     print(
         "offline, each true test action classified whole by make_action_pipeline(): "
@@ -439,7 +464,7 @@ def precog_main(args):
         folds = {}
         for fold_train, fold_test in LeaveOneGroupOut().split(data.frames, groups=data.person):
             print(f" person {data.person[fold_test[0]]} left out", flush=True)
-            fold_rows, _ = precog_split_rows(data, args, fold_train, fold_test)
+            fold_rows, *_ = precog_split_rows(data, args, fold_train, fold_test)
             for name, per in fold_rows.items():
                 means = mean_scores(per)
                 folds.setdefault(name, []).append({c: means[c][0] for c in COLUMNS})
@@ -457,6 +482,9 @@ def main(argv=None):
     )  # fmt: skip
     parser.add_argument(
         "--lopo", action="store_true", help="precog: also leave one person out over all 12"
+    )
+    parser.add_argument(
+        "--figure", default=None, help="precog: draw the first test recording's segments here"
     )
     parser.add_argument("--subset", default=None, help="action subset, e.g. AS1 (default: all)")
     parser.add_argument(
@@ -530,7 +558,7 @@ def main(argv=None):
         print_latency(recognizer, streams, args)
         return 0
     window_head = StreamRecognizer(random_state=args.seed, **WINDOW_HEAD).fit(X, y, groups)
-    neighbours = StreamRecognizer(random_state=args.seed, **NEIGHBOURS_HEAD).fit(X, y, groups)
+    map_head = StreamRecognizer(random_state=args.seed, **MAP_HEAD).fit(X, y, groups)
     pipeline = ordered_hierarchy(args.seed).fit(X, y)
     windowed = fit_on_windows(pipeline, X, y)
     print(
@@ -543,7 +571,7 @@ def main(argv=None):
         rows[f"StreamRecognizer, decoder={decoder}"] = scored(
             with_settings(recognizer, decoder=decoder), streams
         )
-    rows["StreamRecognizer, head=neighbours (k-NN votes, no map)"] = scored(neighbours, streams)
+    rows["StreamRecognizer, head=map, decoder=hsmm"] = scored(map_head, streams)
     rows["StreamRecognizer, head=window, decoder=hsmm"] = scored(window_head, streams)
     rows["earlier recognizer (key windows, change rule)"] = scored(
         OnlineActionRecognizer(windowed), streams

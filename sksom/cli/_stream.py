@@ -7,11 +7,14 @@ from pathlib import Path
 import joblib
 import numba
 import numpy as np
+from sklearn.utils import Bunch
 from threadpoolctl import threadpool_limits
 
 from .._persistence import load, model_info, save
 from ..datasets import (
     MSR_ACTION_NAMES,
+    PRECOG_TRAIN_PERSONS,
+    load_precog,
     make_skeleton_actions,
     read_annotated_recording,
     read_skeleton_file,
@@ -226,15 +229,43 @@ def _print_segment(segment, names):
     )
 
 
+def _precog(args):
+    """Persons 1-6's whole recordings train; ``--recording`` of persons 7-12 is replayed."""
+    data = load_precog()
+    train = np.isin(data.person, PRECOG_TRAIN_PERSONS)
+    held_out = data.ids[~train].tolist()
+    name = args.recording or held_out[0]
+    if name not in held_out:
+        raise ValueError(
+            f"--recording {name}: not a recording of the held-out persons 7-12 (the model "
+            f"trains on persons 1-6); choose one of {', '.join(held_out[:6])}, ..."
+        )
+    print(f"training the stream recognizer on the {int(train.sum())} recordings of PRECOG's "
+          "persons 1-6 (their real gaps are the background) ...", flush=True)  # fmt: skip
+    model = StreamRecognizer(layout="kinect_v1", random_state=args.seed).fit(
+        [f for f, keep in zip(data.frames, train) if keep],
+        [y for y, keep in zip(data.labels, train) if keep],
+    )
+    i = data.ids.tolist().index(name)
+    truth = Bunch(labels=data.labels[i], segments=data.segments[i])
+    return model, data.frames[i], truth, data.action_names, f"PRECOG recording {name}"
+
+
 def _cmd_stream(args):
     _check_inputs(args)
-    data, X, y, groups, shown, target = _generated(args)
-    model, about_model = _model(args, data, X, y, groups)
-    frames, truth, about_source = _source(args, shown, target)
-    recognizer = _recognizer(model, args)
-    names = {**MSR_ACTION_NAMES, **data.action_names}
+    if args.data == "precog":
+        model, frames, truth, names, about = _precog(args)
+        recognizer, about_model = model.fresh(), "trained on persons 1-6"
+        source = f"precog-{args.recording or about.split()[-1]}"
+    else:
+        data, X, y, groups, shown, target = _generated(args)
+        model, about_model = _model(args, data, X, y, groups)
+        frames, truth, about = _source(args, shown, target)
+        recognizer = _recognizer(model, args)
+        names = {**MSR_ACTION_NAMES, **data.action_names}
+        source = "generated" if args.file is None else args.file.stem
     print(
-        f"{about_source}, {len(frames)} frames at {args.frame_rate:g} fps, replayed "
+        f"{about}, {len(frames)} frames at {args.frame_rate:g} fps, replayed "
         f"{_speed_words(args.speed)}; {about_model}"
     )
     true_labels = None if truth is None else truth.labels
@@ -246,11 +277,11 @@ def _cmd_stream(args):
             labels[found.start_frame : found.end_frame + 1] = found.label
         _print_scores(truth, labels, segments, shown_labels)
         rows = {"true": truth.labels, "recognised": labels, "shown online": shown_labels}
-        _write_stream_figure(rows, args, names)
+        _write_stream_figure(rows, args, names, source)
     return 0
 
 
-def _write_stream_figure(rows, args, names):
+def _write_stream_figure(rows, args, names, source):
     """The true, recognised and shown labels over time, in the stream's own output folder."""
     try:
         import matplotlib
@@ -263,7 +294,6 @@ def _write_stream_figure(rows, args, names):
     from ..evaluation import plot_stream_segments
     from ._jobs import echo_written, save_figure
 
-    source = "generated" if args.file is None else args.file.stem
     out = args.out if args.out is not None else Path(OUTPUT_ROOT) / f"stream-{source}"
     out.mkdir(parents=True, exist_ok=True)
     ax = plot_stream_segments(rows, frame_rate=args.frame_rate, action_names=names)
@@ -331,6 +361,19 @@ def add_stream_command(subparsers):
         default=None,
         help="skeleton text file to replay (MSR-Action3D format: one joint "
         "'x y z c' per line, 20 lines a frame)",
+    )
+    stream.add_argument(
+        "--data",
+        choices=["generated", "precog"],
+        default="generated",
+        help="generated: train on generated subjects, replay an unseen one; precog: train "
+        "on PRECOG's persons 1-6 ($SKSOM_DATA/precog) and replay a recording of persons 7-12",
+    )
+    stream.add_argument(
+        "--recording",
+        default=None,
+        help="--data precog: the recording to replay, e.g. Seq1_7 (default: the first "
+        "held-out one)",
     )
     stream.add_argument(
         "--actions",

@@ -1,4 +1,5 @@
 import argparse
+import os
 import re
 from pathlib import Path
 
@@ -110,3 +111,27 @@ def test_replay_runs_on_one_thread_and_restores_the_pools():
         assert numba.get_num_threads() == 1
         assert all(p["num_threads"] == 1 for p in threadpool_info())
     assert (numba.get_num_threads(), [p["num_threads"] for p in threadpool_info()]) == before
+
+
+needs_precog = pytest.mark.skipif(
+    not os.environ.get("SKSOM_DATA") or not (Path(os.environ["SKSOM_DATA"]) / "precog").is_dir(),
+    reason="SKSOM_DATA is not set (or has no precog/): the PRECOG replay needs it",
+)
+
+
+@needs_precog
+def test_stream_command_replays_a_held_out_precog_recording(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    args = _parse(["stream", "--data", "precog", "--recording", "Seq3_9", "--speed", "0"])
+    assert args.handler(args) == 0
+    out = capsys.readouterr().out
+    assert "recordings of PRECOG's persons 1-6" in out and "PRECOG recording Seq3_9" in out
+    assert "segment F1@0.5" in out and "5 true" in out and "true: " in out
+    assert (tmp_path / "sksom-output" / "stream-precog-Seq3_9" / "stream_segments.png").is_file()
+
+
+@needs_precog
+def test_stream_command_refuses_a_training_recording():
+    args = _parse(["stream", "--data", "precog", "--recording", "Seq1_1", "--speed", "0"])
+    with pytest.raises(ValueError, match="not a recording of the held-out persons 7-12"):
+        args.handler(args)
