@@ -86,3 +86,16 @@ def test_data_summarises_the_real_dataset(capsys):
     assert main(["data", "--data", "msr_action3d"]) == 0
     out = capsys.readouterr().out
     assert "566 sequences" in out and "skipped a13_s09_e02" in out
+
+
+@needs_data
+def test_data_describes_precog(capsys):
+    assert main(["data", "--data", "precog"]) == 0
+    out = capsys.readouterr().out
+    assert "the actions of 70 continuous recordings, cut out" in out
+    assert "353 sequences" in out and "12 subjects" in out and "skipped Seq2_10" in out
+
+
+def test_msr_subsets_are_refused_for_precog(capsys):
+    assert main(["data", "--data", "precog", "--subset", "AS1"]) == 2
+    assert "select MSR-Action3D sequences, not PRECOG's" in capsys.readouterr().err
