@@ -176,3 +176,16 @@ def test_subset_names_in_any_case_and_the_data_folder_fix(tmp_path, monkeypatch,
     assert main(["data", "--data", "msr_action3d"]) == 2
     err = capsys.readouterr().err
     assert "is the msr_action3d/ folder itself" in err and f"SKSOM_DATA={tmp_path}" in err
+
+
+@needs_data
+def test_data_describes_precog(capsys):
+    assert main(["data", "--data", "precog"]) == 0
+    out = capsys.readouterr().out
+    assert "the actions of 70 continuous recordings, cut out" in out
+    assert "353 sequences" in out and "12 subjects" in out and "skipped Seq2_10" in out
+
+
+def test_msr_subsets_are_refused_for_precog(capsys):
+    assert main(["data", "--data", "precog", "--subset", "AS1"]) == 2
+    assert "select MSR-Action3D sequences, not PRECOG's" in capsys.readouterr().err
