@@ -92,7 +92,9 @@ def main(argv=None):
     echo = (lambda *a, **k: None) if args.quiet else print
     rows = []
     for seed in args.seeds:
-        data, title = load_data(args.data, subset=args.subset, n_subjects=args.n_subjects, seed=seed)
+        data, title = load_data(
+            args.data, subset=args.subset, n_subjects=args.n_subjects, seed=seed
+        )
         rows.append(run(data, title, model=args.model, n_trials=args.trials, seed=seed, echo=echo))
     print(f"\nsksom tune --model {args.model} --trials {args.trials} on {title}, "
           "cross-subject: inner CV leaves one training subject out; held-out = the test "

@@ -13,16 +13,21 @@ small skeleton or feature sequences; otherwise it gets an entry in ``QUICK_INSTA
 """
 
 import importlib
+import inspect
+import pkgutil
+import warnings
 from pathlib import Path
 
 import numpy as np
 import pytest
-from sklearn.base import clone, is_classifier
+from sklearn.base import BaseEstimator, clone, is_classifier
 from sklearn.decomposition import PCA
+from sklearn.exceptions import SkipTestWarning
 from sklearn.linear_model import LogisticRegression
 from sklearn.preprocessing import StandardScaler
 from sklearn.utils.estimator_checks import (
     check_methods_subset_invariance,
+    estimator_checks_generator,
     parametrize_with_checks,
 )
 
@@ -87,6 +92,59 @@ def _instances(name):
 
 
 ALL_INSTANCES = [est for name in ESTIMATORS for est in _instances(name)]
+
+# Estimators whose scikit-learn checks do not run at their defaults, and why. Every other
+# public estimator is checked at its defaults too (a required argument, such as
+# FrameWise's estimator or a pipeline's steps, given; random_state fixed).
+NOT_AT_DEFAULTS = {
+    "OptunaSearchCV": (
+        "a search at its defaults runs 20 trials of 5 folds for every fit the checks make "
+        "(over 50): checked with 2 trials of 2 folds, which changes how long it searches, "
+        "not what it is"
+    ),
+}
+
+# Estimators whose input scikit-learn's checks cannot make, so that they skip all but the
+# cloning check, and where their checks run instead.
+SKIPPED_BY_SKLEARN = {
+    "ActorObjectClassifier": (
+        "it learns from scenes (a skeleton sequence and its objects) and a two-column target, "
+        "no input the checks can make; the checks that need no data run in "
+        "sksom/objects/tests/test_hybrid.py"
+    ),
+}
+
+
+def _at_defaults(estimator):
+    """Whether every parameter that has a default is at it (random_state aside)."""
+    params = estimator.get_params(deep=False)
+    signature = inspect.signature(type(estimator).__init__)
+    return all(
+        repr(params[name]) == repr(parameter.default)
+        for name, parameter in signature.parameters.items()
+        if parameter.default is not inspect.Parameter.empty and name != "random_state"
+    )
+
+
+def _at_defaults_instance(name):
+    """An instance at the defaults, if no quick instance is one: the quick ones' required
+    arguments, every other parameter at its default."""
+    made = _instances(name)
+    if name in NOT_AT_DEFAULTS or any(_at_defaults(est) for est in made):
+        return []
+    defaults = clone(made[0]).set_params(**{
+        parameter: value.default
+        for parameter, value in inspect.signature(ESTIMATORS[name].__init__).parameters.items()
+        if value.default is not inspect.Parameter.empty and parameter != "random_state"
+    })  # fmt: skip
+    return [defaults]
+
+
+# The quick instances, and the defaults of the estimators that have none at them: the
+# maps' defaults (60 × 60 units; a growing grid of up to 3600) take most of the time.
+CHECKED_INSTANCES = ALL_INSTANCES + [
+    est for name in ESTIMATORS for est in _at_defaults_instance(name)
+]
 
 # -- scikit-learn's checks ---------------------------------------------------------------
 
@@ -174,7 +232,7 @@ def _expected_failures(estimator):
     return {}
 
 
-@parametrize_with_checks(ALL_INSTANCES, expected_failed_checks=_expected_failures)
+@parametrize_with_checks(CHECKED_INSTANCES, expected_failed_checks=_expected_failures)
 def test_sklearn_estimator_checks(estimator, check):
     check(estimator)
 
@@ -317,6 +375,44 @@ def test_discovery_finds_every_public_estimator_once():
         assert expected in names  # fmt: skip
     for name, cls in all_estimators():
         assert getattr(importlib.import_module(cls.__module__), cls.__name__) is cls, name
+
+
+def _estimator_classes_in_every_module():
+    """Estimator classes with public names in any module of sksom, private ones included,
+    found without ``all_estimators``; the ``Base*`` classes are bases to derive from."""
+    found = set()
+    for module_info in pkgutil.walk_packages(sksom.__path__, "sksom."):
+        if ".tests" in module_info.name or module_info.name == "sksom.cli.__main__":
+            continue
+        try:
+            module = importlib.import_module(module_info.name)
+        except ImportError:  # an optional dependency, as all_estimators leaves it out
+            continue
+        for name, value in vars(module).items():
+            if (
+                inspect.isclass(value) and issubclass(value, BaseEstimator)
+                and value.__module__.startswith("sksom.") and not name.startswith(("_", "Base"))
+            ):  # fmt: skip
+                found.add(value)
+    return found
+
+
+def test_every_public_estimator_is_checked_by_sklearn_at_its_defaults():
+    """The #24 target: check_estimator on every public estimator at its defaults, all pass
+    (the checks they cannot pass by design listed in _expected_failures) or are listed."""
+    assert _estimator_classes_in_every_module() == set(ESTIMATORS.values())
+    checked = {type(est).__name__ for est in CHECKED_INSTANCES}
+    assert checked == set(ESTIMATORS)
+    at_defaults = {type(est).__name__ for est in CHECKED_INSTANCES if _at_defaults(est)}
+    assert sorted(set(ESTIMATORS) - at_defaults) == sorted(NOT_AT_DEFAULTS)
+    assert set(NOT_AT_DEFAULTS) <= set(ESTIMATORS) | {"OptunaSearchCV"}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", SkipTestWarning)  # the skipped: the point here
+        n_checks = {
+            type(est).__name__: len(list(estimator_checks_generator(est)))
+            for est in CHECKED_INSTANCES
+        }
+    assert sorted(name for name, n in n_checks.items() if n < 10) == sorted(SKIPPED_BY_SKLEARN)
 
 
 def test_discovery_filters_by_kind_and_rejects_unknown_kinds():
