@@ -4,6 +4,29 @@ Three parts: the sequence contract on every public sequence estimator (found by
 ``all_estimators``), specific cases of the pipelines, classifiers, layouts, readers and
 model files, and the command line, which must stop before any work with exit code 2 and
 one line.
+
+Issue #24's list of bad inputs, item by item, and the test of each:
+
+- ``fit([], [])``, ``predict([])`` (default and ordered variants):
+  ``test_no_sequence_to_fit_or_predict_is_named``; every sequence estimator:
+  ``test_sequence_contract_errors[...-no-sequences]``.
+- one ``(T, 20, 3)`` array to ``predict``:
+  ``test_one_skeleton_array_to_predict_says_how_it_was_read``; to
+  ``LostTrackingInterpolator.fit_transform``:
+  ``test_one_skeleton_array_to_the_cleaner_says_how_it_was_read``.
+- a 1-D array as one sequence: ``test_a_one_dimensional_array_among_the_sequences_is_named``.
+- ``(T, 20, 2)`` coordinates on the default 3-D layout: ``tests/test_bad_input_pose.py``
+  (``test_2d_frames_with_the_default_3d_layout_are_an_error_not_a_silent_fit``).
+- an unfitted ``StreamRecognizer().update_many``, ``segment`` of no frames, and two fits
+  with one ``random_state``: ``tests/test_bad_input_online.py``.
+- NTU ``.skeleton`` files cut inside a frame's joints, with a negative frame count, more
+  frames than the count, or text after the last frame:
+  ``test_ntu_file_that_breaks_the_format_is_named_at_its_line`` and
+  ``test_ntu_load_does_not_skip_a_file_with_a_negative_count``.
+- model files that are joblib or pickle files, empty, truncated, corrupted, or without
+  ``schema.json``: ``test_model_file_that_is_not_a_whole_model_names_the_file_and_the_reason``
+  (a crafted file naming a module: ``tests/test_persistence.py``).
+- the growing grid's subset invariance at its defaults: ``tests/test_common.py``.
 """
 
 import dataclasses
