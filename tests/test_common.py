@@ -33,7 +33,7 @@ from sklearn.utils.estimator_checks import (
 
 import sksom
 from sksom.base import BaseSequenceTransformer, SequenceEstimatorMixin
-from sksom.datasets import make_skeleton_actions
+from sksom.datasets import make_object_actions, make_skeleton_actions
 from sksom.utils import as_sequence_batch, pad_sequences
 from sksom.utils.discovery import all_estimators
 
@@ -317,6 +317,31 @@ def test_input_is_not_modified_and_fits_are_deterministic(
         np.testing.assert_array_equal(seq, original)
     _assert_same_output(first, second)
     assert list(tmp_path.iterdir()) == []  # nothing written into the current folder
+
+
+def _fit_data(estimator, skeleton_data):
+    """Data any public estimator fits on: scenes and their (action, object) pairs for the
+    actor-object classifier, a table for the classifiers of vectors, else ``_data_for``'s."""
+    name = type(estimator).__name__
+    if name == "ActorObjectClassifier":
+        data = make_object_actions(n_subjects=2, n_repetitions=1, random_state=0)
+        return data.scenes, data.action_object
+    X, y = _data_for(estimator, skeleton_data)
+    if name in ("MapLabelClassifier", "OptunaSearchCV"):  # one vector per sequence
+        return np.abs(np.array([s[0] for s in X])), y
+    return X, y
+
+
+@pytest.mark.parametrize(
+    "estimator", [_instances(name)[0] for name in ESTIMATORS], ids=lambda e: type(e).__name__
+)
+def test_fit_writes_no_file(estimator, skeleton_data, tmp_path, monkeypatch):
+    """The #24 target 'files written by fit of any estimator: none' (a search's study, a
+    cache, a log): fitted in an empty current folder, every public estimator leaves it empty."""
+    X, y = _fit_data(estimator, skeleton_data)
+    monkeypatch.chdir(tmp_path)
+    clone(estimator).fit(X, y)
+    assert list(tmp_path.iterdir()) == []
 
 
 @pytest.mark.parametrize(
