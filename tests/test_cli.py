@@ -96,8 +96,9 @@ def test_commands_write_their_own_folders_and_name_what_they_replace(tmp_path, c
         assert folders == ["compare-generated-AS1", "evaluate-generated-AS1"]
         assert main(["evaluate", *common, "--out", "mine"]) == 0
         assert main(["evaluate", *common, "--out", "mine"]) == 0
-        out = capsys.readouterr().out
-    assert f"  {Path('mine', 'confusion_matrix.png')} (replaced the earlier file)" in out
+        captured = capsys.readouterr()
+    assert f"  {Path('mine', 'confusion_matrix.png')} (replaced the earlier file)" in captured.out
+    _in_words(captured.out + captured.err)
 
 
 def test_compare_prints_one_row_per_model(tmp_path, capsys):
@@ -153,6 +154,36 @@ def test_tune_warns_when_tuning_does_not_beat_the_defaults(tmp_path, capsys, mon
     assert "best inner-CV score 0.7500" in out and "the defaults' inner-CV score 0.7500" in out
     assert "warning: tuning did not beat the defaults' inner-CV score; keeping the defaults" in out
     assert "held-out test score of the defaults" in out
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["data", "--n-subjects", "2"],
+        ["layouts"],
+        ["layouts", "msr_action3d"],
+        ["stream", "--speed", "0", "--actions", "1", "16", "--idle", "3", "3"],
+    ],
+    ids=lambda argv: " ".join(argv[:2]),
+)
+def test_the_other_commands_output_in_words(argv, tmp_path, capsys, monkeypatch):
+    """The #27 target "-1, x0/x1, 16-digit floats in command output: none" for the commands
+    not scanned above (demo, evaluate, compare and tune are)."""
+    from sksom.cli import _stream
+
+    monkeypatch.setattr(_stream, "_TRAIN_SUBJECTS", 2)  # a small stream model
+    monkeypatch.chdir(tmp_path)
+    assert main(argv) == 0
+    captured = capsys.readouterr()
+    assert captured.out
+    _in_words(captured.out + captured.err)
+
+
+def test_the_words_check_finds_what_it_looks_for():
+    for text in ("now: -1", "speed x0", "accuracy 0.9047619047619048"):
+        with pytest.raises(AssertionError):
+            _in_words(text)
+    _in_words("now: no action, as fast as possible, accuracy 0.905, frames 1-12, 0.003418")
 
 
 def test_missing_real_data_is_a_clear_error(monkeypatch, capsys):

@@ -169,3 +169,26 @@ def test_the_smoothed_path_is_a_moving_average():
     np.testing.assert_allclose(smoothed[0], path[:2].mean(axis=0))  # shorter at the ends
     np.testing.assert_allclose(smoothed[-1], path[-2:].mean(axis=0))
     np.testing.assert_array_equal(_smoothed(path, 1), path)
+
+
+def test_every_figure_the_commands_write_is_readable(matplotlib_agg, tmp_path, monkeypatch):
+    """The #27 target 'figures with an axis, bar or key unlabelled, or aspect beyond 3:1: 0',
+    on the figures as the commands draw them (their own sizes and axes), on generated data."""
+    from sksom.cli import _jobs, _stream, main
+
+    checked = []
+
+    def check_then_save(fig, path):
+        _check_readable(fig, tmp_path / "checked.png")
+        checked.append(path.name)
+        return save_figure(fig, path)
+
+    monkeypatch.setattr(_jobs, "save_figure", check_then_save)  # every command saves with it
+    monkeypatch.setattr(_stream, "_TRAIN_SUBJECTS", 2)  # a small stream model
+    monkeypatch.chdir(tmp_path)
+    small = ["--n-subjects", "4", "--subset", "AS1"]
+    assert main(["evaluate", *small]) == 0
+    assert main(["compare", *small]) == 0
+    assert main(["stream", "--speed", "0", "--actions", "1", "16", "--idle", "3", "3"]) == 0
+    assert checked == ["first_layer_trajectory.png", "confusion_matrix.png",
+                       "per_class_accuracy.png", "stream_segments.png"]  # fmt: skip
