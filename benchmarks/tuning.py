@@ -12,9 +12,9 @@ cross-subject protocol: the search cross-validates inside the training subjects 
 unless a trial beats their inner score. The choice is made there; the test subjects
 play no part in it. Afterwards, for the record, the test subjects score the chosen
 model, the defaults and the best of the other trials, each fitted on all training
-subjects: the table shows what tuning would have gained or lost, and that the chosen
-model is never behind the defaults' held-out score by the inner choice's doing (a
-tuned model is chosen only when it beat the defaults inside).
+subjects: the table shows whether the chosen model is behind the defaults on subjects
+it has never seen (issue #24's target: never), and what the best trial that was not
+chosen would have scored there.
 
 The study is kept in a temporary SQLite file; nothing is written anywhere else.
 """
