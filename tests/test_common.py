@@ -3,7 +3,9 @@
 Two families of checks run on each estimator:
 
 - scikit-learn's ``parametrize_with_checks``, with the checks an estimator cannot pass
-  listed, with their reasons, in ``EXPECTED_FAILURES``;
+  listed, with their reasons, in ``_expected_failures``; every public estimator runs them
+  at its defaults too, unless listed in ``NOT_AT_DEFAULTS`` or ``SKIPPED_BY_SKLEARN``
+  with the reason;
 - sksom's own: the sequence contract (a list and the same sequences NaN-padded give the
   same result), output feature names, no input modified, determinism for a fixed
   ``random_state``, and a safe-file round trip (``sksom.save`` / ``sksom.load``).
