@@ -4,10 +4,10 @@ from sklearn.pipeline import FeatureUnion, Pipeline
 from sklearn.preprocessing import StandardScaler
 from sklearn.svm import SVC, LinearSVC
 
-from ..features import TemporalPyramid, TemporalResampler
+from ..features import CovarianceDescriptor, TemporalPyramid, TemporalResampler
 from ._preprocessing import make_preprocessing
 
-__all__ = ["make_svm_baseline"]
+__all__ = ["make_covariance_baseline", "make_svm_baseline"]
 
 
 def make_svm_baseline(
@@ -76,5 +76,56 @@ def make_svm_baseline(
         ("features", FeatureUnion(featurisers)),
         ("standardize", StandardScaler()),
         ("svm", svm),
+    ]
+    return Pipeline(steps)
+
+
+def make_covariance_baseline(
+    *, levels=3, overlap=True, C=None, ego=None, random_state=None, **preprocessing
+):
+    """Covariances of the joint positions over a temporal hierarchy, and a linear SVM.
+
+    The Cov3DJ method of Hussein et al. (IJCAI 2013): every sequence becomes
+    the upper triangles of the covariance matrices of its joint coordinates
+    over the whole sequence and over a hierarchy of (overlapping) windows
+    (:class:`~sksom.features.CovarianceDescriptor`); a linear SVM classifies
+    them. The frames are the hierarchy's preprocessing with positions only
+    (:func:`make_preprocessing` with ``dynamics=(0,)``), so the baseline
+    sees the joints the maps see. ``C`` and ``ego`` were chosen by
+    leave-one-subject-out cross-validation inside the training subjects of
+    MSR-Action3D (``benchmarks/published_baselines.py``).
+
+    Parameters
+    ----------
+    levels : int, default=3
+        Levels of the temporal hierarchy (the paper's L).
+    overlap : bool, default=True
+        Windows shifted by half a window at every level below the first.
+    C : float, default=None
+        Regularisation of the ``LinearSVC`` on standardised descriptors;
+        ``None``: 1e-3.
+    ego : {"thesis", "robust"} or None, default=None
+        Ego-centred frame of the preprocessing; ``None`` keeps the sensor's
+        coordinates, as the paper does (the covariance ignores translation).
+    random_state : int, RandomState instance or None, default=None
+        Seeds ``LinearSVC``'s coordinate descent.
+    **preprocessing
+        Other options of :func:`make_preprocessing`.
+
+    Returns
+    -------
+    pipeline : sklearn.pipeline.Pipeline
+
+    Examples
+    --------
+    >>> from sksom.pipelines import make_covariance_baseline
+    >>> [name for name, _ in make_covariance_baseline().steps][-3:]
+    ['covariance', 'standardize', 'svm']
+    """
+    steps = make_preprocessing(dynamics=(0,), ego=ego, **preprocessing)
+    steps += [
+        ("covariance", CovarianceDescriptor(levels=levels, overlap=overlap)),
+        ("standardize", StandardScaler()),
+        ("svm", LinearSVC(C=1e-3 if C is None else C, max_iter=5000, random_state=random_state)),
     ]
     return Pipeline(steps)
