@@ -9,7 +9,6 @@ from ..hierarchy import MapLabelClassifier, MapLikelihoodClassifier, OrderedVect
 from ..maps import GrowingGridTransformer, SOMTransformer
 from ..preprocessing import FrameWise
 from ..skeleton import get_layout
-from ..utils._deprecation import DEPRECATED, renamed_parameter
 from ._chunked import SequencePipeline
 from ._preprocessing import make_preprocessing
 
@@ -66,21 +65,6 @@ def _check_grid_size(step, options):
             raise ValueError(f"{name} must be a positive int; got {value!r}.")
         size.append(int(value))
     return tuple(size)
-
-
-def _renamed_shape(step, shape, given):
-    """The deprecated ``<step>_shape=(rows, columns)`` as the options that replace it."""
-    shape = renamed_parameter(
-        "make_action_pipeline", f"{step}_shape", shape, f"{step}_n_rows and {step}_n_columns", None
-    )
-    if shape is None:
-        return
-    try:
-        given[f"{step}_n_rows"], given[f"{step}_n_columns"] = shape
-    except (TypeError, ValueError):
-        raise ValueError(
-            f"{step}_shape must be a pair (n_rows, n_columns) of positive ints; got {shape!r}."
-        ) from None
 
 
 def _make_map(kind, size, output, n_epochs, random_state, **options):
@@ -152,10 +136,6 @@ def make_action_pipeline(
     dynamics=None,
     standardize=False,
     random_state=None,
-    first_shape=DEPRECATED,
-    second_shape=DEPRECATED,
-    first_epochs=DEPRECATED,
-    second_epochs=DEPRECATED,
     **preprocessing,
 ):
     """The hierarchical SOM architecture for action recognition as a Pipeline.
@@ -253,12 +233,6 @@ def make_action_pipeline(
         Standardise the features of the preprocessing.
     random_state : int, RandomState instance or None, default=None
         Seeds the maps, the projection and the labelling layer.
-    first_shape, second_shape : tuple of int
-        Deprecated: use ``first_n_rows`` and ``first_n_columns`` (and
-        ``second_...``); removed in 0.2.
-    first_epochs, second_epochs : int
-        Deprecated: use ``first_n_epochs`` and ``second_n_epochs``; removed
-        in 0.2.
     **preprocessing
         Other options of :func:`make_preprocessing` (``joints``, ``n_joints``,
         ``ego``, ...); ``"likelihood"`` and ``"pyramid"`` set ``ego=None``
@@ -291,13 +265,6 @@ def make_action_pipeline(
     """
     if variant not in VARIANTS:
         raise ValueError(f"Unknown variant {variant!r}; choose one of {', '.join(VARIANTS)}.")
-    owner = "make_action_pipeline"
-    first_n_epochs = renamed_parameter(
-        owner, "first_epochs", first_epochs, "first_n_epochs", first_n_epochs
-    )
-    second_n_epochs = renamed_parameter(
-        owner, "second_epochs", second_epochs, "second_n_epochs", second_n_epochs
-    )
     given = {
         "second": second, "encoding": encoding, "first_n_rows": first_n_rows,
         "first_n_columns": first_n_columns, "second_n_rows": second_n_rows,
@@ -306,8 +273,6 @@ def make_action_pipeline(
         "labelling": labelling,
         "C": C, "dynamics": dynamics, "n_components": n_components,
     }  # fmt: skip
-    _renamed_shape("first", first_shape, given)
-    _renamed_shape("second", second_shape, given)
     options = _variant_options(variant, given)
     activity = variant in ("likelihood", "pyramid")  # labelled from every frame's activity
     if activity:

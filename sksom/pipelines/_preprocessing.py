@@ -13,7 +13,6 @@ from ..preprocessing import (
     MovingPoseDescriptor,
 )
 from ..skeleton import get_layout
-from ..utils._deprecation import DEPRECATED, renamed_parameter
 
 __all__ = ["make_preprocessing"]
 
@@ -58,7 +57,6 @@ def make_preprocessing(
     dynamics=(0, 1, 2),
     window_length=None,
     standardize=True,
-    smoothing=DEPRECATED,
 ):
     """The steps from raw skeletons to standardised feature frames.
 
@@ -121,8 +119,6 @@ def make_preprocessing(
         own). The ``dynamics`` step's own parameter of that name.
     standardize : bool, default=True
         Standardise every feature over all training frames.
-    smoothing : int
-        Deprecated: use ``window_length``; removed in 0.2.
 
     Returns
     -------
@@ -137,9 +133,6 @@ def make_preprocessing(
     >>> [name for name, _ in make_preprocessing(layout=SkeletonLayout.generic(4))]
     ['clean', 'dynamics', 'flatten', 'scale']
     """
-    window_length = renamed_parameter(
-        "make_preprocessing", "smoothing", smoothing, "window_length", window_length
-    )
     skeleton = None if layout is None else get_layout(layout)
     # Only the first step is given the layout; its output carries it to the later steps
     # (layout=None: read it from the frames), reduced by the attention if there is one.
