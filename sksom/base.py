@@ -7,8 +7,8 @@ once and never see the container the user chose.
 """
 
 import numpy as np
-from sklearn.base import BaseEstimator, TransformerMixin, _fit_context
-from sklearn.utils.validation import _check_feature_names_in, check_is_fitted, validate_data
+from sklearn.base import BaseEstimator, TransformerMixin
+from sklearn.utils.validation import check_is_fitted, validate_data
 
 from .skeleton import get_layout
 from .utils import (
@@ -20,6 +20,7 @@ from .utils import (
     sequence_kind,
 )
 from .utils._sequences import check_items_are_sequences
+from .utils._sklearn_compat import _check_feature_names_in, _fit_context
 
 __all__ = [
     "BaseSequenceEncoder",

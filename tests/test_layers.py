@@ -1,4 +1,5 @@
-"""The package's layers: which sub-packages may import which, and what ``import sksom`` loads."""
+"""The package's layers: which sub-packages may import which, whose private modules, and what
+``import sksom`` loads."""
 
 import ast
 import subprocess
@@ -23,7 +24,7 @@ ALLOWED = {
     **dict.fromkeys(_ESTIMATORS, _GROUND),
     "datasets": {"utils", "skeleton"},
     "model_selection": {"utils"},
-    "evaluation": set(),
+    "evaluation": {"utils"},  # private scikit-learn API through utils._sklearn_compat
     "pipelines": _GROUND | _ESTIMATORS,
     "online": _GROUND | _ESTIMATORS | {"pipelines"},
     "objects": _GROUND | _ESTIMATORS | {"pipelines", "online"},
@@ -81,6 +82,110 @@ def test_the_layer_check_sees_relative_and_absolute_imports(tmp_path, monkeypatc
     )
     monkeypatch.setattr(sys.modules[__name__], "PACKAGE", fake)
     assert _imported_subpackages(source) == {"model_selection", "datasets", "maps"}
+
+
+def _absolute_imports(path):
+    """``(module, names)`` of every import in the file at ``path``, relative ones resolved."""
+    package = ["sksom", *path.relative_to(PACKAGE).with_suffix("").parts[:-1]]
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom):
+            base = package[: len(package) - node.level + 1] if node.level else []
+            module = ".".join(base + (node.module.split(".") if node.module else []))
+            yield module, [alias.name for alias in node.names]
+        elif isinstance(node, ast.Import):
+            for alias in node.names:
+                yield alias.name, []
+
+
+def _package_files():
+    return sorted(PACKAGE.rglob("*.py"))
+
+
+def _private_imports_of_other_subpackages(path):
+    """``<sub-package>.<private module>`` that the file imports from another sub-package.
+
+    ``utils`` is exempt: its modules hold what every layer needs, private or not.
+    """
+    own = path.relative_to(PACKAGE).parts[0]
+    found = set()
+    for module, names in _absolute_imports(path):
+        parts = module.split(".")
+        candidates = [parts] + [parts + [name] for name in names]
+        for target in candidates:
+            outside = len(target) > 2 and target[0] == "sksom" and target[1] not in (own, "utils")
+            if outside and target[2].startswith("_"):
+                found.add(".".join(target[1:3]))
+    return found
+
+
+# Imports of another sub-package's private module in the packages reworked on other branches
+# this session (online, objects): each goes when its owner exports the name (issue #25).
+KNOWN_PRIVATE_IMPORTS = {
+    "cli/_stream.py": {"online._stream_recognizer"},  # DECODERS, not exported by online
+    "objects/_relations.py": {"online._frontend"},
+    "objects/_stream.py": {"online._frontend", "online._recognizer"},
+    "online/_stream_recognizer.py": {"pipelines._preprocessing"},  # default_link_scaling
+}
+
+
+def test_no_module_imports_another_subpackages_private_module():
+    found = {}
+    library = (p for p in _package_files() if "tests" not in p.relative_to(PACKAGE).parts)
+    for path in library:
+        private = _private_imports_of_other_subpackages(path)
+        if private:
+            found[path.relative_to(PACKAGE).as_posix()] = private
+    assert found == KNOWN_PRIVATE_IMPORTS
+
+
+def _private_sklearn_imports(path):
+    """The private scikit-learn names or modules that the file imports."""
+    found = set()
+    for module, names in _absolute_imports(path):
+        if module.split(".")[0] != "sklearn":
+            continue
+        if any(part.startswith("_") for part in module.split(".")):
+            found.add(module)
+        found.update(f"{module}.{name}" for name in names if name.startswith("_"))
+    return found
+
+
+# Private scikit-learn imports in the packages reworked on other branches this session;
+# each goes through sksom.utils._sklearn_compat once its package is free (issue #25).
+KNOWN_PRIVATE_SKLEARN = {
+    "objects/_hybrid.py", "preprocessing/_clean.py", "preprocessing/_common.py",
+    "preprocessing/_dynamics.py", "preprocessing/_ego.py", "preprocessing/_framewise.py",
+    "preprocessing/_joints.py", "preprocessing/_moving_pose.py", "preprocessing/_relative.py",
+}  # fmt: skip
+
+
+def test_private_scikit_learn_api_only_through_the_compatibility_module():
+    compat = PACKAGE / "utils" / "_sklearn_compat.py"
+    found = {
+        path.relative_to(PACKAGE).as_posix()
+        for path in _package_files()
+        if path != compat and _private_sklearn_imports(path)
+    }
+    assert found == KNOWN_PRIVATE_SKLEARN
+
+
+def test_the_private_import_checks_see_relative_and_absolute_imports(tmp_path, monkeypatch):
+    fake = tmp_path / "sksom"
+    (fake / "pipelines").mkdir(parents=True)
+    source = fake / "pipelines" / "_x.py"
+    source.write_text(
+        "from ..maps._distributed import add\nfrom sksom.online import _frontend\n"
+        "from ..utils._threads import in_threads\nfrom ._chunked import y\n"
+        "from sklearn.base import _fit_context, clone\nimport sklearn.utils._param_validation\n"
+    )
+    monkeypatch.setattr(sys.modules[__name__], "PACKAGE", fake)
+    assert _private_imports_of_other_subpackages(source) == {
+        "maps._distributed",
+        "online._frontend",
+    }
+    assert _private_sklearn_imports(source) == {
+        "sklearn.base._fit_context", "sklearn.utils._param_validation",
+    }  # fmt: skip
 
 
 def _modules_loaded_by(code):

@@ -14,7 +14,7 @@ from ..datasets import (
     make_skeleton_actions,
 )
 from ..evaluation import compare_models, format_results
-from ..model_selection import CrossSubjectSplit, ThesisSplit
+from ..model_selection import CrossSubjectSplit, ThesisSplit, format_params
 from ..pipelines import (
     MAP_KINDS,
     make_action_pipeline,
@@ -202,7 +202,6 @@ def tune(data, title, cv, *, model, n_trials, timeout, storage, study_name, seed
     ``sksom-studies.db`` in the folder ``out``.
     """
     from ..model_selection import OptunaSearchCV  # optuna is the optional tune extra
-    from ..model_selection._tuning import format_params
 
     estimator = (
         make_action_pipeline(random_state=seed) if model == "hierarchy" else make_svm_baseline()

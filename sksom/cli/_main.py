@@ -6,8 +6,7 @@ import time
 from pathlib import Path
 
 from .. import __version__
-from ..datasets import ACTION_SUBSETS, summarize_dataset
-from ..datasets._msr import subset_name
+from ..datasets import ACTION_SUBSETS, subset_name, summarize_dataset
 from ..skeleton import available_layouts, get_layout
 from ._args import (
     OUTPUT_ROOT,

@@ -19,10 +19,18 @@ from ..datasets import (
     read_annotated_recording,
     read_skeleton_file,
 )
-from ..online._metrics import detection_delay, edit_score, frame_accuracy, segment_f1
-from ..online._recognizer import OnlineActionRecognizer
-from ..online._stream_recognizer import DECODERS, StreamRecognizer
-from ..online._streams import make_action_stream
+from ..online import (
+    OnlineActionRecognizer,
+    StreamRecognizer,
+    detection_delay,
+    edit_score,
+    frame_accuracy,
+    make_action_stream,
+    segment_f1,
+)
+
+# Not exported by online yet: its package is reworked on another branch (issue #25).
+from ..online._stream_recognizer import DECODERS
 from ._args import (
     OUTPUT_ROOT,
     existing_file,

@@ -2,7 +2,7 @@
 
 from ._files import load_sequences, save_sequences
 from ._generator import make_skeleton_actions
-from ._msr import ACTION_SUBSETS, MSR_ACTION_NAMES, load_msr_action3d
+from ._msr import ACTION_SUBSETS, MSR_ACTION_NAMES, load_msr_action3d, subset_name
 from ._ntu import (
     NTU_BENCHMARKS,
     NTU_MUTUAL_ACTIONS,
@@ -46,6 +46,7 @@ __all__ = [
     "read_segments",
     "read_skeleton_file",
     "save_sequences",
+    "subset_name",
     "summarize_dataset",
     "write_ntu_skeleton",
 ]

@@ -12,9 +12,9 @@ from collections import namedtuple
 from numbers import Integral, Real
 
 import numpy as np
-from sklearn.utils._param_validation import Interval
 
 from ..utils import offsets_from_lengths
+from ..utils._sklearn_compat import Interval
 from ._actions import ACTIONS, activity
 from ._body import CHANNELS, LAYOUT, LEFT_COUNTERPART, forward_kinematics, sample_bone_lengths
 from ._msr import ACTION_SUBSETS, subset_name

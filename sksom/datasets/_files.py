@@ -4,9 +4,9 @@ import os
 
 import numpy as np
 from sklearn.utils import Bunch
-from sklearn.utils._param_validation import StrOptions, validate_params
 
 from ..utils import as_sequence_batch, offsets_from_lengths, unpack_sequences
+from ..utils._sklearn_compat import StrOptions, validate_params
 
 __all__ = ["load_sequences", "save_sequences"]
 

@@ -2,9 +2,9 @@
 
 import numpy as np
 from sklearn.utils import Bunch, check_random_state
-from sklearn.utils._param_validation import validate_params
 
 from ..utils import offsets_from_lengths
+from ..utils._sklearn_compat import validate_params
 from ._actions import ACTIONS
 from ._body import LAYOUT
 from ._engine import (

@@ -7,10 +7,10 @@ from numbers import Integral
 
 import numpy as np
 from sklearn.utils import Bunch
-from sklearn.utils._param_validation import StrOptions, validate_params
 
 from ..skeleton import get_layout
 from ..utils import lost_frame_mask
+from ..utils._sklearn_compat import StrOptions, validate_params
 from ._home import dataset_folder
 from ._readers import read_skeleton_file
 
@@ -53,7 +53,29 @@ thesis's ``set1`` (one-arm actions) and ``set2``, and ``all`` 20 actions."""
 
 
 def subset_name(name):
-    """The name of :data:`ACTION_SUBSETS` that ``name`` spells in any case (``"as1"``: ``"AS1"``)."""
+    """The name of :data:`ACTION_SUBSETS` that ``name`` spells in any case.
+
+    Parameters
+    ----------
+    name : str
+        A subset's name in any case (``"as1"``, ``"SET1"``).
+
+    Returns
+    -------
+    name : str
+        The key of :data:`ACTION_SUBSETS`.
+
+    Raises
+    ------
+    ValueError
+        If ``name`` names no subset; the message lists the known ones.
+
+    Examples
+    --------
+    >>> from sksom.datasets import subset_name
+    >>> subset_name("as1"), subset_name("SET2")
+    ('AS1', 'set2')
+    """
     known = {key.casefold(): key for key in ACTION_SUBSETS}
     if not isinstance(name, str) or name.casefold() not in known:
         raise ValueError(

@@ -16,9 +16,9 @@ from pathlib import Path
 
 import numpy as np
 from sklearn.utils import Bunch
-from sklearn.utils._param_validation import Interval, StrOptions, validate_params
 
 from ..skeleton import get_layout
+from ..utils._sklearn_compat import Interval, StrOptions, validate_params
 from ._home import dataset_folder
 
 __all__ = [

@@ -4,9 +4,9 @@ from numbers import Integral, Real
 
 import numpy as np
 from sklearn.utils import Bunch, check_random_state
-from sklearn.utils._param_validation import Interval, validate_params
 
 from ..utils import offsets_from_lengths
+from ..utils._sklearn_compat import Interval, validate_params
 from ._actions import ACTIONS, Action, _keyed
 from ._body import LAYOUT
 from ._engine import (

@@ -6,10 +6,10 @@ from numbers import Integral
 
 import numpy as np
 from sklearn.utils import Bunch
-from sklearn.utils._param_validation import validate_params
 
 from ..skeleton import get_layout
 from ..utils import lost_frame_mask
+from ..utils._sklearn_compat import validate_params
 from ._home import dataset_folder
 from ._msr import frame_counts, skipped_text
 

@@ -7,7 +7,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from sklearn.base import clone
 from sklearn.metrics import confusion_matrix, f1_score
-from sklearn.utils import _safe_indexing
+
+from ..utils._sklearn_compat import _safe_indexing
 
 __all__ = ["ModelResult", "compare_models", "format_results"]
 

@@ -4,10 +4,10 @@ from numbers import Integral
 
 import numpy as np
 from scipy.sparse import csr_matrix
-from sklearn.utils._param_validation import Interval
 
 from ..base import BaseSequenceEncoder
 from ..utils._search_space import Int
+from ..utils._sklearn_compat import Interval
 
 __all__ = ["TemporalPyramid"]
 

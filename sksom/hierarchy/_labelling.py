@@ -4,17 +4,17 @@ from numbers import Integral, Real
 
 import numba
 import numpy as np
-from sklearn.base import BaseEstimator, ClassifierMixin, _fit_context
+from sklearn.base import BaseEstimator, ClassifierMixin
 from sklearn.linear_model import LogisticRegression
 from sklearn.utils import check_random_state
-from sklearn.utils._available_if import available_if
-from sklearn.utils._param_validation import Interval, StrOptions
+from sklearn.utils.metaestimators import available_if
 from sklearn.utils.multiclass import check_classification_targets
 from sklearn.utils.validation import check_is_fitted, validate_data
 from threadpoolctl import threadpool_limits
 
 from ..utils import check_targets
 from ..utils._search_space import Float, Int
+from ..utils._sklearn_compat import Interval, StrOptions, _fit_context
 
 __all__ = ["MapLabelClassifier"]
 

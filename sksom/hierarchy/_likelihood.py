@@ -3,14 +3,14 @@
 from numbers import Real
 
 import numpy as np
-from sklearn.base import BaseEstimator, ClassifierMixin, _fit_context
-from sklearn.utils._param_validation import Interval
+from sklearn.base import BaseEstimator, ClassifierMixin
 from sklearn.utils.multiclass import check_classification_targets
 from sklearn.utils.validation import check_is_fitted, column_or_1d
 
 from ..base import SequenceEstimatorMixin
 from ..utils import check_targets
 from ..utils._search_space import Float
+from ..utils._sklearn_compat import Interval, _fit_context
 from ..utils._threads import blocks_in_threads
 from ._labelling import ClassScoresMixin, _labelled_part, _softmax
 

@@ -3,11 +3,11 @@
 from numbers import Integral
 
 import numpy as np
-from sklearn.utils._param_validation import Interval, StrOptions
 
 from ..base import BaseSequenceEncoder
 from ..utils import SequenceBatch, offsets_from_lengths
 from ..utils._search_space import Categorical
+from ..utils._sklearn_compat import Interval, StrOptions
 
 __all__ = ["OrderedVectorEncoder", "key_activations"]
 

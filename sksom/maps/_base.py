@@ -14,11 +14,11 @@ import numpy as np
 from scipy.spatial import cKDTree
 from sklearn.base import ClassNamePrefixFeaturesOutMixin
 from sklearn.utils import gen_batches
-from sklearn.utils._param_validation import Interval, StrOptions
-from sklearn.utils.validation import _check_feature_names_in, check_is_fitted
+from sklearn.utils.validation import check_is_fitted
 from threadpoolctl import threadpool_limits
 
 from ..base import BaseSequenceTransformer, PerFrameMixin, last_frames
+from ..utils._sklearn_compat import Interval, StrOptions, _check_feature_names_in
 from ..utils._threads import blocks_in_threads, thread_buffer
 from ._kernels import (
     RESPONSE_BLOCK,

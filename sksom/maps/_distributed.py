@@ -23,6 +23,13 @@ import numpy as np
 from sklearn.base import clone
 from sklearn.utils.validation import check_is_fitted
 
+from ..utils._dask import (
+    dask_client,
+    map_partitions,
+    partition_sources,
+    reduce_partitions,
+    submit_partitions,
+)
 from ._base import column_sums, pca_plane, scatter_matrix
 from ._som import SOMTransformer, batch_statistics
 
@@ -103,7 +110,7 @@ def fit_distributed(estimator, partitions, *, client=None, scratch=None):
             f"fit_distributed needs algorithm='batch', got algorithm={estimator.algorithm!r}: "
             "online training updates the map frame after frame, which does not distribute."
         )
-    client = _client(client)
+    client = dask_client(client)
     parts = partition_sources(client, partitions)
     with _scratch_directory(scratch) as directory:
         frames, infos = _training_sources(client, clone(estimator), parts, directory)
@@ -145,83 +152,13 @@ def transform_distributed(estimator, partitions, *, method="transform", client=N
     if method not in ("transform", "predict"):
         raise ValueError(f"method must be 'transform' or 'predict', got {method!r}.")
     check_is_fitted(estimator)
-    client = _client(client)
+    client = dask_client(client)
     parts = partition_sources(client, partitions)
     remote = client.scatter(estimator, broadcast=True, hash=False)
     return submit_partitions(client, _apply, parts, remote, method)
 
 
 # -- on the client -----------------------------------------------------------
-
-
-def _client(client):
-    if client is not None:
-        return client
-    from distributed import get_client
-
-    try:
-        return get_client()
-    except ValueError as error:
-        raise ValueError(
-            "No Dask client: pass client=, or create a distributed.Client first."
-        ) from error
-
-
-def partition_sources(client, partitions):
-    """The partitions as futures (kept on the workers) or delayed objects (out of core)."""
-    from dask import is_dask_collection
-    from distributed import Future
-
-    partitions = list(partitions)
-    if not partitions:
-        raise ValueError("partitions is empty: there is nothing to train on.")
-    sources = []
-    for part in partitions:
-        if isinstance(part, Future) or is_dask_collection(part):
-            sources.append(part)
-        else:
-            # Wrapped, so that a list of sequences becomes one future, not one per sequence.
-            sources.append(client.scatter([part], hash=False)[0])
-    return sources
-
-
-def submit_partitions(client, function, sources, *args):
-    """Futures of ``function(part, *args)``, one task per source, each computed on a worker.
-
-    A delayed source is computed anew for its task (a fresh key every call),
-    so that nothing of it stays on the workers once the task's result is
-    released.
-    """
-    from dask import delayed
-
-    return client.compute([delayed(function, pure=False)(part, *args) for part in sources])
-
-
-def map_partitions(client, function, sources, *args):
-    """``function(part, *args)`` of every source, gathered in order."""
-    return client.gather(submit_partitions(client, function, sources, *args))
-
-
-def reduce_partitions(client, function, sources, *args):
-    """The sum of ``function(part, *args)`` (a tuple of arrays) over the sources.
-
-    The sums are added on the workers, pairwise in a fixed tree over the
-    partitions' order (the same rounding every run), so that neither the
-    client nor a worker holds one result per partition.
-    """
-    from dask import delayed
-
-    level = [delayed(function, pure=False)(part, *args) for part in sources]
-    while len(level) > 1:
-        pairs = [level[i : i + 2] for i in range(0, len(level), 2)]
-        level = [delayed(add_statistics, pure=False)(*pair) if len(pair) == 2 else pair[0]
-                 for pair in pairs]  # fmt: skip
-    return client.compute(level[0]).result()
-
-
-def add_statistics(first, second):
-    """The element-wise sum of two tuples of statistics (new arrays)."""
-    return tuple(np.add(a, b) for a, b in zip(first, second))
 
 
 @contextmanager

@@ -3,11 +3,10 @@
 from numbers import Integral, Real
 
 import numpy as np
-from sklearn.base import _fit_context
 from sklearn.utils import check_random_state
-from sklearn.utils._param_validation import Interval, StrOptions
 
 from ..utils._search_space import Categorical, Float, Int
+from ..utils._sklearn_compat import Interval, StrOptions, _fit_context
 from ._base import BaseMap, _as_dtype, decay_schedule
 from ._growing_kernels import train_city_block
 

@@ -3,11 +3,10 @@
 from numbers import Integral, Real
 
 import numpy as np
-from sklearn.base import _fit_context
 from sklearn.utils import check_random_state
-from sklearn.utils._param_validation import Interval, StrOptions
 
 from ..utils._search_space import Float, Int
+from ..utils._sklearn_compat import Interval, StrOptions, _fit_context
 from ._base import BaseMap, _as_dtype, decay_schedule
 from ._kernels import (
     add_by_unit,

@@ -13,6 +13,7 @@ from ..utils._search_space import (
     to_param_distributions,
     to_param_grid,
 )
+from ._params import format_params
 from ._split import CrossSubjectSplit, ThesisSplit
 
 __all__ = [
@@ -22,6 +23,7 @@ __all__ = [
     "Int",
     "OptunaSearchCV",
     "ThesisSplit",
+    "format_params",
     "search_space",
     "to_param_distributions",
     "to_param_grid",

@@ -4,10 +4,10 @@ from numbers import Integral, Real
 
 import numpy as np
 from sklearn.model_selection import BaseCrossValidator
-from sklearn.model_selection._split import GroupsConsumerMixin
 from sklearn.utils import check_random_state
-from sklearn.utils._param_validation import Interval, validate_parameter_constraints
 from sklearn.utils.validation import column_or_1d
+
+from ..utils._sklearn_compat import GroupsConsumerMixin, Interval, validate_parameter_constraints
 
 __all__ = ["CrossSubjectSplit", "ThesisSplit"]
 

@@ -9,16 +9,16 @@ from numbers import Integral, Real
 import numpy as np
 import optuna
 from joblib import Parallel, delayed
-from sklearn.base import BaseEstimator, MetaEstimatorMixin, _fit_context, clone
+from sklearn.base import BaseEstimator, MetaEstimatorMixin, clone
 from sklearn.metrics import check_scoring
 from sklearn.model_selection import check_cv
 from sklearn.utils import get_tags
-from sklearn.utils._available_if import available_if
-from sklearn.utils._param_validation import HasMethods, Interval, StrOptions
-from sklearn.utils.metaestimators import _safe_split
+from sklearn.utils.metaestimators import available_if
 from sklearn.utils.validation import check_is_fitted, indexable
 
 from ..utils._search_space import Categorical, Int, search_space
+from ..utils._sklearn_compat import HasMethods, Interval, StrOptions, _fit_context, _safe_split
+from ._params import format_params
 
 __all__ = ["OptunaSearchCV"]
 
@@ -40,17 +40,6 @@ def _outcome(trial, n_folds):
     if trial.state == optuna.trial.TrialState.PRUNED:
         return f"pruned after {len(trial.intermediate_values)} of {n_folds} folds"
     return state
-
-
-def format_params(params, sep=", "):
-    """Parameters as ``name=value`` pairs, numbers rounded to 4 significant digits."""
-    return sep.join(f"{name}={_rounded(value)}" for name, value in sorted(params.items()))
-
-
-def _rounded(value):
-    if isinstance(value, Real) and not isinstance(value, (bool, Integral)):
-        return f"{value:.4g}"
-    return repr(value)
 
 
 def _best_estimator_available(search):

@@ -4,20 +4,19 @@ from numbers import Integral
 
 import numpy as np
 from sklearn.metrics import accuracy_score
-from sklearn.pipeline import Pipeline, _final_estimator_has
-from sklearn.utils._available_if import available_if
-from sklearn.utils._param_validation import Interval
-from sklearn.utils._user_interface import _print_elapsed_time
+from sklearn.pipeline import Pipeline
+from sklearn.utils.metaestimators import available_if
 from sklearn.utils.validation import check_is_fitted
 
 from ..base import BaseSequenceEncoder, BaseSequenceTransformer, SequenceEstimatorMixin
-from ..maps._distributed import add_statistics
 from ..utils import (
     SequenceBatch,
     as_sequence_batch,
     sequence_kind,
     unpad_sequences,
 )
+from ..utils._dask import add_statistics
+from ..utils._sklearn_compat import Interval, _final_estimator_has, _print_elapsed_time
 from ..utils._threads import in_threads
 
 __all__ = ["SequencePipeline"]

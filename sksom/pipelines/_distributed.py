@@ -25,14 +25,14 @@ from sklearn.pipeline import Pipeline
 from sklearn.utils.validation import check_is_fitted, column_or_1d
 
 from ..maps import SOMTransformer, fit_distributed
-from ..maps._distributed import (
-    _client,
+from ..utils import SequenceBatch
+from ..utils._dask import (
     add_statistics,
+    dask_client,
     partition_sources,
     reduce_partitions,
     submit_partitions,
 )
-from ..utils import SequenceBatch
 from ._chunked import (
     _chunks,
     _input_of,
@@ -125,7 +125,7 @@ def fit_pipeline_distributed(pipeline, partitions, y=None, *, client=None, scrat
         )
     pipeline._validate_params()
     pipeline._validate_steps()
-    client = _client(client)
+    client = dask_client(client)
     parts = partition_sources(client, partitions)
     targets = _partition_targets(y, len(parts))
     chunk_frames = getattr(pipeline, "chunk_frames", _DEFAULT_CHUNK_FRAMES)
@@ -181,7 +181,7 @@ def predict_pipeline_distributed(pipeline, partitions, *, method="predict", clie
     if method not in _METHODS:
         raise ValueError(f"method must be one of {', '.join(_METHODS)}; got {method!r}.")
     check_is_fitted(pipeline)
-    client = _client(client)
+    client = dask_client(client)
     parts = partition_sources(client, partitions)
     remote = client.scatter([pipeline], broadcast=True, hash=False)[0]
     chunk_frames = getattr(pipeline, "chunk_frames", _DEFAULT_CHUNK_FRAMES)

@@ -15,7 +15,8 @@ from sksom.maps import (
     fit_distributed,
     transform_distributed,
 )
-from sksom.maps._distributed import _moment_pca_plane, reduce_partitions
+from sksom.maps._distributed import _moment_pca_plane
+from sksom.utils._dask import reduce_partitions
 from sksom.utils._testing import sum_bound
 
 distributed = pytest.importorskip(

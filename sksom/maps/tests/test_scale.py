@@ -4,11 +4,11 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose, assert_array_equal
 from sklearn.base import clone
-from sklearn.utils._param_validation import InvalidParameterError
 
 from sksom.datasets import make_skeleton_actions
 from sksom.maps import GrowingGridTransformer, SOMTransformer, _som, batch_statistics
 from sksom.maps._kernels import _two_best, nearest_units, sum_by_unit
+from sksom.utils._sklearn_compat import InvalidParameterError
 
 
 @pytest.fixture(scope="module")

@@ -279,7 +279,7 @@ def test_verbose_search_says_after_how_many_folds_a_trial_was_pruned(capsys):
 
 
 def test_parameters_are_printed_rounded():
-    from sksom.model_selection._tuning import format_params
+    from sksom.model_selection import format_params
 
     text = format_params({"C": 12.345678901, "gamma": 0.000123456789, "kind": "rbf", "n": 40})
     assert text == "C=12.35, gamma=0.0001235, kind='rbf', n=40"
