@@ -12,6 +12,7 @@ from sklearn.preprocessing import StandardScaler
 from sklearn.svm import SVC
 
 from sksom.model_selection import search_space
+from sksom.model_selection._search_space import _sklearn_defaults
 from sksom.model_selection._tuning import _stored_params
 from sksom.objects import ActorObjectClassifier
 from sksom.pipelines import (
@@ -23,7 +24,6 @@ from sksom.pipelines import (
     make_svm_baseline,
 )
 from sksom.preprocessing import FrameWise
-from sksom.utils._search_space import _sklearn_defaults
 from sksom.utils.discovery import all_estimators
 
 # The estimators whose __init__ needs an argument, built around one that has a space.

@@ -5,15 +5,9 @@ The splitters and search spaces need nothing beyond scikit-learn;
 and imports optuna only when it is first used.
 """
 
-from ..utils._search_space import (
-    Categorical,
-    Float,
-    Int,
-    search_space,
-    to_param_distributions,
-    to_param_grid,
-)
+from ..utils._search_space import Categorical, Float, Int
 from ._params import format_params
+from ._search_space import search_space, to_param_distributions, to_param_grid
 from ._split import CrossSubjectSplit, ThesisSplit
 
 __all__ = [

@@ -16,9 +16,10 @@ from sklearn.utils import get_tags
 from sklearn.utils.metaestimators import available_if
 from sklearn.utils.validation import check_is_fitted, indexable
 
-from ..utils._search_space import Categorical, Int, search_space
+from ..utils._search_space import Categorical, Int
 from ..utils._sklearn_compat import HasMethods, Interval, StrOptions, _fit_context, _safe_split
 from ._params import format_params
+from ._search_space import search_space
 
 __all__ = ["OptunaSearchCV"]
 
