@@ -5,7 +5,7 @@ Prints the time to generate 1,000 sequences and the cross-subject accuracy of a
 frames) on raw sensor coordinates and ego-centred ones, over five seeds — and,
 when ``SKSOM_DATA`` is set, the same baseline on the real MSR-Action3D data.
 
-    python benchmarks/bench_generator.py
+    python -m benchmarks.bench_generator
 """
 
 import os

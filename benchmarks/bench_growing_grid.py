@@ -2,7 +2,7 @@
 
 Usage::
 
-    SKSOM_DATA=/path/to/data python benchmarks/bench_growing_grid.py \
+    SKSOM_DATA=/path/to/data python -m benchmarks.bench_growing_grid \
         [--max-units 900] [--n-joints 4] [--runs 1]
 
 Frames: MSR-Action3D (all sequences, when ``SKSOM_DATA`` is set) or as many

@@ -2,7 +2,7 @@
 
 Usage::
 
-    python benchmarks/bench_objects.py [--seeds 0 1 2] [--repetitions 3]
+    python -m benchmarks.bench_objects [--seeds 0 1 2] [--repetitions 3]
 
 On scenes of :func:`~sksom.datasets.make_object_actions` (10 subjects, five
 actions on objects and a wave, 2-5 objects per scene, default noise, lost

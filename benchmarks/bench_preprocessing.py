@@ -2,7 +2,7 @@
 
 Run::
 
-    SKSOM_DATA=/path/to/data python benchmarks/bench_preprocessing.py
+    SKSOM_DATA=/path/to/data python -m benchmarks.bench_preprocessing
 
 Prints two tables:
 

@@ -2,7 +2,7 @@
 
 Usage::
 
-    python benchmarks/bench_som.py [--epochs 5] [--runs 2] [--large 1000000] [--msr]
+    python -m benchmarks.bench_som [--epochs 5] [--runs 2] [--large 1000000] [--msr]
 
 On 23,000 frames of 36 and of 60 features (generated action-like trajectories,
 or MSR-Action3D frames when ``SKSOM_DATA`` is set and ``--msr`` is given) and

@@ -7,10 +7,10 @@ reproduces the published baseline on the paper's protocol, beside the paper's nu
 
 Usage::
 
-    SKSOM_DATA=/path/to/data python benchmarks/compare_baselines.py                      # MSR, cross-subject
-    SKSOM_DATA=/path/to/data python benchmarks/compare_baselines.py --cvpr12             # ... the 557 list
-    SKSOM_DATA=/path/to/data python benchmarks/compare_baselines.py --protocol thesis --splits 10
-    python benchmarks/compare_baselines.py --data generated
+    SKSOM_DATA=/path/to/data python -m benchmarks.compare_baselines                      # MSR, cross-subject
+    SKSOM_DATA=/path/to/data python -m benchmarks.compare_baselines --cvpr12             # ... the 557 list
+    SKSOM_DATA=/path/to/data python -m benchmarks.compare_baselines --protocol thesis --splits 10
+    python -m benchmarks.compare_baselines --data generated
 """
 
 import sys

@@ -6,8 +6,8 @@ is on all 566 readable sequences (the issue's "full fit" target: under 30 s on 2
 
 Usage::
 
-    SKSOM_DATA=/path/to/data python benchmarks/fit_times.py
-    SKSOM_DATA=/path/to/data python benchmarks/fit_times.py --repeats 3
+    SKSOM_DATA=/path/to/data python -m benchmarks.fit_times
+    SKSOM_DATA=/path/to/data python -m benchmarks.fit_times --repeats 3
 """
 
 import argparse

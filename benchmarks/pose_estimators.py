@@ -2,10 +2,10 @@
 
 Usage::
 
-    SKSOM_DATA=/path/to/data python benchmarks/pose_estimators.py               # MSR and PRECOG
-    SKSOM_DATA=/path/to/data python benchmarks/pose_estimators.py --part msr    # MSR only
-    SKSOM_DATA=/path/to/data python benchmarks/pose_estimators.py --seeds 0 1 2
-    SKSOM_DATA=/path/to/data python benchmarks/pose_estimators.py --part select  # 2-D choices
+    SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators               # MSR and PRECOG
+    SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --part msr    # MSR only
+    SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --seeds 0 1 2
+    SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --part select  # 2-D choices
 
 MSR-Action3D, cross-subject (train on subjects 1, 3, 5, 7, 9, test once on the
 others; every setting is a default, none chosen on the test subjects):
@@ -42,8 +42,7 @@ import time
 import numpy as np
 from sklearn.model_selection import LeaveOneGroupOut, cross_val_score
 
-from sksom.datasets import cut_out_actions, load_msr_action3d, load_precog
-from sksom.datasets._precog import PRECOG_TRAIN_PERSONS
+from sksom.datasets import PRECOG_TRAIN_PERSONS, cut_out_actions, load_msr_action3d, load_precog
 from sksom.online import StreamRecognizer, frame_accuracy, segment, segment_f1
 from sksom.pipelines import make_action_pipeline, make_moving_pose_baseline, make_svm_baseline
 

@@ -12,8 +12,8 @@ For each baseline the script
 
 Usage::
 
-    SKSOM_DATA=/path/to/data python benchmarks/published_baselines.py
-    SKSOM_DATA=/path/to/data python benchmarks/published_baselines.py --quick   # no selection: defaults
+    SKSOM_DATA=/path/to/data python -m benchmarks.published_baselines
+    SKSOM_DATA=/path/to/data python -m benchmarks.published_baselines --quick   # no selection: defaults
 
 About 15 minutes on one core (the selection and the ablations are most of it).
 """
@@ -24,12 +24,12 @@ import time
 
 import numpy as np
 from sklearn.base import clone
-from sklearn.model_selection import GroupKFold
-from sklearn.utils import Bunch
 
-from sksom.datasets import ACTION_SUBSETS, load_msr_action3d
+from sksom.datasets import load_msr_action3d
 from sksom.model_selection import CrossSubjectSplit
 from sksom.pipelines import make_moving_pose_baseline
+
+from ._common import action_subsets, held_out_score, inner_score, random_subject_splits, subset
 
 PAPERS = {
     "Moving Pose": {
@@ -53,36 +53,15 @@ PAPERS = {
 N_RANDOM_SPLITS = 5
 
 
-def _subset(data, mask):
-    return [data.sequences[i] for i in np.flatnonzero(mask)], np.asarray(data.target)[mask]
-
-
-def _score(model, data, train_subjects):
-    """Fit on the training subjects, score once on the others."""
-    train = np.isin(data.subject, train_subjects)
-    fitted = clone(model).fit(*_subset(data, train))
-    X_test, y_test = _subset(data, ~train)
-    return float(np.mean(fitted.predict(X_test) == y_test))
-
-
-def _inner_score(model, X, y, groups):
-    """Mean accuracy leaving one training subject out at a time."""
-    scores = []
-    for fit_idx, val_idx in GroupKFold(n_splits=len(np.unique(groups))).split(X, y, groups):
-        fitted = clone(model).fit([X[i] for i in fit_idx], y[fit_idx])
-        scores.append(np.mean(fitted.predict([X[i] for i in val_idx]) == y[val_idx]))
-    return float(np.mean(scores))
-
-
 def select(model, grid, data, train_subjects, echo=print):
     """The grid point with the best leave-one-training-subject-out score (first on a tie)."""
     train = np.isin(data.subject, train_subjects)
-    X, y = _subset(data, train)
+    X, y = subset(data, train)
     groups = np.asarray(data.subject)[train]
     best, best_score = {}, -np.inf
     for values in itertools.product(*grid.values()):
         params = dict(zip(grid, values, strict=True))
-        score = _inner_score(clone(model).set_params(**params), X, y, groups)
+        score = inner_score(clone(model).set_params(**params), X, y, groups)
         echo(f"  inner CV {score:.4f}  {params}")
         if score > best_score + 1e-12:
             best, best_score = params, score
@@ -92,18 +71,11 @@ def select(model, grid, data, train_subjects, echo=print):
 def ablate(paper, params, data, train_subjects, echo=print):
     """Inner-CV score of the chosen model with one option changed at a time."""
     train = np.isin(data.subject, train_subjects)
-    X, y = _subset(data, train)
+    X, y = subset(data, train)
     groups = np.asarray(data.subject)[train]
     for label, options in paper["ablations"].items():
         model = paper["factory"](**options).set_params(**params)
-        echo(f"  inner CV {_inner_score(model, X, y, groups):.4f}  ablation: {label}")
-
-
-def random_subject_splits(n_splits, seed=0):
-    """Training subjects of ``n_splits`` random 5/5 splits of subjects 1-10."""
-    rng = np.random.default_rng(seed)
-    return [tuple(sorted(rng.choice(np.arange(1, 11), 5, replace=False).tolist()))
-            for _ in range(n_splits)]  # fmt: skip
+        echo(f"  inner CV {inner_score(model, X, y, groups):.4f}  ablation: {label}")
 
 
 def main(argv=None):
@@ -125,16 +97,11 @@ def main(argv=None):
             model.set_params(**params)
             print(f"  chosen {params} (inner CV {inner:.4f})")
             ablate(paper, params, data557, standard)
-        cross_subject = _score(model, data557, standard)
-        all_566 = _score(model, data566, standard)
+        cross_subject = held_out_score(model, data557, standard)
+        all_566 = held_out_score(model, data566, standard)
         splits = random_subject_splits(N_RANDOM_SPLITS)
-        random = [_score(model, data557, subjects) for subjects in splits]
-        subsets = []
-        for subset in ("AS1", "AS2", "AS3"):
-            mask = np.isin(data557.target, ACTION_SUBSETS[subset])
-            part = Bunch(sequences=[data557.sequences[i] for i in np.flatnonzero(mask)],
-                         target=data557.target[mask], subject=data557.subject[mask])  # fmt: skip
-            subsets.append(_score(model, part, standard))
+        random = [held_out_score(model, data557, subjects) for subjects in splits]
+        subsets = [held_out_score(model, part, standard) for _, part in action_subsets(data557)]
         rows.append((name, paper, cross_subject, all_566, random, splits, subsets))
         print(f"  done in {time.perf_counter() - start:.0f} s")
     print()

@@ -2,8 +2,8 @@
 
 Usage::
 
-    git archive d695311 | tar -x -C /tmp/before   # the code to compare with
-    flock /tmp/sksom-timing.lock python benchmarks/replay_cpu.py --peer /tmp/before
+    git archive d695311 sksom | tar -x -C /tmp/before   # the package to compare with
+    flock /tmp/sksom-timing.lock python -m benchmarks.replay_cpu --peer /tmp/before
 
 A robot's recognizer must leave the CPU to the robot: at 15 frames a second a
 frame's work takes a few milliseconds, and the rest of the time the command
@@ -28,7 +28,6 @@ folder).
 """
 
 import argparse
-import json
 import os
 import subprocess
 import sys
@@ -36,11 +35,11 @@ import tempfile
 import time
 from pathlib import Path
 
-HERE = Path(__file__).resolve().parents[1]
+from ._common import REPOSITORY, in_fresh_process
 
 
-def _measure_one(argv):
-    """Run the command with its replay timed; print the replay's wall and CPU time as JSON."""
+def measure_replay(argv):
+    """Run the command with its replay timed: the replay's wall and CPU time."""
     from sksom.cli import _stream, main
 
     inner, spent = _stream._replay, {}
@@ -63,14 +62,7 @@ def _measure_one(argv):
             sys.stdout = stdout
     if code != 0:
         raise SystemExit(code)
-    print(json.dumps(spent))
-
-
-def _command(code, argv, capture=True):
-    return subprocess.run(
-        [sys.executable, __file__, "--one", *argv], capture_output=capture, text=True,
-        check=True, env={**os.environ, "PYTHONPATH": str(code)},
-    ).stdout  # fmt: skip
+    return spent
 
 
 def _train(model, stream_options):
@@ -78,7 +70,7 @@ def _train(model, stream_options):
     subprocess.run(
         [sys.executable, "-m", "sksom.cli", "stream", "--speed", "0", "--save-model", str(model),
          *stream_options],
-        check=True, stdout=subprocess.DEVNULL, env={**os.environ, "PYTHONPATH": str(HERE)},
+        check=True, stdout=subprocess.DEVNULL, env={**os.environ, "PYTHONPATH": REPOSITORY},
     )  # fmt: skip
 
 
@@ -91,10 +83,7 @@ def main(argv=None):
     parser.add_argument("--frame-rate", default="15")
     parser.add_argument("--repeats", type=int, default=1, help="runs of every code")
     parser.add_argument("--output", default=None, help="folder for the model (default: temporary)")
-    parser.add_argument("--one", nargs=argparse.REMAINDER, help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
-    if args.one is not None:
-        return _measure_one(args.one)
     output = Path(args.output or tempfile.mkdtemp(prefix="sksom-replay-"))
     output.mkdir(parents=True, exist_ok=True)
     model = Path(args.model) if args.model else output / "stream-model.skops"
@@ -102,9 +91,9 @@ def main(argv=None):
         _train(model, ["--frame-rate", args.frame_rate])
     replay = ["stream", "--model", str(model), "--speed", "1", "--frame-rate", args.frame_rate,
               "--actions", *args.actions, "--idle", *args.idle]  # fmt: skip
-    codes = {"this tree": HERE}
+    codes = {"this tree": None}
     if args.peer:
-        codes["peer"] = Path(args.peer).resolve()
+        codes["peer"] = str(Path(args.peer).resolve())
     cores = f"{len(os.sched_getaffinity(0))} of {os.cpu_count()} cores"  # taskset pins it
     print(f"\nsksom stream {' '.join(replay[3:])} (model {model.name}), on {cores}\n")
     print("| code | run | replayed s | wall s | CPU s | CPU s per replayed s |")
@@ -112,7 +101,7 @@ def main(argv=None):
     per_second = {code: [] for code in codes}
     for run in range(args.repeats):
         for code, path in codes.items():
-            r = json.loads(_command(path, replay).strip().splitlines()[-1])
+            r = in_fresh_process(measure_replay, replay, sksom_from=path)
             per_second[code].append(r["cpu_s"] / r["replayed_s"])
             print(
                 f"| {code} | {run + 1} | {r['replayed_s']:.1f} | {r['wall_s']:.1f} "

@@ -16,8 +16,8 @@ measured one (mean ± std over splits):
 
 Usage::
 
-    SKSOM_DATA=/path/to/data python benchmarks/reproduce_thesis.py            # everything
-    SKSOM_DATA=/path/to/data python benchmarks/reproduce_thesis.py --splits 3 --sets set1
+    SKSOM_DATA=/path/to/data python -m benchmarks.reproduce_thesis            # everything
+    SKSOM_DATA=/path/to/data python -m benchmarks.reproduce_thesis --splits 3 --sets set1
 """
 
 import argparse

@@ -2,7 +2,7 @@
 
 The default ``make_action_pipeline()`` is fitted on MSR-Action3D's training subjects and
 scored once on the test subjects (all readable sequences, the 557-sequence list, and the
-action subsets AS1-AS3 of that list), exactly as ``select_defaults.py --final`` scores
+action subsets AS1-AS3 of that list), exactly as ``benchmarks.select_defaults --final`` scores
 it. Every run is a fresh process with its own environment:
 
 - ``NUMBA_NUM_THREADS`` = ``OMP_NUM_THREADS`` = ``OPENBLAS_NUM_THREADS`` = 1 or 2: a
@@ -23,8 +23,8 @@ CPU's rounding).
 
 Usage::
 
-    SKSOM_DATA=/path/to/data python benchmarks/reproducibility.py
-    SKSOM_DATA=/path/to/data python benchmarks/reproducibility.py --seeds 0 --perturbations 0
+    SKSOM_DATA=/path/to/data python -m benchmarks.reproducibility
+    SKSOM_DATA=/path/to/data python -m benchmarks.reproducibility --seeds 0 --perturbations 0
 """
 
 import argparse
@@ -32,17 +32,14 @@ import json
 import os
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from published_baselines import _score  # noqa: E402  (sibling scripts: the same protocol)
-from select_defaults import _markdown  # noqa: E402
+from sksom.datasets import load_msr_action3d
+from sksom.model_selection import CrossSubjectSplit
+from sksom.pipelines import make_action_pipeline
 
-from sksom.datasets import ACTION_SUBSETS, load_msr_action3d  # noqa: E402
-from sksom.model_selection import CrossSubjectSplit  # noqa: E402
-from sksom.pipelines import make_action_pipeline  # noqa: E402
+from ._common import action_subsets, held_out_score, in_fresh_process, markdown
 
 KERNELS = ("Haswell", "SkylakeX", "Zen", "Sandybridge", "Prescott")
 SCORES = ("cross-subject", "cross-subject, 557", "AS1", "AS2", "AS3")
@@ -66,16 +63,10 @@ def scores(seed, perturbation=None):
         data, data557 = _perturbed(data, perturbation), _perturbed(data557, perturbation)
     train = CrossSubjectSplit().train_subjects
     model = make_action_pipeline(random_state=seed)
-    row = {"cross-subject": _score(model, data, train)}
-    row["cross-subject, 557"] = _score(model, data557, train)
-    for subset in ("AS1", "AS2", "AS3"):
-        mask = np.isin(data557.target, ACTION_SUBSETS[subset])
-        part = type(data557)(
-            sequences=[data557.sequences[i] for i in np.flatnonzero(mask)],
-            target=np.asarray(data557.target)[mask],
-            subject=np.asarray(data557.subject)[mask],
-        )
-        row[subset] = _score(model, part, train)
+    row = {"cross-subject": held_out_score(model, data, train)}
+    row["cross-subject, 557"] = held_out_score(model, data557, train)
+    for subset, part in action_subsets(data557):
+        row[subset] = held_out_score(model, part, train)
     return row
 
 
@@ -87,11 +78,12 @@ def _blas_kernel():
     )
 
 
-def _child(seed, perturbation):
+def measured_run(seed, perturbation):
+    """The scores of one run, with the BLAS kernel and the threads it ran with."""
     import numba
 
     row = scores(seed, perturbation)
-    print(json.dumps({"kernel": _blas_kernel(), "numba threads": numba.get_num_threads(), **row}))
+    return {"kernel": _blas_kernel(), "numba threads": numba.get_num_threads(), **row}
 
 
 def _environment(threads, kernel):
@@ -112,12 +104,7 @@ def _runnable(kernel):
 
 
 def _run(seed, threads, kernel, perturbation=None):
-    perturb = [] if perturbation is None else ["--perturbation", str(perturbation)]
-    done = subprocess.run(
-        [sys.executable, __file__, "--child", str(seed), *perturb],
-        env=_environment(threads, kernel), capture_output=True, text=True, check=True,
-    )  # fmt: skip
-    return json.loads(done.stdout.strip().splitlines()[-1])
+    return in_fresh_process(measured_run, seed, perturbation, env=_environment(threads, kernel))
 
 
 def _spread(values):
@@ -131,12 +118,7 @@ def main(argv=None):
     parser.add_argument("--threads", nargs="*", type=int, default=[1, 2])
     parser.add_argument("--kernels", nargs="*", default=list(KERNELS))
     parser.add_argument("--perturbations", type=int, default=4, help="runs with rounding moved")
-    parser.add_argument("--child", type=int, default=None, help=argparse.SUPPRESS)
-    parser.add_argument("--perturbation", type=int, default=None, help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
-    if args.child is not None:
-        _child(args.child, args.perturbation)
-        return
     kernels = [k for k in args.kernels if _runnable(k)]
     print(f"BLAS kernels this CPU runs: {kernels} (of {args.kernels})")
     runs = []
@@ -152,7 +134,7 @@ def main(argv=None):
         runs.append(row)
     header = ["seed", "threads", "OPENBLAS_CORETYPE", "kernel", "rounding moved", *SCORES]
     print("\nEvery run (default hierarchy, test subjects scored once):\n")
-    print(_markdown(header, [[r[h] for h in header] for r in runs]))
+    print(markdown(header, [[r[h] for h in header] for r in runs]))
     unperturbed = [r for r in runs if r["rounding moved"] == "-"]
     groups = {
         f"{len(args.threads) * len(kernels)} thread/BLAS settings, seed {args.seeds[0]}":
@@ -166,7 +148,7 @@ def main(argv=None):
     print("\nSpread (min–max, ± half the range):\n")
     rows = [[name, *[_spread([r[s] for r in group]) for s in SCORES]]
             for name, group in groups.items() if group]  # fmt: skip
-    print(_markdown(["over", *SCORES], rows))
+    print(markdown(["over", *SCORES], rows))
 
 
 if __name__ == "__main__":

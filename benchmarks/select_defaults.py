@@ -19,10 +19,10 @@ and their preprocessing, as a script you can rerun on your own data:
 
 Usage::
 
-    SKSOM_DATA=/path/to/data python benchmarks/select_defaults.py                  # selection
-    SKSOM_DATA=/path/to/data python benchmarks/select_defaults.py --final          # + test
-    python benchmarks/select_defaults.py --data generated --models svm-linear      # no data needed
-    python benchmarks/select_defaults.py --final --no-selection                    # defaults only
+    SKSOM_DATA=/path/to/data python -m benchmarks.select_defaults                  # selection
+    SKSOM_DATA=/path/to/data python -m benchmarks.select_defaults --final          # + test
+    python -m benchmarks.select_defaults --data generated --models svm-linear      # no data needed
+    python -m benchmarks.select_defaults --final --no-selection                    # defaults only
 
 Inner scores are cached in ``--cache`` (a JSON file), so that a rerun only scores what
 changed. The selection of the default models takes a few minutes on an idle 2-core machine.
@@ -30,25 +30,24 @@ changed. The selection of the default models takes a few minutes on an idle 2-co
 
 import argparse
 import json
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
 from sklearn.base import clone
-from sklearn.utils import Bunch
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from published_baselines import (  # noqa: E402  (a sibling script: the same splits)
-    _inner_score,
-    _score,
-    _subset,
+from sksom.datasets import load_msr_action3d, make_skeleton_actions
+from sksom.model_selection import CrossSubjectSplit
+from sksom.pipelines import make_action_pipeline, make_svm_baseline
+
+from ._common import (
+    action_subsets,
+    held_out_score,
+    inner_score,
+    markdown,
     random_subject_splits,
+    subset,
 )
-
-from sksom.datasets import ACTION_SUBSETS, load_msr_action3d, make_skeleton_actions  # noqa: E402
-from sksom.model_selection import CrossSubjectSplit  # noqa: E402
-from sksom.pipelines import make_action_pipeline, make_svm_baseline  # noqa: E402
 
 # Per model: the factory, its fixed arguments, and the values tried for every option
 # (the factory's default first). A grid size is one option: rows and columns together;
@@ -61,7 +60,7 @@ MODELS = {
         "label__alpha": [1e-3, 1e-4, 1e-2],
         "ego": [None, "thesis"],
     }),
-    # The default before its speed options (benchmarks/scale.py --options): the float64
+    # The default before its speed options (benchmarks/speed_options.py): the float64
     # map trained on all 180 features of every frame, for the scores beside the default's.
     "hierarchy-float64": (make_action_pipeline, {
         "n_components": "all", "first__dtype": "float64", "first__frame_stride": 1,
@@ -112,7 +111,7 @@ class InnerScores:
 
     def __init__(self, data, train_subjects, path):
         train = np.isin(data.subject, train_subjects)
-        self.X, self.y = _subset(data, train)
+        self.X, self.y = subset(data, train)
         self.groups = np.asarray(data.subject)[train]
         self.path = path
         self.cache = json.loads(path.read_text()) if path and path.exists() else {}
@@ -127,7 +126,7 @@ class InnerScores:
         )
         key = self.key_prefix + repr(leaves)
         if key not in self.cache:
-            self.cache[key] = _inner_score(model, self.X, self.y, self.groups)
+            self.cache[key] = inner_score(model, self.X, self.y, self.groups)
             if self.path:
                 self.path.write_text(json.dumps(self.cache, indent=1))
         return self.cache[key]
@@ -170,26 +169,21 @@ def _options_text(options):
     return ", ".join(f"{k}={v!r}" for k, v in options.items())
 
 
-def _subsets(data):
-    for subset in ("AS1", "AS2", "AS3"):
-        mask = np.isin(data.target, ACTION_SUBSETS[subset])
-        yield Bunch(sequences=[data.sequences[i] for i in np.flatnonzero(mask)],
-                    target=np.asarray(data.target)[mask], subject=np.asarray(data.subject)[mask])  # fmt: skip
-
-
 def final_scores(model, data, data557, train_subjects):
     """Test subjects scored once; random subject splits; AS1-AS3; one timed full fit."""
-    row = {"cross-subject": _score(model, data, train_subjects)}
+    row = {"cross-subject": held_out_score(model, data, train_subjects)}
     if data557 is not None:
-        row["cross-subject, 557"] = _score(model, data557, train_subjects)
+        row["cross-subject, 557"] = held_out_score(model, data557, train_subjects)
     random = [
-        _score(model, data557 or data, subjects)
+        held_out_score(model, data557 or data, subjects)
         for subjects in random_subject_splits(N_RANDOM_SPLITS)
     ]
     row["5 random 5/5 splits (557)" if data557 else "5 random 5/5 splits"] = (
         f"{np.mean(random):.3f} ± {np.std(random):.3f}"
     )
-    subsets = [_score(model, part, train_subjects) for part in _subsets(data557 or data)]
+    subsets = [
+        held_out_score(model, part, train_subjects) for _, part in action_subsets(data557 or data)
+    ]
     row["AS1 / AS2 / AS3"] = " / ".join(f"{s:.3f}" for s in subsets)
     row["AS average"] = float(np.mean(subsets))
     start = time.perf_counter()
@@ -206,15 +200,6 @@ def _load(name):
     data, data557 = load_msr_action3d(), load_msr_action3d(cvpr12=True)
     data.name = "msr_action3d"
     return data, data557
-
-
-def _markdown(header, rows):
-    lines = ["| " + " | ".join(header) + " |", "|" + " --- |" * len(header)]
-    for row in rows:
-        lines.append(
-            "| " + " | ".join(f"{v:.3f}" if isinstance(v, float) else str(v) for v in row) + " |"
-        )
-    return "\n".join(lines)
 
 
 def main(argv=None):
@@ -243,11 +228,11 @@ def main(argv=None):
                                **final_scores(model, data, data557, args.train_subjects)})  # fmt: skip
     if selection_rows:
         print("\nInner CV (leave one training subject out), one option changed at a time:\n")
-        print(_markdown(("model", "option", "value", "inner CV accuracy"), selection_rows))
+        print(markdown(("model", "option", "value", "inner CV accuracy"), selection_rows))
     if final_rows:
         print("\nTest subjects, scored once with the selected options:\n")
         header = list(final_rows[0])
-        print(_markdown(header, [[row.get(h, "") for h in header] for row in final_rows]))
+        print(markdown(header, [[row.get(h, "") for h in header] for row in final_rows]))
         print("\nRandom splits (training subjects): "
               + ", ".join(map(str, random_subject_splits(N_RANDOM_SPLITS))))  # fmt: skip
 

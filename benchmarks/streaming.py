@@ -2,11 +2,11 @@
 
 Usage::
 
-    SKSOM_DATA=/path/to/data python benchmarks/streaming.py            # test subjects, once
-    SKSOM_DATA=/path/to/data python benchmarks/streaming.py --select   # + the choice of settings
-    SKSOM_DATA=/path/to/data python benchmarks/streaming.py --latency-only  # update's time only
-    python benchmarks/streaming.py --generated                         # no real data needed
-    SKSOM_DATA=/path/to/data python benchmarks/streaming.py --data precog [--lopo]
+    SKSOM_DATA=/path/to/data python -m benchmarks.streaming            # test subjects, once
+    SKSOM_DATA=/path/to/data python -m benchmarks.streaming --select   # + the choice of settings
+    SKSOM_DATA=/path/to/data python -m benchmarks.streaming --latency-only  # update's time only
+    python -m benchmarks.streaming --generated                         # no real data needed
+    SKSOM_DATA=/path/to/data python -m benchmarks.streaming --data precog [--lopo]
 
 PRECOG 2016 (``--data precog``): real continuous recordings. Persons 1-6's whole
 recordings train every model (their real gaps are the background), persons

@@ -277,7 +277,7 @@ class MapLabelClassifier(ClassScoresMixin, ClassifierMixin, BaseEstimator):
             return
         # L-BFGS makes many small BLAS calls on vectors of n_classes x n_features:
         # threaded BLAS only adds synchronisation (about 10x slower on 2 shared
-        # cores, benchmarks/scale.py), as in scikit-learn's own KMeans.
+        # cores, benchmarks/throughput.py), as in scikit-learn's own KMeans.
         with threadpool_limits(limits=1, user_api="blas"):
             network = LogisticRegression(C=self.C, max_iter=self.max_iter).fit(X, y)
         if len(self.classes_) == 2:  # sklearn keeps one row for two classes

@@ -160,7 +160,7 @@ def make_action_pipeline(
       three speed options fit in about a fifth of the time of the float64
       map trained on all 180 features of every frame, at the same accuracy
       inside the training subjects (0.889 leave-one-subject-out, both;
-      ``benchmarks/scale.py --options``, ``docs/maps.md``);
+      ``benchmarks/speed_options.py``, ``docs/maps.md``);
       ``make_action_pipeline(n_components="all").set_params(first__dtype="float64",
       first__frame_stride=1)`` is that slower map.
     - ``"pyramid"``: the same first map, its activity averaged over a
@@ -297,12 +297,13 @@ def make_action_pipeline(
         if variant == "likelihood" and first == "som":
             # 40 components, float32 and every 2nd frame for the map's training: the fastest
             # options within one point of the float64 map trained on all 180 features of
-            # every frame, leave-one-training-subject-out (0.889 both; benchmarks/scale.py
-            # --options), at 0.18 of its fit time.
+            # every frame, leave-one-training-subject-out (0.889 both;
+            # benchmarks/speed_options.py), at 0.18 of its fit time.
             map_options.update(dtype="float32", frame_stride=2)
         if variant == "pyramid" and first == "som":
             # float32 halves the memory and a third of the fit time at the accuracy of
-            # float64 (leave-one-training-subject-out within 1 point, benchmarks/scale.py).
+            # float64 (leave-one-training-subject-out within 1 point,
+            # benchmarks/speed_options.py).
             map_options["dtype"] = "float32"
         steps.append(
             ("first", _make_map(first, first_size, "activation", first_n_epochs, random_state, **map_options))
