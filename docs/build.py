@@ -9,7 +9,9 @@ from that copy and removes it, so the repository stays exactly as it was::
     python docs/build.py OUTPUT -W --keep-going   # a folder of your own; sphinx options
 
 It prints where ``index.html`` is. The examples that read real data run where
-``SKSOM_DATA`` is set; the others run on the built-in generated data.
+``SKSOM_DATA`` is set; the others run on the built-in generated data. The command-line
+page's samples are produced afresh in the copy by running the commands
+(``_cli_samples.py``).
 """
 
 import argparse
@@ -48,6 +50,9 @@ def main(argv=None):
     args, sphinx_options = parser.parse_known_args(argv)
     with tempfile.TemporaryDirectory(prefix="sksom-docs-") as staging:
         source = stage_sources(Path(staging))
+        from _cli_samples import write_samples  # beside this script, so on sys.path
+
+        write_samples(source / "cli.md")
         status = build_main(["-b", "html", *sphinx_options, str(source), str(args.output)])
     if status == 0:
         print(f"documentation: {args.output.resolve() / 'index.html'}")

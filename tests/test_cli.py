@@ -1,5 +1,6 @@
 """The ``sksom`` command: every subcommand runs and says what it did."""
 
+import argparse
 import os
 import re
 import subprocess
@@ -10,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from sksom.cli import main
+from sksom.cli import build_parser, main
 
 needs_data = pytest.mark.skipif(
     not os.environ.get("SKSOM_DATA"),
@@ -189,3 +190,13 @@ def test_data_describes_precog(capsys):
 def test_msr_subsets_are_refused_for_precog(capsys):
     assert main(["data", "--data", "precog", "--subset", "AS1"]) == 2
     assert "select MSR-Action3D sequences, not PRECOG's" in capsys.readouterr().err
+
+
+def test_the_command_line_page_has_a_sample_of_every_command():
+    page = (Path(__file__).resolve().parent.parent / "docs" / "cli.md").read_text()
+    sampled = set(re.findall(r"<!-- sample: (\S+)", page))
+    (commands,) = [a.choices for a in build_parser()._actions
+                   if isinstance(a, argparse._SubParsersAction)]  # fmt: skip
+    assert sampled >= {"--help", *commands}
+    # Every sample holds output, as docs/_cli_samples.py writes it.
+    assert not re.search(r"<!-- sample: .*? -->\n<!-- end sample -->", page)

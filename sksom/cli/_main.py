@@ -222,8 +222,9 @@ def build_parser():
         "study in the SQLite file sksom-studies.db of --out (or in --storage), named in the "
         "output; --study-name continues one. The search "
         "cross-validates inside the training part (cross-subject: leave one training subject "
-        "out, 5 folds; thesis: 3 folds): a hierarchy trial on MSR-Action3D fits a model of "
-        "about 20 s per fold, an SVM trial takes seconds. A line is printed after every fold "
+        "out, 5 folds; thesis: 3 folds): a hierarchy trial on MSR-Action3D fits a model in "
+        "seconds per fold (the default hierarchy fits all 566 sequences in about 2 s, "
+        "benchmarks/fit_times.py), more for larger maps; an SVM trial takes seconds. A line is printed after every fold "
         "and every trial (trial n of N, the best score so far, an estimate of the time left).",
         data="protocol",
     )  # fmt: skip
