@@ -73,14 +73,19 @@ def test_every_module_of_the_package_has_a_place_in_the_layers():
     )
 
 
-def test_the_layer_check_sees_relative_and_absolute_imports(tmp_path, monkeypatch):
+def _fake_module(tmp_path, monkeypatch, subpackage, code):
+    """A module ``sksom/<subpackage>/_x.py`` of ``code`` in a fake package the checks read."""
     fake = tmp_path / "sksom"
-    (fake / "maps").mkdir(parents=True)
-    source = fake / "maps" / "_x.py"
-    source.write_text(
-        "from ..model_selection import Int\nimport sksom.datasets\nfrom . import _y\n"
-    )
+    (fake / subpackage).mkdir(parents=True)
+    source = fake / subpackage / "_x.py"
+    source.write_text(code)
     monkeypatch.setattr(sys.modules[__name__], "PACKAGE", fake)
+    return source
+
+
+def test_the_layer_check_sees_relative_and_absolute_imports(tmp_path, monkeypatch):
+    code = "from ..model_selection import Int\nimport sksom.datasets\nfrom . import _y\n"
+    source = _fake_module(tmp_path, monkeypatch, "maps", code)
     assert _imported_subpackages(source) == {"model_selection", "datasets", "maps"}
 
 
@@ -170,15 +175,12 @@ def test_private_scikit_learn_api_only_through_the_compatibility_module():
 
 
 def test_the_private_import_checks_see_relative_and_absolute_imports(tmp_path, monkeypatch):
-    fake = tmp_path / "sksom"
-    (fake / "pipelines").mkdir(parents=True)
-    source = fake / "pipelines" / "_x.py"
-    source.write_text(
+    code = (
         "from ..maps._distributed import add\nfrom sksom.online import _frontend\n"
         "from ..utils._threads import in_threads\nfrom ._chunked import y\n"
         "from sklearn.base import _fit_context, clone\nimport sklearn.utils._param_validation\n"
     )
-    monkeypatch.setattr(sys.modules[__name__], "PACKAGE", fake)
+    source = _fake_module(tmp_path, monkeypatch, "pipelines", code)
     assert _private_imports_of_other_subpackages(source) == {
         "maps._distributed",
         "online._frontend",
