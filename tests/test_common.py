@@ -72,6 +72,7 @@ QUICK_INSTANCES = {
     "TemporalPyramid": lambda c: [c(levels=2), c(velocity=False)],
     "TemporalResampler": lambda c: [c(n_frames=4)],
     "FourierTemporalPyramid": lambda c: [c(), c(levels=1, n_coefficients=2)],
+    "CovarianceDescriptor": lambda c: [c(), c(levels=2, overlap=False)],
     "FrameVoteClassifier": lambda c: [c(), c(3, weighting="uniform", time_weight=1.0)],
     "JointSelector": lambda c: [c(), c(n_joints=5), c(joints="arms")],
     "OptunaSearchCV": lambda c: [c(LogisticRegression(), n_trials=2, cv=2, storage=None)],

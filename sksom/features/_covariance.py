@@ -3,10 +3,10 @@
 from numbers import Integral
 
 import numpy as np
-from sklearn.utils._param_validation import Interval
 
 from ..base import BaseSequenceEncoder
 from ..utils._search_space import Categorical, Int
+from ..utils._sklearn_compat import Interval
 
 __all__ = ["CovarianceDescriptor"]
 
