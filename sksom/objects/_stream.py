@@ -241,7 +241,9 @@ class _ActorEvidence:
     def update(self, frames):
         """The actor's class probabilities after each of the new (checked) frames."""
         n = len(frames)
-        repaired, observed = forward_fill_lost(frames, np.zeros(n, dtype=np.int64), self._held)
+        repaired, observed = forward_fill_lost(
+            frames, np.zeros(n, dtype=np.int64), self._held, self._front.layout
+        )
         scores = np.zeros((n, len(self._sum)))
         evidence = np.zeros(n, dtype=bool)
         if observed.any():

@@ -29,9 +29,10 @@ same whatever the ``context``.
 
 Lost-tracking frames (all zeros, or no joint left) are replaced by the last
 good frame since the stream started; before the first good frame nothing is
-observed. A single missing joint (NaN) holds its own last seen position; one
-not seen yet in the stream is left to the pipeline's cleaning step, which
-puts it on its parent joint.
+observed. A single missing joint (NaN) holds its own last seen position, or,
+when the cleaning step fills bones (``relative_to="parent"``), its last seen
+offset from its parent, moving with it; one not seen yet in the stream is
+left to the pipeline's cleaning step, which puts it on its parent joint.
 """
 
 from contextlib import contextmanager
@@ -87,13 +88,15 @@ def lost_frames(frames):
     return ~frames.reshape(frames.shape[0], -1).any(axis=1)
 
 
-def forward_fill_lost(frames, starts, previous_good=None):
+def forward_fill_lost(frames, starts, previous_good=None, layout=None):
     """Hold the last good frame of the same stream over lost-tracking frames.
 
     In skeleton frames ``(n, J, C)`` a single missing joint (NaN) holds its
-    own last seen position in the stream (causal, as
-    ``LostTrackingInterpolator(method="hold")``); a joint not seen yet stays
-    NaN for the pipeline's cleaning step.
+    own last seen position in the stream, or with a ``layout`` its last seen
+    offset from its parent joint (causal, as
+    ``LostTrackingInterpolator(method="hold")`` without or with
+    ``relative_to="parent"``); a joint not seen yet stays NaN for the
+    pipeline's cleaning step.
 
     Parameters
     ----------
@@ -103,6 +106,9 @@ def forward_fill_lost(frames, starts, previous_good=None):
         Index of the first frame of each frame's stream.
     previous_good : ndarray of shape frame_shape, default=None
         Good frame held from before ``frames`` (only for the first stream).
+    layout : SkeletonLayout, default=None
+        Layout whose tree carries missing joints along with their parents;
+        None: they hold their positions.
 
     Returns
     -------
@@ -121,24 +127,35 @@ def forward_fill_lost(frames, starts, previous_good=None):
         repaired[borrowed] = previous_good
         observed |= borrowed
     if frames.ndim == 3:
-        _hold_missing_joints(repaired, starts, previous_good)
+        _hold_missing_joints(repaired, starts, previous_good, layout)
     return repaired, observed
 
 
-def _hold_missing_joints(frames, starts, previous_good):
-    """Every NaN joint of ``frames`` (n, J, C), in place, at its last seen position."""
+def _hold_missing_joints(frames, starts, previous_good, layout):
+    """Every NaN joint of ``frames`` (n, J, C), in place, at its last seen position, or at its
+    parent plus its last seen offset from it (parents first, so they are repaired)."""
     missing = np.isnan(frames).any(axis=2)
     if not missing.any():
         return
     index = np.arange(len(frames))[:, None]
     held = np.maximum.accumulate(np.where(missing, -1, index), axis=0)
     seen = held >= starts[:, None]
-    joints = np.broadcast_to(np.arange(frames.shape[1]), missing.shape)
-    fill = missing & seen
-    frames[fill] = frames[held[fill], joints[fill]]
-    if previous_good is not None:
-        before = missing & ~seen & (starts == 0)[:, None]
-        frames[before] = previous_good[joints[before]]
+    before = missing & ~seen & (starts == 0)[:, None] if previous_good is not None else None
+    parents = layout.parents if layout is not None else (-1,) * frames.shape[1]
+    order = layout.topological_order() if layout is not None else range(frames.shape[1])
+    for joint in order:
+        parent = parents[joint]
+        rows = np.flatnonzero(missing[:, joint] & seen[:, joint])
+        last = held[rows, joint]
+        frames[rows, joint] = frames[last, joint]
+        if parent >= 0:  # a parent not seen yet in the stream does not move it
+            frames[rows, joint] += np.nan_to_num(frames[rows, parent] - frames[last, parent])
+        if before is None:
+            continue
+        rows = before[:, joint]
+        frames[rows, joint] = previous_good[joint]
+        if parent >= 0:
+            frames[rows, joint] += np.nan_to_num(frames[rows, parent] - previous_good[parent])
 
 
 def _coordinate_limit(steps):
@@ -202,6 +219,9 @@ class CausalFrontEnd:
         entry = steps[0][1]
         self.frame_shape = tuple(getattr(entry, "frame_shape_in_", None) or (entry.n_features_in_,))
         self.max_coordinate = _coordinate_limit([step for _, step in steps])
+        # Missing joints are held as the cleaning step fills them: bones or positions.
+        bones = getattr(entry, "relative_to", None) == "parent"
+        self.layout = getattr(entry, "layout_in_", None) if bones else None
         self.context = context
 
     def _split(self, steps, context):
@@ -300,7 +320,9 @@ class CausalFrontEnd:
         lengths = np.array([len(s) for s in sequences])
         offsets = offsets_from_lengths(lengths)
         stream = np.repeat(np.arange(len(sequences)), lengths)
-        repaired, observed = forward_fill_lost(np.concatenate(sequences), offsets[stream])
+        repaired, observed = forward_fill_lost(
+            np.concatenate(sequences), offsets[stream], layout=self.layout
+        )
         # Unobserved frames only ever lead a stream: the observed ones of a stream
         # stay consecutive.
         stream = stream[observed]

@@ -337,7 +337,9 @@ class OnlineActionRecognizer:
         """
         frames = self._checked(frames)
         n = len(frames)
-        repaired, observed = forward_fill_lost(frames, np.zeros(n, dtype=np.int64), self._held)
+        repaired, observed = forward_fill_lost(
+            frames, np.zeros(n, dtype=np.int64), self._held, self._front.layout
+        )
         codes = np.full(n, self._code)
         confidences = np.full(n, self._confidence)
         state = {}

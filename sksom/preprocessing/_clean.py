@@ -24,10 +24,15 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
     linearly between its good values before and after (``"linear"``), by
     copying the nearest one (``"nearest"``), or by holding the last one before
     (``"hold"``, causal: what a live stream can do); at the ends of a sequence
-    the only side there is. A joint that is missing in every frame of its
-    sequence sits on its parent in the layout's tree (a bone of length zero,
-    which link scaling keeps at zero), a root on the mean of the frame's other
-    joints. In feature frames ``(T, F)`` a frame with any NaN or inf is lost.
+    the only side there is. With ``relative_to="parent"`` (the default) a
+    joint with a parent in the layout's tree is filled in its parent's frame:
+    its offset from its parent is interpolated (or held), and the joint moves
+    with its parent meanwhile, so a hidden hand follows its elbow instead of
+    waiting where it was last seen (roots, and every joint of a layout
+    without bones, are filled from their own position). A joint that is
+    missing in every frame of its sequence sits on its parent in the
+    layout's tree (a bone of length zero, which link scaling keeps at zero),
+    a root on the mean of the frame's other joints. In feature frames ``(T, F)`` a frame with any NaN or inf is lost.
     The output never holds NaN or inf.
 
     Put it first in a pipeline, before any step that computes with the joint
@@ -37,6 +42,13 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
     ----------
     method : {"linear", "nearest", "hold"}, default="linear"
         How missing joints and lost frames inside a sequence are filled.
+    relative_to : {"parent"} or None, default="parent"
+        Fill a joint's offset from its parent joint (its bone), the parents
+        first, or, ``None``, its position. A bone keeps its length and turns
+        little over a few frames while the body carries it along: on
+        MSR-Action3D with 30 % of the joints missing in runs, the default
+        hierarchy loses 2.6 points against 7.8 with positions filled in 2-D
+        (``docs/pose_estimators.md``).
     layout : str, SkeletonLayout or None, default="msr_action3d"
         Layout of skeleton frames that carry none (see
         :class:`~sksom.utils.SkeletonSequences`): it names the output
@@ -86,11 +98,13 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
 
     _parameter_constraints = {
         "method": [StrOptions({"linear", "nearest", "hold"})],
+        "relative_to": [StrOptions({"parent"}), None],
         "layout": [*LAYOUT_CONSTRAINT, None],
     }
 
-    def __init__(self, *, method="linear", layout="msr_action3d"):
+    def __init__(self, *, method="linear", relative_to="parent", layout="msr_action3d"):
         self.method = method
+        self.relative_to = relative_to
         self.layout = layout
 
     def look_back(self):
@@ -160,7 +174,27 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
         never = seen == 0
         if never.any():  # (joint, sequence) tracks with no good value
             self._place_unseen(repaired, np.repeat(never, batch.lengths, axis=1).T, batch)
+        if self.relative_to == "parent" and batch.layout is not None:
+            self._fill_bones(repaired, frames, ~absent, never, batch)
         return repaired
+
+    def _fill_bones(self, repaired, frames, good, never, batch):
+        """Missing joints, in place, at their parent plus their bone filled from its own track.
+
+        Parents come first (topological order), so a joint's bone is measured
+        from its parent as repaired; roots keep their own filled positions,
+        and joints never seen in a sequence stay on their parent.
+        """
+        layout = batch.layout
+        for joint in layout.topological_order():
+            parent = layout.parents[joint]
+            if parent < 0 or good[:, joint].all():
+                continue
+            bone = np.where(good[:, joint, None], frames[:, joint] - repaired[:, parent], 0.0)
+            bone = _filled(bone, good[:, joint], batch.offsets, self.method)
+            bone[np.repeat(never[joint], batch.lengths)] = 0.0
+            fill = ~good[:, joint]  # good joints stay exact, not parent + (joint - parent)
+            repaired[fill, joint] = repaired[fill, parent] + bone[fill]
 
     def _place_unseen(self, frames, unseen, batch):
         """Joints never seen in their sequence on their parent, roots on the others' mean."""

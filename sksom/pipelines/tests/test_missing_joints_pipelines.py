@@ -8,6 +8,7 @@ from sksom.online import StreamRecognizer, make_action_stream
 from sksom.online._frontend import forward_fill_lost
 from sksom.pipelines import make_action_pipeline, make_moving_pose_baseline, make_svm_baseline
 from sksom.preprocessing import LostTrackingInterpolator
+from sksom.skeleton import MSR_ACTION3D
 
 
 def _with_missing_joints(sequences, rng, fraction):
@@ -55,15 +56,19 @@ def test_no_nan_reaches_any_step_after_the_cleaning(actions, name, fraction, see
     assert set(model.predict(damaged)) <= set(y)
 
 
-def test_the_stream_holds_a_missing_joint_as_the_causal_cleaning_does():
+@pytest.mark.parametrize("relative_to", ["parent", None])
+def test_the_stream_holds_a_missing_joint_as_the_causal_cleaning_does(relative_to):
     rng = np.random.default_rng(0)
     frames = make_skeleton_actions(n_subjects=1, n_repetitions=1, actions=[1], random_state=0)
     seq = _with_missing_joints(frames.sequences, rng, 0.3)[0]
     seq[0] = frames.sequences[0][0]  # every joint seen in the first frame
-    held, observed = forward_fill_lost(seq, np.zeros(len(seq), dtype=np.int64))
-    causal = LostTrackingInterpolator(method="hold").fit_transform([seq])[0]
+    layout = MSR_ACTION3D if relative_to else None
+    held, observed = forward_fill_lost(seq, np.zeros(len(seq), dtype=np.int64), layout=layout)
+    causal = LostTrackingInterpolator(method="hold", relative_to=relative_to).fit_transform([seq])
     assert observed.all()
-    np.testing.assert_array_equal(held, causal)
+    # The same sums in another order: equal up to a rounding of the coordinates.
+    scale = np.abs(held).max()
+    np.testing.assert_allclose(held, causal[0], rtol=0, atol=8 * np.finfo(float).eps * scale)
 
 
 def test_the_stream_recognizer_takes_frames_with_missing_joints(actions):

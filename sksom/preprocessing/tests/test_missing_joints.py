@@ -23,7 +23,8 @@ def test_a_missing_joint_comes_from_its_own_track_and_the_rest_stays(method):
     line = _ramp()
     damaged = line.copy()
     damaged[2:4, 1] = np.nan  # the elbow lost for two frames
-    out = LostTrackingInterpolator(layout=ARM, method=method).fit_transform([damaged])[0]
+    cleaner = LostTrackingInterpolator(layout=ARM, method=method, relative_to=None)
+    out = cleaner.fit_transform([damaged])[0]
     np.testing.assert_array_equal(out[:, [0, 2]], line[:, [0, 2]])
     expected = {
         "linear": line[2:4, 1],
@@ -37,9 +38,36 @@ def test_a_missing_joint_comes_from_its_own_track_and_the_rest_stays(method):
 def test_hold_is_causal_and_the_start_takes_the_first_value_seen():
     damaged = _ramp()
     damaged[0, 2] = damaged[4:, 2] = np.nan
-    out = LostTrackingInterpolator(layout=ARM, method="hold").fit_transform([damaged])[0]
+    cleaner = LostTrackingInterpolator(layout=ARM, method="hold", relative_to=None)
+    out = cleaner.fit_transform([damaged])[0]
     np.testing.assert_array_equal(out[4:, 2], np.repeat(damaged[3:4, 2], 2, axis=0))
     np.testing.assert_array_equal(out[0, 2], damaged[1, 2])
+
+
+@pytest.mark.parametrize("method", ["linear", "nearest", "hold"])
+def test_a_missing_joint_is_carried_by_its_parent_with_its_bone_filled(method):
+    rng = np.random.default_rng(0)
+    bones = rng.normal(size=(2, 2))  # the arm's two bones, rigid
+    shoulder = np.cumsum(rng.normal(size=(8, 2)), axis=0)  # the body moving anyhow
+    arm = np.stack([shoulder, shoulder + bones[0], shoulder + bones.sum(axis=0)], axis=1)
+    damaged = arm.copy()
+    damaged[2:5, 1] = np.nan  # the elbow hidden, then the hand too
+    damaged[3:7, 2] = np.nan
+    damaged[7, 2] = np.nan  # the hand hidden at the end: only one side
+    out = LostTrackingInterpolator(layout=ARM, method=method).fit_transform([damaged])[0]
+    np.testing.assert_allclose(out, arm, rtol=1e-13, atol=1e-13)
+    positions = LostTrackingInterpolator(layout=ARM, method=method, relative_to=None)
+    assert not np.allclose(positions.fit_transform([damaged])[0], arm)
+
+
+def test_bones_are_filled_from_the_repaired_parent_and_unseen_joints_stay_on_it():
+    damaged = _ramp(6, 3, 2)
+    damaged[:, 2] = np.nan  # the hand never seen
+    damaged[1:3, 1] = np.nan
+    out = LostTrackingInterpolator(layout=ARM, method="hold").fit_transform([damaged])[0]
+    bone = damaged[0, 1] - damaged[0, 0]
+    np.testing.assert_allclose(out[1:3, 1], damaged[1:3, 0] + bone, rtol=1e-15)
+    np.testing.assert_array_equal(out[:, 2], out[:, 1])
 
 
 def test_a_frame_without_any_joint_is_lost_tracking_and_interpolated_whole():
