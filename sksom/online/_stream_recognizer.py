@@ -744,7 +744,9 @@ class StreamRecognizer(BaseEstimator):
 
     def _log_posterior(self, frames):
         """Log posterior of every frame; before the first good frame, surely no action."""
-        repaired, observed = forward_fill_lost(frames, np.zeros(len(frames), dtype=int), self._held)
+        repaired, observed = forward_fill_lost(
+            frames, np.zeros(len(frames), dtype=int), self._held, self._front.layout
+        )
         log_posterior = np.full((len(frames), len(self._labels)), -np.inf)
         log_posterior[:, self._background] = 0.0
         if not observed.any():
