@@ -5,6 +5,7 @@ from sklearn.preprocessing import StandardScaler
 from ..preprocessing import (
     DynamicsAugmenter,
     EgoCentricTransformer,
+    ForeshorteningDepth,
     FrameFlattener,
     FrameWise,
     JointSelector,
@@ -16,6 +17,12 @@ from ..skeleton import get_layout
 from ..utils._deprecation import DEPRECATED, renamed_parameter
 
 __all__ = ["make_preprocessing"]
+
+# A bone's true length in a sequence of 2-D keypoints: the 90 % quantile of its lengths in
+# the image, which resists a few frames where the estimator stretched it (leave-one-subject-
+# out on MSR-Action3D's training subjects seen by a pinhole camera: 0.854 against 0.826
+# with the longest and 0.847 with the 75 % quantile; benchmarks/pose_estimators.py).
+_TRUE_LENGTH_QUANTILE = 0.9
 
 # The roles that define the ego-centred frame (EgoCentricTransformer).
 _EGO_ROLES = ("origin", "left_hip", "right_hip")
@@ -55,6 +62,7 @@ def make_preprocessing(
     link_scaling=None,
     joints=None,
     n_joints=None,
+    foreshortening=False,
     dynamics=(0, 1, 2),
     window_length=None,
     standardize=True,
@@ -64,7 +72,7 @@ def make_preprocessing(
 
     Returns ``(name, transformer)`` pairs in the order of the thesis's
     preprocessing layer — repair lost tracking, ego-centred coordinates,
-    link-length scaling, attention, dynamics — then flattening and
+    link-length scaling, attention, [the depth of 2-D bones], dynamics — then flattening and
     frame-wise standardisation. Both :func:`make_action_pipeline` and
     :func:`make_svm_baseline` start with these steps, so that models
     compared are given the same features.
@@ -106,6 +114,12 @@ def make_preprocessing(
     n_joints : int, default=None
         Attention by motion energy: keep the ``n_joints`` joints that move most
         in the training data.
+    foreshortening : bool, default=False
+        For 2-D keypoints: give every joint the depth of its bone, from how
+        much shorter than in its sequence's longest frames the image shows it
+        (:class:`~sksom.preprocessing.ForeshorteningDepth`, step ``depth``,
+        the longest being the 90 % quantile). An error for 3-D layouts, whose
+        depth is measured.
     dynamics : tuple of int or "moving_pose", default=(0, 1, 2)
         Orders to keep: positions (0), velocities (1), accelerations (2)
         (:class:`~sksom.preprocessing.DynamicsAugmenter`); or
@@ -162,6 +176,13 @@ def make_preprocessing(
                 "layout=SkeletonLayout.generic(n_joints) or the data's own layout."
             )
         steps.append(("attention", JointSelector(layout=None, joints=joints, n_joints=n_joints)))
+    if foreshortening:
+        if skeleton is None or skeleton.n_dims != 2 or not len(skeleton.bones):
+            raise ValueError(
+                "foreshortening=True recovers the depth of 2-D keypoints' bones; it needs a 2-D "
+                f"layout with bones, got {'no layout' if skeleton is None else repr(skeleton.name)}."
+            )
+        steps.append(("depth", ForeshorteningDepth(quantile=_TRUE_LENGTH_QUANTILE)))
     steps.append(("dynamics", _dynamics_step(dynamics, window_length)))
     steps[0][1].set_params(layout=layout)
     steps.append(("flatten", FrameFlattener()))

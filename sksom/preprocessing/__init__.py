@@ -12,6 +12,7 @@ from ._clean import LostTrackingInterpolator
 from ._dynamics import DynamicsAugmenter, sequence_derivative
 from ._ego import EgoCentricTransformer
 from ._flatten import FrameFlattener
+from ._foreshortening import ForeshorteningDepth
 from ._framewise import FrameWise
 from ._joints import JointSelector
 from ._link import LinkScaler
@@ -22,6 +23,7 @@ __all__ = [
     "DynamicsAugmenter",
     "EgoCentricTransformer",
     "FrameFlattener",
+    "ForeshorteningDepth",
     "FrameWise",
     "JointSelector",
     "LinkScaler",
