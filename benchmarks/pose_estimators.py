@@ -25,8 +25,10 @@ the Moving Pose baseline, each with the layout of the data. Every row is the
 mean ± std over ``--seeds`` (the model's ``random_state`` and the removal of
 joints; the baselines are deterministic, so their spread on complete data is 0).
 
-``--part select`` compares the 2-D preprocessing choices by leave-one-subject-out
-on the training subjects only (the test subjects are not read).
+``--part select`` compares the 2-D choices (ego frame, the depth of the bones
+from their foreshortening, the first map's size) and the filling of missing
+joints by leave-one-subject-out on the training subjects only (the test
+subjects are not read).
 
 PRECOG 2016 (``--part precog``): the ``StreamRecognizer`` trained on the
 labelled actions cut out of the recordings of persons 1-6 and run on the
@@ -150,20 +152,44 @@ def _print_table(title, scores, reached, seeds, columns=("accuracy",)):
         print(f"| {name} | {100 * np.mean(reached[name]):.1f} % | {' | '.join(cells)} |")
 
 
-# The 2-D preprocessing choices compared inside the training subjects (--select).
+# The 2-D choices compared inside the training subjects (--part select): options of
+# make_action_pipeline, then parameters of its steps (set_params).
 CHOICES_2D = {
-    "no ego frame, link scaling (the 3-D default)": {"ego": None, "link_scaling": True},
-    "no ego frame, no link scaling": {"ego": None, "link_scaling": False},
-    "ego frame in the image, link scaling": {"ego": "robust", "link_scaling": True},
-    "ego frame in the image, no link scaling (the 2-D default)": {
-        "ego": "robust",
-        "link_scaling": False,
-    },
+    "ego frame in the image (the former 2-D default)": ({"ego": "robust"}, {}),
+    "no ego frame": ({"ego": None}, {}),
+    "ego frame in the image, bone depth": ({"ego": "robust", "foreshortening": True}, {}),
+    "no ego frame, bone depth (the 2-D default)": ({"ego": None, "foreshortening": True}, {}),
+    "no ego frame, bone depth from the longest": (
+        {"ego": None, "foreshortening": True}, {"depth__quantile": 1.0},
+    ),
+    "no ego frame, bone depth from the 75 % quantile": (
+        {"ego": None, "foreshortening": True}, {"depth__quantile": 0.75},
+    ),
+    "no ego frame, bone depth, first map 70 x 70": (
+        {"ego": None, "foreshortening": True, "first_n_rows": 70, "first_n_columns": 70}, {},
+    ),
+}  # fmt: skip
+
+# How missing joints are filled (LostTrackingInterpolator), inside the training subjects.
+CHOICES_MISSING = {
+    "bones filled, carried by their parents (the default)": {"clean__relative_to": "parent"},
+    "positions filled": {"clean__relative_to": None},
 }
 
 
+def _inner_scores(X, data, train, seeds, options, step_params):
+    """Leave-one-subject-out accuracies of every fold and seed, inside the training subjects."""
+    return [
+        cross_val_score(
+            make_action_pipeline(random_state=seed, **options).set_params(**step_params), X,
+            data.target[train], groups=data.subject[train], cv=LeaveOneGroupOut(),
+        )
+        for seed in seeds
+    ]  # fmt: skip
+
+
 def run_select(seeds):
-    """The 2-D choices by leave-one-subject-out on the training subjects only."""
+    """The 2-D and missing-joint choices by leave-one-subject-out on the training subjects only."""
     data = load_msr_action3d()
     train = np.isin(data.subject, TRAIN_SUBJECTS)
     X = [s for s, t in zip(pinhole(data.sequences), train, strict=True) if t]
@@ -171,14 +197,17 @@ def run_select(seeds):
     print("\n2-D choices, leave-one-subject-out on the training subjects 1, 3, 5, 7, 9")
     print("| preprocessing | inner accuracy (mean ± std over folds and seeds) |")
     print("|---|---|")
-    for name, options in CHOICES_2D.items():
-        scores = [
-            cross_val_score(
-                make_action_pipeline(layout=layout, random_state=seed, **options), X,
-                data.target[train], groups=data.subject[train], cv=LeaveOneGroupOut(),
-            )
-            for seed in seeds
-        ]  # fmt: skip
+    for name, (options, step_params) in CHOICES_2D.items():
+        scores = _inner_scores(X, data, train, seeds, {"layout": layout, **options}, step_params)
+        print(f"| {name} | {np.mean(scores):.3f} ± {np.std(scores):.3f} |", flush=True)
+    print("\nMissing joints (30 % in runs, 2-D, the 2-D default), the same folds")
+    print("| filling | inner accuracy (mean ± std over folds and seeds) |")
+    print("|---|---|")
+    for name, step_params in CHOICES_MISSING.items():
+        scores = []
+        for seed in seeds:
+            damaged = remove_in_runs(X, 0.3, np.random.default_rng([seed, 30]))
+            scores += _inner_scores(damaged, data, train, [seed], {"layout": layout}, step_params)
         print(f"| {name} | {np.mean(scores):.3f} ± {np.std(scores):.3f} |", flush=True)
 
 

@@ -46,12 +46,28 @@ _VARIANT_DEFAULTS["thesis"] = {
 }
 
 
-def _activity_ego(layout):
-    """The ego frame of the variants labelled from every frame's activity: none in 3-D.
+def _two_d_with_bones(layout):
+    if layout is None:
+        return False
+    skeleton = get_layout(layout)
+    return skeleton.n_dims == 2 and len(skeleton.bones) > 0
 
-    2-D keypoints get the frame in the image plane: by leave-one-subject-out on
-    MSR-Action3D's training subjects seen by a pinhole camera, 0.833 with it
-    against 0.819 without (``benchmarks/pose_estimators.py --part select``).
+
+# The likelihood variant's defaults for 2-D keypoints, chosen by leave-one-subject-out on
+# MSR-Action3D's training subjects seen by a pinhole camera
+# (benchmarks/pose_estimators.py --part select): the depth of the bones from their
+# foreshortening and no ego frame, 0.854 against 0.840 with the image-plane frame and
+# without the depth; a first map of 70 x 70, 0.867.
+_TWO_D_LIKELIHOOD = {"ego": None, "foreshortening": True}
+_TWO_D_LIKELIHOOD_MAP = 70
+
+
+def _activity_ego(layout):
+    """The ego frame of the pyramid variant: none in 3-D, the image plane's in 2-D.
+
+    By leave-one-subject-out on MSR-Action3D's training subjects seen by a
+    pinhole camera, the likelihood variant scored 0.840 with it against 0.816
+    without (``benchmarks/pose_estimators.py --part select``).
     """
     two_d = layout is not None and get_layout(layout).n_dims == 2
     return "robust" if two_d else None
@@ -215,8 +231,8 @@ def make_action_pipeline(
         (``"ordered"``) or their grid coordinates (``"thesis"``).
     first_n_rows, first_n_columns : int, default=None
         Grid size of the first map (step ``first``): 60 × 60 for
-        ``"likelihood"``, 30 × 30 for ``"pyramid"``, 25 × 25 otherwise. A growing grid grows up to
-        ``n_rows * n_columns`` units.
+        ``"likelihood"`` (70 × 70 on 2-D keypoints), 30 × 30 for ``"pyramid"``, 25 × 25
+        otherwise. A growing grid grows up to ``n_rows * n_columns`` units.
     second_n_rows, second_n_columns : int, default=None
         Grid size of the second map (step ``second``), 30 × 30.
     first_n_epochs : int, default=10
@@ -262,7 +278,12 @@ def make_action_pipeline(
     **preprocessing
         Other options of :func:`make_preprocessing` (``joints``, ``n_joints``,
         ``ego``, ...); ``"likelihood"`` and ``"pyramid"`` set ``ego=None``
-        unless given.
+        unless given (``"pyramid"`` on 2-D keypoints: ``"robust"``, the
+        frame in the image plane). On 2-D keypoints of a layout with bones,
+        ``"likelihood"`` also sets ``foreshortening=True``: every joint gets
+        the depth of its bone from its foreshortening
+        (:class:`~sksom.preprocessing.ForeshorteningDepth`), chosen inside
+        the training subjects (``docs/pose_estimators.md``).
 
     Returns
     -------
@@ -308,10 +329,16 @@ def make_action_pipeline(
     }  # fmt: skip
     _renamed_shape("first", first_shape, given)
     _renamed_shape("second", second_shape, given)
+    layout = preprocessing.get("layout", "msr_action3d")
+    if variant == "likelihood" and _two_d_with_bones(layout):
+        for option, value in _TWO_D_LIKELIHOOD.items():
+            preprocessing.setdefault(option, value)
+        for option in ("first_n_rows", "first_n_columns"):
+            given[option] = _TWO_D_LIKELIHOOD_MAP if given[option] is None else given[option]
     options = _variant_options(variant, given)
     activity = variant in ("likelihood", "pyramid")  # labelled from every frame's activity
     if activity:
-        preprocessing.setdefault("ego", _activity_ego(preprocessing.get("layout", "msr_action3d")))
+        preprocessing.setdefault("ego", _activity_ego(layout))
     steps = make_preprocessing(
         dynamics=options["dynamics"], standardize=standardize, **preprocessing
     )

@@ -55,3 +55,31 @@ def test_coco_keypoints_through_the_hierarchy_and_the_baselines(image_keypoints,
     path = tmp_path / "coco.skops"
     sksom.save(model, path)
     np.testing.assert_array_equal(sksom.load(path).predict(coco), predicted)
+
+
+@pytest.mark.parametrize("layout", [MSR_2D, COCO_17], ids=lambda layout: layout.name)
+def test_the_2d_default_adds_the_bones_depth_and_never_passes_a_nan(image_keypoints, layout):
+    X, y = image_keypoints
+    if layout is COCO_17:
+        X = [s[:, _COCO_COLUMNS] for s in X]
+    rng = np.random.default_rng(0)
+    damaged = []
+    for seq in X:
+        copy = seq.copy()
+        copy[rng.random(copy.shape[:2]) < 0.3] = np.nan
+        damaged.append(copy)
+    model = make_action_pipeline(layout=layout, first_n_rows=6, first_n_columns=6, random_state=0)
+    names = [name for name, _ in model.steps]
+    assert names[:3] == ["clean", "depth", "dynamics"]  # no ego frame, the bones' depth
+    assert make_action_pipeline(layout=layout).named_steps["first"].n_rows == 70
+    model.fit(damaged, y)
+    Xt = damaged
+    for name, step in model.steps[:-1]:
+        Xt = step.transform(Xt)
+        values = Xt if isinstance(Xt, np.ndarray) else np.concatenate([np.ravel(s) for s in Xt])
+        assert np.isfinite(values).all(), f"NaN or inf after step {name!r}"
+
+
+def test_the_depth_of_measured_3d_bones_is_refused():
+    with pytest.raises(ValueError, match="needs a 2-D layout with bones, got 'msr_action3d'"):
+        make_preprocessing(layout=MSR_ACTION3D, foreshortening=True)
