@@ -28,7 +28,9 @@ joints; the baselines are deterministic, so their spread on complete data is 0).
 ``--part select`` compares the 2-D choices (ego frame, the depth of the bones
 from their foreshortening, the first map's size) and the filling of missing
 joints by leave-one-subject-out on the training subjects only (the test
-subjects are not read).
+subjects are not read). The hierarchy is deterministic given its data (PCA
+initialisation, batch training), so one seed is enough for complete data;
+``--seeds`` also draws the missing joints.
 
 PRECOG 2016 (``--part precog``): the ``StreamRecognizer`` trained on the
 labelled actions cut out of the recordings of persons 1-6 and run on the
@@ -154,19 +156,31 @@ def _print_table(title, scores, reached, seeds, columns=("accuracy",)):
 
 # The 2-D choices compared inside the training subjects (--part select): options of
 # make_action_pipeline, then parameters of its steps (set_params).
+_MAP_60 = {"first_n_rows": 60, "first_n_columns": 60}  # the 3-D default's first map
 CHOICES_2D = {
-    "ego frame in the image (the former 2-D default)": ({"ego": "robust"}, {}),
-    "no ego frame": ({"ego": None}, {}),
-    "ego frame in the image, bone depth": ({"ego": "robust", "foreshortening": True}, {}),
-    "no ego frame, bone depth (the 2-D default)": ({"ego": None, "foreshortening": True}, {}),
+    "no ego frame, link scaling (the 3-D default)": (
+        {"ego": None, "link_scaling": True, "foreshortening": False, **_MAP_60}, {},
+    ),
+    "ego frame in the image, link scaling": (
+        {"ego": "robust", "link_scaling": True, "foreshortening": False, **_MAP_60}, {},
+    ),
+    "ego frame in the image (the former 2-D default)": (
+        {"ego": "robust", "foreshortening": False, **_MAP_60}, {},
+    ),
+    "no ego frame": ({"ego": None, "foreshortening": False, **_MAP_60}, {}),
+    "ego frame in the image, bone depth": (
+        {"ego": "robust", "foreshortening": True, **_MAP_60}, {},
+    ),
+    "no ego frame, bone depth": ({"ego": None, "foreshortening": True, **_MAP_60}, {}),
     "no ego frame, bone depth from the longest": (
-        {"ego": None, "foreshortening": True}, {"depth__quantile": 1.0},
+        {"ego": None, "foreshortening": True, **_MAP_60}, {"depth__quantile": 1.0},
     ),
     "no ego frame, bone depth from the 75 % quantile": (
-        {"ego": None, "foreshortening": True}, {"depth__quantile": 0.75},
+        {"ego": None, "foreshortening": True, **_MAP_60}, {"depth__quantile": 0.75},
     ),
-    "no ego frame, bone depth, first map 70 x 70": (
-        {"ego": None, "foreshortening": True, "first_n_rows": 70, "first_n_columns": 70}, {},
+    "no ego frame, bone depth, first map 70 x 70 (the 2-D default)": ({}, {}),
+    "no ego frame, bone depth, first map 80 x 80": (
+        {"first_n_rows": 80, "first_n_columns": 80}, {},
     ),
 }  # fmt: skip
 

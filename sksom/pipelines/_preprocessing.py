@@ -38,8 +38,8 @@ def default_link_scaling(layout):
     In 2-D keypoints a bone's length in the image is its length times its
     foreshortening: the only trace of the depth the image lost. Scaling it to
     a standard length removes it; left out on MSR-Action3D seen by a pinhole
-    camera, the default hierarchy scores 0.819 against 0.778 with it, by
-    leave-one-subject-out on the training subjects
+    camera, the default hierarchy without an ego frame scores 0.816 against
+    0.785 with it, by leave-one-subject-out on the training subjects
     (``benchmarks/pose_estimators.py --part select``).
     """
     return layout is not None and len(layout.bones) > 0 and layout.n_dims != 2

@@ -45,10 +45,11 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
     relative_to : {"parent"} or None, default="parent"
         Fill a joint's offset from its parent joint (its bone), the parents
         first, or, ``None``, its position. A bone keeps its length and turns
-        little over a few frames while the body carries it along: on
-        MSR-Action3D with 30 % of the joints missing in runs, the default
-        hierarchy loses 2.6 points against 7.8 with positions filled in 2-D
-        (``docs/pose_estimators.md``).
+        little over a few frames while the body carries it along: by
+        leave-one-subject-out on MSR-Action3D's training subjects seen by a
+        pinhole camera with 30 % of the joints missing in runs, the default
+        hierarchy scores 0.812 with bones filled against 0.685 with positions
+        (``benchmarks/pose_estimators.py --part select``).
     layout : str, SkeletonLayout or None, default="msr_action3d"
         Layout of skeleton frames that carry none (see
         :class:`~sksom.utils.SkeletonSequences`): it names the output
