@@ -65,6 +65,8 @@ QUICK = {
     "FrameWise": lambda c: c(StandardScaler()),
     "OrderedVectorEncoder": lambda c: c(length=3),
     "TemporalResampler": lambda c: c(n_frames=4),
+    "ForeshorteningDepth": lambda c: c(layout=dataclasses.replace(
+        get_layout("msr_action3d"), name="msr_2d", n_dims=2)),
 }  # fmt: skip
 SEQUENCE_ESTIMATORS = {
     name: cls for name, cls in all_estimators() if issubclass(cls, SequenceEstimatorMixin)
@@ -130,6 +132,9 @@ def test_sequence_contract_errors(name, case, skeletons):
     action, error, message = CONTRACT_CASES[case]
     X, y = skeletons
     X, y = X[:4], y[:4]
+    if getattr(_make(name).get_params().get("layout"), "n_dims", 3) == 2:
+        X = [s[..., :2] for s in X]  # 2-D keypoints for a step of 2-D keypoints
+        message = message.replace(r", 3\)", r", 2\)")
     if _make(name).__sklearn_tags__().input_tags.positive_only:
         X = [np.abs(s) for s in X]  # e.g. map activity: valid data but for the case's fault
     with pytest.raises(error, match=message):

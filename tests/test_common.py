@@ -12,6 +12,7 @@ A new estimator needs nothing here if it can be built with its defaults and fitt
 small skeleton or feature sequences; otherwise it gets an entry in ``QUICK_INSTANCES``.
 """
 
+import dataclasses
 import importlib
 from pathlib import Path
 
@@ -33,6 +34,8 @@ from sksom.utils import as_sequence_batch, pad_sequences
 from sksom.utils.discovery import all_estimators
 
 ESTIMATORS = dict(all_estimators())
+# For estimators of 2-D keypoints: the skeletons' x, y (_data_for).
+MSR_2D = dataclasses.replace(sksom.skeleton.MSR_ACTION3D, name="msr_2d", n_dims=2)
 
 
 # Instances small enough for sklearn's checks; every parameter the defaults would make
@@ -67,6 +70,7 @@ QUICK_INSTANCES = {
     "FourierTemporalPyramid": lambda c: [c(), c(levels=1, n_coefficients=2)],
     "FrameVoteClassifier": lambda c: [c(), c(3, weighting="uniform", time_weight=1.0)],
     "JointSelector": lambda c: [c(), c(n_joints=5), c(joints="arms")],
+    "ForeshorteningDepth": lambda c: [c(layout=MSR_2D), c(layout=MSR_2D, causal=True)],
     "OptunaSearchCV": lambda c: [c(LogisticRegression(), n_trials=2, cv=2, storage=None)],
     "SequencePipeline": lambda c: [
         c([("first", sksom.maps.SOMTransformer(3, 4, n_epochs=2, algorithm="batch",
@@ -208,6 +212,8 @@ def _data_for(estimator, skeleton_data):
     """Skeleton sequences for estimators that take them, else short feature sequences
     (their magnitudes for estimators of non-negative input, such as map activity)."""
     X, y = skeleton_data
+    if getattr(estimator.get_params().get("layout"), "n_dims", 3) == 2:
+        return [s[..., :2].copy() for s in X], y
     if getattr(estimator, "_frame_ndim", None) == 2 or "layout" in estimator.get_params():
         return [s.copy() for s in X], y
     features = [s.reshape(len(s), -1)[:, :6].copy() for s in X]

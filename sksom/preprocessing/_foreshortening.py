@@ -90,7 +90,7 @@ class ForeshorteningDepth(SkeletonMixin, BaseSequenceTransformer):
 
     def _transform(self, batch):
         frames = batch.frames
-        bones = batch.layout.bones
+        bones = self.layout_in_.bones  # online batches carry no layout
         lengths = row_norms(frames[:, bones[:, 1]] - frames[:, bones[:, 0]])
         reference = self._reference(lengths, batch.offsets)
         depth = np.zeros(frames.shape[:2], dtype=frames.dtype)
