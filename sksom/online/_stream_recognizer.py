@@ -557,9 +557,9 @@ class StreamRecognizer(BaseEstimator):
         """Training sequences with every missing (NaN) joint held as a stream holds it.
 
         The training streams are built from these sequences (transitions
-        between them included), so they must be complete; holding each joint
-        at its last seen position is what the stream does to the frames it is
-        given, so training and stream see the same repairs.
+        between them included), so they must be complete; holding each joint's
+        last seen bone along its parent is what the stream does to the frames
+        it is given, so training and stream see the same repairs.
         """
         if not any(np.isnan(s).any() for s in X):
             return X
@@ -691,8 +691,9 @@ class StreamRecognizer(BaseEstimator):
         TypeError, ValueError
             If the frame is not numbers, has the wrong shape, holds inf or
             absurd coordinates; the state is left as it was. A joint given as
-            NaN is missing in this frame: it holds its last seen position (a
-            frame with no joint left is lost tracking).
+            NaN is missing in this frame: it holds its last seen bone, carried
+            along by its parent joint (a frame with no joint left is lost
+            tracking).
         """
         frame = checked_frame(frame, self._frame_shape(), self.n_frames_)
         return self.update_many(frame[np.newaxis])[0]
