@@ -2,9 +2,9 @@
 
 Usage::
 
-    SKSOM_DATA=/path/to/data python benchmarks/tuning.py                # 5 trials, seed 0
-    SKSOM_DATA=/path/to/data python benchmarks/tuning.py --seeds 0 1    # a row per seed
-    python benchmarks/tuning.py --data generated --model svm            # no data needed
+    SKSOM_DATA=/path/to/data python -m benchmarks.tuning                # 5 trials, seed 0
+    SKSOM_DATA=/path/to/data python -m benchmarks.tuning --seeds 0 1    # a row per seed
+    python -m benchmarks.tuning --data generated --model svm            # no data needed
 
 Every row runs the job behind ``sksom tune`` (``sksom.cli._jobs.tune``) under the
 cross-subject protocol: the search cross-validates inside the training subjects only
