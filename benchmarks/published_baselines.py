@@ -24,10 +24,11 @@ import time
 
 import numpy as np
 from sklearn.base import clone
+from sklearn.preprocessing import StandardScaler
 
 from sksom.datasets import load_msr_action3d
 from sksom.model_selection import CrossSubjectSplit
-from sksom.pipelines import make_moving_pose_baseline
+from sksom.pipelines import make_covariance_baseline, make_moving_pose_baseline
 
 from ._common import action_subsets, held_out_score, inner_score, random_subject_splits, subset
 
@@ -37,6 +38,7 @@ PAPERS = {
         # Zanfir, Leordeanu, Sminchisescu, ICCV 2013: MSR-Action3D, all 20 actions,
         # cross-subject (subjects 1, 3, 5, 7, 9 for training), 557 sequences.
         "published": 0.917,
+        "protocol": "all 20 actions",
         "source": "Zanfir et al., ICCV 2013, MSR-Action3D comparison table (all 20 actions)",
         "grid": {"vote__n_neighbors": (1, 3, 5, 10), "vote__time_weight": (0.0, 1.0, 2.0)},
         # Each part of the chosen model taken out in turn, scored inside the training
@@ -46,6 +48,25 @@ PAPERS = {
             "uniform frame weights": {"weighting": "uniform"},
             "no link scaling": {"link_scaling": False},
             "no temporal smoothing": {"sigma": None},
+        },
+    },
+    "Cov3DJ": {
+        "factory": make_covariance_baseline,
+        # Hussein, Torki, Gowayyed, El-Saban, IJCAI 2013: MSR-Action3D, the action
+        # subsets AS1-AS3 cross-subject (subjects 1, 3, 5, 7, 9 for training), L = 3 with
+        # overlap: 88.04 / 89.29 / 94.29, average 90.53.
+        "published": 0.9053,
+        "protocol": "AS average",
+        "source": "Hussein et al., IJCAI 2013, MSR-Action3D table (Cov3DJ, L=3, overlap)",
+        "grid": {
+            "svm__C": (1e-3, 1e-2, 1.0, 100.0),
+            "standardize": ("passthrough", StandardScaler()),
+        },
+        "ablations": {
+            "no overlap": {"overlap": False},
+            "one level (the whole sequence)": {"levels": 1},
+            "no link scaling": {"link_scaling": False},
+            "ego-centred frame": {"ego": "thesis"},
         },
     },
 }
@@ -81,6 +102,8 @@ def ablate(paper, params, data, train_subjects, echo=print):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--quick", action="store_true", help="skip the selection, use defaults")
+    parser.add_argument("--baselines", nargs="+", choices=sorted(PAPERS), default=list(PAPERS),
+                        help="the baselines to run (default: all)")  # fmt: skip
     args = parser.parse_args(argv)
     standard = CrossSubjectSplit().train_subjects
     data557 = load_msr_action3d(cvpr12=True)
@@ -88,7 +111,7 @@ def main(argv=None):
     print(f"MSR-Action3D: {len(data557.sequences)} sequences (cvpr12 list), "
           f"{len(data566.sequences)} (all readable files)")  # fmt: skip
     rows = []
-    for name, paper in PAPERS.items():
+    for name, paper in ((name, PAPERS[name]) for name in args.baselines):
         start = time.perf_counter()
         model = paper["factory"]()
         if not args.quick:
@@ -105,12 +128,12 @@ def main(argv=None):
         rows.append((name, paper, cross_subject, all_566, random, splits, subsets))
         print(f"  done in {time.perf_counter() - start:.0f} s")
     print()
-    print("| baseline | paper (557, cross-subject) | ours, 557, cross-subject | ours, 566, "
+    print("| baseline | paper (557, cross-subject; its protocol) | ours, 557, cross-subject | ours, 566, "
           "cross-subject | ours, 5 random 5/5 subject splits (557) | AS1 / AS2 / AS3 (557) "
           "| AS average |")  # fmt: skip
     print("| --- | --- | --- | --- | --- | --- | --- |")
     for name, paper, cross_subject, all_566, random, _, subsets in rows:
-        print(f"| {name} | {paper['published']:.3f} | {cross_subject:.3f} | {all_566:.3f} | "
+        print(f"| {name} | {paper['published']:.3f} ({paper['protocol']}) | {cross_subject:.3f} | {all_566:.3f} | "
               f"{np.mean(random):.3f} ± {np.std(random):.3f} | "
               f"{' / '.join(f'{s:.3f}' for s in subsets)} | {np.mean(subsets):.3f} |")  # fmt: skip
     print()

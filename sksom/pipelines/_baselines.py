@@ -1,5 +1,6 @@
 """SVM baselines on the same preprocessing as the hierarchy."""
 
+from sklearn.decomposition import KernelPCA
 from sklearn.pipeline import FeatureUnion, Pipeline
 from sklearn.preprocessing import StandardScaler
 from sklearn.svm import SVC, LinearSVC
@@ -81,7 +82,14 @@ def make_svm_baseline(
 
 
 def make_covariance_baseline(
-    *, levels=3, overlap=True, C=None, ego=None, random_state=None, **preprocessing
+    *,
+    levels=3,
+    overlap=True,
+    C=1.0,
+    standardize=False,
+    ego=None,
+    random_state=None,
+    **preprocessing,
 ):
     """Covariances of the joint positions over a temporal hierarchy, and a linear SVM.
 
@@ -89,11 +97,13 @@ def make_covariance_baseline(
     the upper triangles of the covariance matrices of its joint coordinates
     over the whole sequence and over a hierarchy of (overlapping) windows
     (:class:`~sksom.features.CovarianceDescriptor`); a linear SVM classifies
-    them. The frames are the hierarchy's preprocessing with positions only
+    them (LIBSVM's linear kernel, one-against-one, as in the paper: with far more
+    features than sequences its dual is small). The frames are the hierarchy's preprocessing with positions only
     (:func:`make_preprocessing` with ``dynamics=(0,)``), so the baseline
-    sees the joints the maps see. ``C`` and ``ego`` were chosen by
+    sees the joints the maps see. ``C`` and ``standardize`` were chosen by
     leave-one-subject-out cross-validation inside the training subjects of
-    MSR-Action3D (``benchmarks/published_baselines.py``).
+    MSR-Action3D (``python -m benchmarks.published_baselines --baselines
+    Cov3DJ``, which also prints what each other option is worth).
 
     Parameters
     ----------
@@ -101,14 +111,16 @@ def make_covariance_baseline(
         Levels of the temporal hierarchy (the paper's L).
     overlap : bool, default=True
         Windows shifted by half a window at every level below the first.
-    C : float, default=None
-        Regularisation of the ``LinearSVC`` on standardised descriptors;
-        ``None``: 1e-3.
+    C : float, default=1.0
+        Regularisation of the SVM.
+    standardize : bool, default=False
+        Standardise every entry of the descriptor over the training sequences
+        (a step named ``standardize``, ``"passthrough"`` when False).
     ego : {"thesis", "robust"} or None, default=None
         Ego-centred frame of the preprocessing; ``None`` keeps the sensor's
         coordinates, as the paper does (the covariance ignores translation).
     random_state : int, RandomState instance or None, default=None
-        Seeds ``LinearSVC``'s coordinate descent.
+        Seeds the SVM (used only for its probability estimates).
     **preprocessing
         Other options of :func:`make_preprocessing`.
 
@@ -119,13 +131,18 @@ def make_covariance_baseline(
     Examples
     --------
     >>> from sksom.pipelines import make_covariance_baseline
-    >>> [name for name, _ in make_covariance_baseline().steps][-3:]
-    ['covariance', 'standardize', 'svm']
+    >>> [name for name, _ in make_covariance_baseline().steps][-4:]
+    ['covariance', 'standardize', 'span', 'svm']
     """
     steps = make_preprocessing(dynamics=(0,), ego=ego, **preprocessing)
     steps += [
         ("covariance", CovarianceDescriptor(levels=levels, overlap=overlap)),
-        ("standardize", StandardScaler()),
-        ("svm", LinearSVC(C=1e-3 if C is None else C, max_iter=5000, random_state=random_state)),
+        ("standardize", StandardScaler() if standardize else "passthrough"),
+        # A linear SVM's weights lie in the span of its training vectors, so projecting
+        # onto all their principal components changes no decision, only the cost: a few
+        # hundred dimensions instead of tens of thousands (found from the sequences' Gram
+        # matrix, far smaller than the features' covariance).
+        ("span", KernelPCA(kernel="linear", eigen_solver="dense")),
+        ("svm", SVC(kernel="linear", C=C, random_state=random_state)),
     ]
     return Pipeline(steps)
