@@ -107,10 +107,11 @@ def test_compare_prints_one_row_per_model(tmp_path, capsys):
     captured = capsys.readouterr()
     out = captured.out
     assert "SVM (RBF)" in out and "som hierarchy" in out and "macro-F1" in out
+    assert "Cov3DJ (Hussein et al. 2013)" in out
     assert (tmp_path / "per_class_accuracy.png").exists()
     # The progress lines stay aligned, whatever the length of the models' names.
     progress = [line for line in captured.err.splitlines() if line.startswith("split ")]
-    assert len(progress) == 5 and len({line.index(" accuracy ") for line in progress}) == 1
+    assert len(progress) == 6 and len({line.index(" accuracy ") for line in progress}) == 1
     _in_words(out + captured.err)
 
 

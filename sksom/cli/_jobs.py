@@ -18,6 +18,7 @@ from ..model_selection import CrossSubjectSplit, ThesisSplit, format_params
 from ..pipelines import (
     MAP_KINDS,
     make_action_pipeline,
+    make_covariance_baseline,
     make_moving_pose_baseline,
     make_svm_baseline,
 )
@@ -71,6 +72,7 @@ def _models(kinds, seed):
     models["SVM (RBF)"] = make_svm_baseline(kernel="rbf")
     models["SVM (linear)"] = make_svm_baseline(kernel="linear", random_state=seed)
     models["Moving Pose (Zanfir et al. 2013)"] = make_moving_pose_baseline()
+    models["Cov3DJ (Hussein et al. 2013)"] = make_covariance_baseline(random_state=seed)
     return models
 
 

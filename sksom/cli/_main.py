@@ -209,9 +209,9 @@ def build_parser():
         data="protocol", figures=True,
     )  # fmt: skip
     _add_command(
-        commands, "compare", _cmd_compare, "hierarchies, SVM baselines and Moving Pose side by side",
-        "Run the SOM hierarchies, the SVM baselines and the Moving Pose baseline (Zanfir et al. "
-        "2013) on the same splits and print accuracy, macro-F1, fit time and predict time; write "
+        commands, "compare", _cmd_compare, "hierarchies, SVM baselines, Moving Pose and Cov3DJ side by side",
+        "Run the SOM hierarchies, the SVM baselines and the published Moving Pose (Zanfir et al. "
+        "2013) and Cov3DJ (Hussein et al. 2013) baselines on the same splits and print accuracy, macro-F1, fit time and predict time; write "
         "a per-class accuracy figure.",
         data="protocol", figures=True,
     )  # fmt: skip
