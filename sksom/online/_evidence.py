@@ -26,6 +26,16 @@ each trailing window of ``scales`` frames gives one value per class and scale,
 and a multinomial logistic regression on these few values turns them into a
 calibrated posterior.
 
+``MapVotes`` (``head="map_votes"``): a self-organizing map of the training
+frames' per-frame features (the moving pose, on its first principal
+components), large enough to quantise them finely, whose units are
+labelled by the training frames they win (each frame's count shared among
+its ``_TRAIN_BEST`` best units by their activity): the map as a learnt
+codebook of postures, its units labelled as the thesis's labelling layer
+does. A frame's evidence is the activity-weighted class counts of its
+``n_best`` best-matching units, turned into ``n_votes`` votes with half a
+vote added to every class, as the neighbours head's.
+
 ``FrameNeighbours`` (``head="neighbours"``): the votes of the ``n_neighbors``
 nearest training-stream frames (Euclidean, on the first principal components
 of the front end's per-frame features, e.g. the moving pose), with half a
@@ -33,16 +43,22 @@ vote added to every class.
 """
 
 import numpy as np
+from sklearn.base import clone
 from sklearn.decomposition import PCA
 from sklearn.linear_model import LogisticRegression
 from sklearn.preprocessing import StandardScaler
 
-__all__ = ["FrameNeighbours", "MapEvidence", "WindowEvidence", "window_features"]
+from ..maps._kernels import squared_distances
+
+__all__ = ["FrameNeighbours", "MapEvidence", "MapVotes", "WindowEvidence", "window_features"]
 
 # Votes added to every class: no class is ever impossible.
 _PSEUDO_VOTES = 0.5
 # Query frames searched at once: bounds the memory of the distance matrix.
 _QUERY_BLOCK = 256
+# Best units a training frame's count is shared among (the map-votes head), by their
+# activity: a frame near a border between units labels both.
+_TRAIN_BEST = 3
 
 
 def _sample_offsets(scales, points):
@@ -314,3 +330,106 @@ class FrameNeighbours(_Head):
         """
         reach = np.sqrt(np.einsum("ij,ij->i", queries, queries)) * self._largest_norm
         return self._error_scale * (self._largest_norm**2 + 2 * reach)
+
+
+def _principal_projection(features, n_components):
+    """Mean and projection on the first ``n_components`` principal components (all: None)."""
+    mean = features.mean(axis=0)
+    if n_components is None or n_components >= features.shape[1]:
+        return mean, np.eye(features.shape[1])
+    # The covariance solver is deterministic: a fit does not depend on a seed.
+    pca = PCA(n_components, svd_solver="covariance_eigh")
+    return mean, pca.fit(features).components_.T
+
+
+class MapVotes(_Head):
+    """Class evidence of a frame: the labels of its best-matching units on a map of postures.
+
+    The map (a :class:`~sksom.maps.SOMTransformer` or
+    :class:`~sksom.maps.GrowingGridTransformer`, unfitted) is trained on the
+    training frames' first ``n_components`` principal components; every
+    unit then counts the classes of the training frames it wins, each
+    frame's count shared among its ``_TRAIN_BEST`` best units in proportion
+    to their activity ``exp(-(s - s_min) / sigma_a)`` (``s`` the distance,
+    ``sigma_a`` the map's activation scale). A frame's evidence pools the
+    counts of its ``n_best`` best units the same way, as fractions of
+    ``n_votes`` votes, with half a vote added to every class.
+
+    Distances are computed row by row in a fixed order, so a frame's
+    evidence does not depend on the frames computed with it.
+
+    Parameters
+    ----------
+    map : SOMTransformer or GrowingGridTransformer
+        The map, unfitted; cloned by :meth:`fit`.
+    n_best : int
+        Best-matching units whose counts vote.
+    n_votes : float
+        Votes the pooled counts are scaled to.
+    n_components : int or None
+        Principal components the map is trained on; None: all features.
+    """
+
+    lookback = 1
+
+    def __init__(self, map, n_best, n_votes, n_components):
+        self.map = map
+        self.n_best = int(n_best)
+        self.n_votes = float(n_votes)
+        self.n_components = n_components
+
+    @staticmethod
+    def features(outputs, first_row, rows):
+        return outputs[rows]
+
+    def fit(self, features, labels):
+        """Train the map on the frames, then count their classes (codes ``0 .. n_classes - 1``)."""
+        features = np.asarray(features, dtype=np.float64)
+        self.mean_, self.projection_ = _principal_projection(features, self.n_components)
+        projected = (features - self.mean_) @ self.projection_
+        self.map_ = clone(self.map).set_params(output="distance", dtype="float64")
+        self.map_.fit(projected)
+        # sigma_a of the map's own activity exp(-s / sigma_a).
+        self.activation_scale_ = self.map_._activation_scale()
+        self._prepare()
+        codes = np.asarray(labels, dtype=np.int64)
+        self.classes_ = np.unique(codes)
+        units, shares = self._best_units(projected, _TRAIN_BEST)
+        self.unit_counts_ = np.zeros((len(self._weights_t[0]), len(self.classes_)))
+        np.add.at(self.unit_counts_, (units, codes[:, None]), shares)
+        return self
+
+    def _prepare(self):
+        """The feature-major weights the distances read."""
+        self._weights_t = np.ascontiguousarray(self.map_.weights_.T)
+
+    def __getstate__(self):
+        """The fitted attributes only: the transposed weights are rebuilt on load."""
+        return {name: value for name, value in self.__dict__.items() if not name.startswith("_")}
+
+    def __setstate__(self, state):
+        self.__dict__.update(state)
+        if "map_" in state:
+            self._prepare()
+
+    def _best_units(self, projected, k):
+        """The ``k`` best units of every row ``(m, k)``, and their shares of its activity."""
+        k = min(k, self._weights_t.shape[1])
+        d2 = np.empty((len(projected), self._weights_t.shape[1]))
+        squared_distances(np.ascontiguousarray(projected), self._weights_t, d2)
+        # Stable: among equal distances the lower unit first, whatever the batch.
+        units = np.argsort(d2, axis=1, kind="stable")[:, :k]
+        distances = np.sqrt(np.take_along_axis(d2, units, axis=1))
+        activity = np.exp(-(distances - distances[:, :1]) / self.activation_scale_)
+        return units, activity / activity.sum(axis=1, keepdims=True)
+
+    def log_proba(self, features):
+        """Log of the smoothed votes ``(m, n_classes)`` of every frame's best units."""
+        projected = (np.asarray(features, dtype=np.float64) - self.mean_) @ self.projection_
+        units, shares = self._best_units(projected, self.n_best)
+        pooled = np.einsum("mk,mkc->mc", shares, self.unit_counts_[units])
+        totals = pooled.sum(axis=1, keepdims=True)
+        fractions = np.divide(pooled, totals, where=totals > 0, out=np.zeros(pooled.shape))
+        n_classes = len(self.classes_)
+        votes = self.n_votes * fractions + _PSEUDO_VOTES
+        return np.log(votes / (self.n_votes + _PSEUDO_VOTES * n_classes))

@@ -10,7 +10,7 @@ from sklearn.pipeline import Pipeline
 from sklearn.utils import Bunch, check_random_state
 from sklearn.utils.validation import check_is_fitted, column_or_1d
 
-from ..maps import SOMTransformer
+from ..maps import GrowingGridTransformer, SOMTransformer
 from ..pipelines import make_action_pipeline, make_preprocessing
 from ..pipelines._preprocessing import default_link_scaling
 from ..preprocessing import (
@@ -23,7 +23,7 @@ from ..preprocessing import (
 from ..skeleton import get_layout
 from ..utils._deprecation import DEPRECATED, renamed_parameter
 from ._decoder import DurationViterbi
-from ._evidence import FrameNeighbours, MapEvidence, WindowEvidence
+from ._evidence import FrameNeighbours, MapEvidence, MapVotes, WindowEvidence
 from ._frontend import CausalFrontEnd, forward_fill_lost, single_threaded
 from ._recognizer import check_int, checked_frame, checked_frames
 from ._segmenter import LabelSegmenter, runs
@@ -33,7 +33,8 @@ from ._transitions import _LONGEST_GAP_S, _SHORTEST_GAP_S
 __all__ = ["StreamRecognizer", "make_stream_front_end"]
 
 DECODERS = ("hsmm", "hmm", "change")
-HEADS = ("map", "window", "neighbours")
+HEADS = ("map_votes", "map", "window", "neighbours")
+FIRST_MAPS = ("som", "growing_grid")
 
 # Calls with at most this many frames run numba kernels single-threaded.
 _FEW_FRAMES = 32
@@ -47,7 +48,17 @@ _UNIT_PSEUDO_FRAMES = 1e-3
 # The trailing windows (frames) of each head when scales=None: the map head's chosen by
 # leave-one-person-out on PRECOG's training persons, the window head's on MSR-Action3D's
 # training subjects (docs/online.md).
-_HEAD_SCALES = {"map": (3, 9, 27, 81), "window": (5, 15, 45), "neighbours": (1,)}
+_HEAD_SCALES = {
+    "map": (3, 9, 27, 81), "window": (5, 15, 45), "neighbours": (1,), "map_votes": (1,),
+}  # fmt: skip
+# The map-votes head's map when n_units="auto": a unit for every this many training frames
+# (chosen by leave-one-person-out on PRECOG's training persons, docs/online.md).
+_FRAMES_PER_UNIT = 3
+# Votes the map-votes head's pooled unit counts are scaled to: those of the neighbours head.
+_UNIT_VOTES = 10
+# The SOM of the map-votes head ends with a radius of a third of a grid step: close to a
+# vector quantiser, so that neighbouring units keep apart the postures they win.
+_CODEBOOK_SIGMA_FINAL = 0.3
 # Training streams are cut into streams of about this many actions.
 _ACTIONS_PER_STREAM = 20
 # The head is fitted on every n-th frame of the training streams: neighbouring frames'
@@ -154,6 +165,9 @@ class StreamRecognizer(BaseEstimator):
        ``scales`` frames go through a multinomial logistic regression;
        ``head="neighbours"`` (default), the votes of the ``n_neighbors``
        nearest training-stream frames in moving-pose features (no map);
+       ``head="map_votes"``, a self-organizing map of those frames (``first``,
+       ``n_units``) whose units count the classes of the training frames they
+       win, a frame's evidence the counts of its ``n_best_units`` best units;
        ``head="window"``, a multinomial logistic regression on the front
        end's outputs sampled at ``points`` frames over each trailing window.
     2. **Decoder.** ``"hsmm"``: fixed-lag Viterbi over an explicit-duration
@@ -214,12 +228,23 @@ class StreamRecognizer(BaseEstimator):
         that the ``"hsmm"`` decoder makes its minimum duration.
     min_segment_length : int, default=5
         Frames a new label must persist, ``"change"`` only.
-    head : {"neighbours", "map", "window"}, default="neighbours"
-        The evidence, see above: the first map's class distributions over
-        trailing windows, the votes of the nearest training-stream frames,
-        or a logistic regression on windows of map outputs.
+    head : {"neighbours", "map_votes", "map", "window"}, default="neighbours"
+        The evidence, see above: the votes of the nearest training-stream
+        frames, the class counts of the best-matching units of a map of
+        those frames, the first map's class distributions over trailing
+        windows, or a logistic regression on windows of map outputs.
     n_neighbors : int, default=10
         Voting training frames, ``head="neighbours"``.
+    first : {"som", "growing_grid"}, default="som"
+        The map of ``head="map_votes"``: a square
+        :class:`~sksom.maps.SOMTransformer` (batch training, ending close to
+        a vector quantiser) or a :class:`~sksom.maps.GrowingGridTransformer`
+        that grows to at most ``n_units`` units.
+    n_units : int or "auto", default="auto"
+        Units of that map; ``"auto"``: one for every three training frames
+        the head is fitted on.
+    n_best_units : int, default=1
+        Best-matching units whose class counts vote, ``head="map_votes"``.
     scales : tuple of int, default=None
         Trailing windows of the head, in frames, ``head="map"`` and
         ``"window"``. None: the head's own, ``(3, 9, 27, 81)`` for the map
@@ -249,7 +274,7 @@ class StreamRecognizer(BaseEstimator):
     ----------
     classes_ : ndarray
         The actions' labels.
-    head_ : FrameNeighbours or WindowEvidence
+    head_ : FrameNeighbours, MapVotes, MapEvidence or WindowEvidence
     pipeline_ : sklearn.pipeline.Pipeline
         The fitted pipeline of the front end.
     segments_ : list of Segment
@@ -289,6 +314,9 @@ class StreamRecognizer(BaseEstimator):
         min_segment_length=5,
         head="neighbours",
         n_neighbors=10,
+        first="som",
+        n_units="auto",
+        n_best_units=1,
         scales=None,
         points=4,
         C=0.1,
@@ -308,6 +336,9 @@ class StreamRecognizer(BaseEstimator):
         self.min_segment_length = min_segment_length
         self.head = head
         self.n_neighbors = n_neighbors
+        self.first = first
+        self.n_units = n_units
+        self.n_best_units = n_best_units
         self.scales = scales
         self.points = points
         self.C = C
@@ -324,6 +355,11 @@ class StreamRecognizer(BaseEstimator):
         if self.head not in HEADS:
             raise ValueError(f"head must be one of {HEADS}, got {self.head!r}.")
         check_int("n_neighbors", self.n_neighbors, 1)
+        check_int("n_best_units", self.n_best_units, 1)
+        if self.first not in FIRST_MAPS:
+            raise ValueError(f"first must be one of {FIRST_MAPS}, got {self.first!r}.")
+        if self.n_units != "auto":
+            check_int('n_units ("auto" or an int)', self.n_units, 4)
         check_int("lag", self.lag, 0)
         check_int("min_segment_length", self.min_segment_length, 1)
         check_int("points", self.points, 1)
@@ -392,7 +428,7 @@ class StreamRecognizer(BaseEstimator):
         if self.head == "map":
             self.head_ = self._fitted_map_head(streams, codes)
         else:
-            self.head_ = self._fitted_head(streams, codes)
+            self.head_ = self._fitted_head(streams, codes, rng)
         self._fit_decoder(codes)
         return self.reset()
 
@@ -463,7 +499,7 @@ class StreamRecognizer(BaseEstimator):
             pipeline = make_action_pipeline(layout=self.layout, random_state=rng.randint(2**31 - 1))
             pipeline.fit(X, y)
         else:
-            kind = "moving_pose" if self.head == "neighbours" else "map"
+            kind = "map" if self.head == "window" else "moving_pose"
             front_end = make_stream_front_end(
                 kind, layout=self.layout, random_state=rng.randint(2**31 - 1)
             )
@@ -472,16 +508,29 @@ class StreamRecognizer(BaseEstimator):
             return pipeline, pipeline
         return pipeline, _up_to_first_map(pipeline)
 
-    def _fitted_head(self, streams, codes):
-        """The window or neighbours head, on every third frame of all training streams."""
-        if self.head == "neighbours":
+    def _fitted_head(self, streams, codes, rng):
+        """The map-votes, window or neighbours head, on every third frame of the training streams."""
+        outputs, stream_of, observed = self._front.frame_outputs([s.frames for s in streams])
+        rows = np.arange(0, len(outputs), _FRAME_STRIDE)
+        if self.head == "map_votes":
+            head = MapVotes(self._codebook(len(rows), rng), self.n_best_units, _UNIT_VOTES,
+                            _SEARCH_COMPONENTS)  # fmt: skip
+        elif self.head == "neighbours":
             head = FrameNeighbours(self.n_neighbors, _SEARCH_COMPONENTS)
         else:
             head = WindowEvidence(self._scales(), self.points, self.C)
-        outputs, stream_of, observed = self._front.frame_outputs([s.frames for s in streams])
-        rows = np.arange(0, len(outputs), _FRAME_STRIDE)
         features = head.features(outputs, np.searchsorted(stream_of, stream_of)[rows], rows)
         return head.fit(features, np.concatenate(codes)[observed][rows])
+
+    def _codebook(self, n_frames, rng):
+        """The unfitted map of the map-votes head for ``n_frames`` training frames."""
+        n_units = max(4, n_frames // _FRAMES_PER_UNIT) if self.n_units == "auto" else self.n_units
+        seed = rng.randint(2**31 - 1)
+        if self.first == "growing_grid":
+            return GrowingGridTransformer(max_units=n_units, random_state=seed)
+        side = max(2, round(np.sqrt(n_units)))
+        return SOMTransformer(side, side, algorithm="batch", n_epochs=10, init="pca",
+                              sigma_final=_CODEBOOK_SIGMA_FINAL, random_state=seed)  # fmt: skip
 
     def _fitted_map_head(self, streams, codes):
         """The map head: the classes' unit distributions, then its posterior, stream by stream.
@@ -778,6 +827,8 @@ class StreamRecognizer(BaseEstimator):
         return {name: value for name, value in state.items() if not name.startswith("_")}
 
     def __setstate__(self, state):
+        # A recognizer saved before the map-votes head's parameters existed has their defaults.
+        state = {"first": "som", "n_units": "auto", "n_best_units": 1, **state}
         super().__setstate__(state)
         if "head_" in state:
             self._front = CausalFrontEnd(self.front_end_, self.context, classifier=False)

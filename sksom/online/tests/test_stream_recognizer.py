@@ -18,7 +18,7 @@ from sksom.online import (
 from sksom.online._transitions import realistic_gaps
 
 DECODERS = ["hsmm", "hmm", "change"]
-RECOGNIZERS = [*DECODERS, "neighbours"]
+RECOGNIZERS = [*DECODERS, "neighbours", "map_votes"]
 
 
 @pytest.fixture(scope="module")
@@ -66,13 +66,12 @@ def by_decoder(front_end, data):
         ).fit(X, y, groups)
         for decoder in DECODERS
     }
-    fitted["neighbours"] = StreamRecognizer(head="neighbours", n_passes=3, random_state=0).fit(
-        X, y, groups
-    )
+    for head in ("neighbours", "map_votes"):
+        fitted[head] = StreamRecognizer(head=head, n_passes=3, random_state=0).fit(X, y, groups)
     return fitted
 
 
-@pytest.mark.parametrize("head", ["hsmm", "neighbours"])
+@pytest.mark.parametrize("head", ["hsmm", "neighbours", "map_votes"])
 def test_segments_clearly_separated_actions_with_background(by_decoder, stream, head):
     labels, segments = segment(by_decoder[head], stream.frames)
     assert frame_accuracy(stream.labels, labels) >= 0.7
@@ -153,7 +152,7 @@ def test_the_shown_weight_changes_the_shown_labels_only(by_decoder, stream, deco
         assert segment(same, stream.frames[: t + 1])[0][-1] == same_shown[t]
 
 
-@pytest.mark.parametrize("head", ["hsmm", "neighbours"])
+@pytest.mark.parametrize("head", ["hsmm", "neighbours", "map_votes"])
 def test_idle_frames_open_no_segment(by_decoder, data, head):
     *_, X_test, _ = data
     # A person standing, swaying, walking and turning between spots: background only.
@@ -163,6 +162,42 @@ def test_idle_frames_open_no_segment(by_decoder, data, head):
     labels, segments = segment(by_decoder[head], idle)
     assert segments == []
     assert np.all(labels == -1)
+
+
+def test_the_map_votes_rank_the_true_class_first(by_decoder, stream):
+    """Most action frames' evidence puts their own class first; the units are labelled."""
+    recognizer = by_decoder["map_votes"]
+    head = recognizer.head_
+    outputs, _, observed = recognizer._front.frame_outputs([stream.frames])
+    best = head.classes_[np.argmax(head.log_proba(outputs), axis=1)]
+    codes = recognizer._codes(stream.labels[observed])
+    action = codes < len(recognizer.classes_)
+    assert np.mean(best[action] == codes[action]) >= 0.7
+    # One row of class counts a unit of the map.
+    assert head.unit_counts_.min() >= 0
+    assert head.map_.n_units_ == len(head.unit_counts_)
+
+
+def test_map_votes_fits_are_identical_for_one_seed(data):
+    X, y, groups, *_ = data
+    fits = [
+        StreamRecognizer(head="map_votes", n_units=30, random_state=0).fit(X, y, groups)
+        for _ in range(2)
+    ]
+    np.testing.assert_array_equal(fits[0].head_.map_.weights_, fits[1].head_.map_.weights_)
+    np.testing.assert_array_equal(fits[0].head_.unit_counts_, fits[1].head_.unit_counts_)
+
+
+def test_the_growing_grid_works_as_the_map(data, stream):
+    X, y, groups, *_ = data
+    recognizer = StreamRecognizer(
+        head="map_votes", first="growing_grid", n_units=60, n_passes=3, random_state=0
+    ).fit(X, y, groups)
+    assert type(recognizer.head_.map_).__name__ == "GrowingGridTransformer"
+    assert recognizer.head_.map_.n_units_ <= 60
+    labels, segments = segment(recognizer, stream.frames)
+    assert frame_accuracy(stream.labels, labels) >= 0.6
+    assert segment_f1(stream.segments, segments, iou=0.5) >= 0.5
 
 
 def test_lost_tracking_holds_the_last_good_frame(by_decoder, stream):
@@ -188,6 +223,10 @@ def test_fit_checks_its_inputs(front_end, data):
         StreamRecognizer(front_end, scales=(0, 5)).fit(X, y)
     with pytest.raises(ValueError, match="head must be one of"):
         StreamRecognizer(front_end, head="forest").fit(X, y)
+    with pytest.raises(ValueError, match="first must be one of"):
+        StreamRecognizer(head="map_votes", first="kmeans").fit(X, y)
+    with pytest.raises(ValueError, match="n_units"):
+        StreamRecognizer(head="map_votes", n_units=2).fit(X, y)
 
 
 def test_settings_of_the_decoder_apply_without_refitting(by_decoder, stream):
