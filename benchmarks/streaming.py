@@ -12,7 +12,8 @@ PRECOG 2016 (``--data precog``): real continuous recordings. Persons 1-6's whole
 recordings train every model (their real gaps are the background), persons
 7-12's recordings are scored once; ``--lopo`` adds leave-one-person-out over all
 12 persons (mean ± sd over the left-out persons). Rows: the default
-``StreamRecognizer()`` (the k-NN head) and ``head="map"``, each also on the
+``StreamRecognizer()`` (the map-votes head), ``head="neighbours"`` (k-NN) and
+``head="map"``, each also on the
 test recordings with their actions reordered (``reorder_actions``: its gaps
 kept; a model that learnt the scripted orders would lose there), and the plain
 reference (:class:`WindowReference`: window logistic regression with a
@@ -31,9 +32,13 @@ Rows:
 - ``StreamRecognizer`` with each decoder (``hsmm``: duration-aware fixed-lag
   Viterbi; ``hmm``: the same without minimum durations; ``change``: the
   change rule on the same evidence), all on one fitted head (the default
-  ``head="neighbours"``: votes of the nearest training-stream frames in
-  moving-pose features, background included, the training streams built
-  from the training subjects' sequences);
+  ``head="map_votes"``: the class counts of the best-matching unit of a SOM
+  of the training-stream frames' moving-pose features, background
+  included, the training streams built from the training subjects'
+  sequences);
+- ``StreamRecognizer(head="neighbours")`` (votes of the nearest
+  training-stream frames, no map) and ``head="map"``, with the decoder
+  settings chosen for them (``NEIGHBOURS_HEAD``, ``MAP_HEAD``);
 - ``StreamRecognizer(head="window")``: a logistic regression on windows of
   first-map outputs at three scales, with its own settings chosen the same
   way (``WINDOW_HEAD``);
@@ -110,8 +115,11 @@ WINDOW_HEAD = {
     "head": "window", "scales": (5, 15, 45), "C": 0.1, "duration_fraction": 0.5,
     "evidence_weight": 0.2,
 }  # fmt: skip
-# The map head with its own windows (docs/online.md).
-MAP_HEAD = {"head": "map"}
+# The heads that are not the default, with the decoder settings chosen for them
+# (docs/online.md): the k-NN head's by --select on MSR-Action3D's training subjects when it
+# was the default, the map head's windows on PRECOG's training persons.
+NEIGHBOURS_HEAD = {"head": "neighbours", "evidence_weight": 0.3, "duration_fraction": 0.5}
+MAP_HEAD = {"head": "map", "evidence_weight": 0.3, "duration_fraction": 0.5}
 COLUMNS = [
     "frame acc", "no action", "F1@0.5", "edit", "pred/true", "delay", "detected", "shown acc",
     "shown no action",
@@ -350,8 +358,9 @@ def scored_recordings(model, items):
     return per_recording
 
 
-DEFAULT_ROW = "StreamRecognizer() (default: k-NN votes, no map)"
-MAP_ROW = "StreamRecognizer(head='map') (the map head)"
+DEFAULT_ROW = "StreamRecognizer() (default: labelled units of a map)"
+NEIGHBOURS_ROW = "StreamRecognizer(head='neighbours') (k-NN votes, no map)"
+MAP_ROW = "StreamRecognizer(head='map') (map windows)"
 
 
 def precog_models(args):
@@ -363,7 +372,8 @@ def precog_models(args):
 
     return {
         DEFAULT_ROW: recognizer(),
-        MAP_ROW: recognizer(head="map"),
+        NEIGHBOURS_ROW: recognizer(**NEIGHBOURS_HEAD),
+        MAP_ROW: recognizer(**MAP_HEAD),
         "plain reference (window logistic regression + fixed-lag Viterbi)": (
             lambda X, y: WindowReference().fit(X, y)
         ),
@@ -381,7 +391,7 @@ def precog_split_rows(data, args, train, test):
         model = fitted[name] = fit(X, y)
         print(f"  {name}: fitted in {time.perf_counter() - start:.0f} s", flush=True)
         rows[name] = scored_recordings(model, items)
-        if name in (DEFAULT_ROW, MAP_ROW):
+        if name in (DEFAULT_ROW, NEIGHBOURS_ROW, MAP_ROW):
             reordered = [
                 reorder_actions(frames, labels, random_state=args.seed + k)
                 for k, (frames, labels, _) in enumerate(items)
@@ -437,7 +447,7 @@ def precog_main(args):
     train = np.flatnonzero(np.isin(data.person, PRECOG_TRAIN_PERSONS))
     test = np.flatnonzero(~np.isin(data.person, PRECOG_TRAIN_PERSONS))
     if args.latency_only:
-        # The default (k-NN head) and the map head, timed in one run.
+        # The default (the map-votes head) and the k-NN head, timed in one run.
         models = precog_models(args)
         streams = [Bunch(frames=data.frames[i]) for i in test]
         for name in list(models)[:2]:
@@ -450,7 +460,10 @@ def precog_main(args):
           f"{len(test)} test recordings):")  # fmt: skip
     rows, default, fitted = precog_split_rows(data, args, train, test)
     if args.figure:
-        shown = {"k-NN head (default)": fitted[DEFAULT_ROW], "map head": fitted[MAP_ROW]}
+        shown = {
+            "map-votes head (default)": fitted[DEFAULT_ROW],
+            "k-NN head": fitted[NEIGHBOURS_ROW],
+        }
         draw_recording(shown, data, test[0], args.figure)
     print_table({name: mean_scores(per) for name, per in rows.items()})
     print(
@@ -559,6 +572,7 @@ def main(argv=None):
         return 0
     window_head = StreamRecognizer(random_state=args.seed, **WINDOW_HEAD).fit(X, y, groups)
     map_head = StreamRecognizer(random_state=args.seed, **MAP_HEAD).fit(X, y, groups)
+    neighbours = StreamRecognizer(random_state=args.seed, **NEIGHBOURS_HEAD).fit(X, y, groups)
     pipeline = ordered_hierarchy(args.seed).fit(X, y)
     windowed = fit_on_windows(pipeline, X, y)
     print(
@@ -572,6 +586,7 @@ def main(argv=None):
             with_settings(recognizer, decoder=decoder), streams
         )
     rows["StreamRecognizer, head=map, decoder=hsmm"] = scored(map_head, streams)
+    rows["StreamRecognizer, head=neighbours, decoder=hsmm"] = scored(neighbours, streams)
     rows["StreamRecognizer, head=window, decoder=hsmm"] = scored(window_head, streams)
     rows["earlier recognizer (key windows, change rule)"] = scored(
         OnlineActionRecognizer(windowed), streams

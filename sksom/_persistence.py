@@ -40,6 +40,8 @@ _ZIP_MARK = b"PK\x03\x04"  # first bytes of a zip archive, whose directory is at
 _STATE_CLASSES = (
     "sksom.skeleton._layout.SkeletonLayout",
     "sksom.online._evidence.FrameNeighbours",
+    "sksom.online._evidence.MapEvidence",
+    "sksom.online._evidence.MapVotes",
     "sksom.online._evidence.WindowEvidence",
     "sksom.model_selection._split.CrossSubjectSplit",
     "sksom.model_selection._split.ThesisSplit",

@@ -163,11 +163,13 @@ class StreamRecognizer(BaseEstimator):
        (as :class:`~sksom.hierarchy.MapLikelihoodClassifier` has it offline),
        and the means of the frames' log likelihoods over trailing windows of
        ``scales`` frames go through a multinomial logistic regression;
-       ``head="neighbours"`` (default), the votes of the ``n_neighbors``
-       nearest training-stream frames in moving-pose features (no map);
-       ``head="map_votes"``, a self-organizing map of those frames (``first``,
-       ``n_units``) whose units count the classes of the training frames they
-       win, a frame's evidence the counts of its ``n_best_units`` best units;
+       ``head="map_votes"`` (default), a self-organizing map of the
+       training-stream frames' moving-pose features (``first``, ``n_units``)
+       whose units count the classes of the training frames they win, a
+       frame's evidence the counts of its ``n_best_units`` best units;
+       ``head="neighbours"``, the votes of the ``n_neighbors`` nearest
+       training-stream frames in the same features (no map; with
+       ``evidence_weight=0.3, duration_fraction=0.5``, its own settings);
        ``head="window"``, a multinomial logistic regression on the front
        end's outputs sampled at ``points`` frames over each trailing window.
     2. **Decoder.** ``"hsmm"``: fixed-lag Viterbi over an explicit-duration
@@ -207,31 +209,34 @@ class StreamRecognizer(BaseEstimator):
         "growing_grid")``), whose steps up to that map, with activity output,
         are the front end. None: :meth:`fit` fits ``make_action_pipeline()``
         on the training actions (``head="map"``),
-        ``make_stream_front_end("moving_pose")`` (``"neighbours"``) or
+        ``make_stream_front_end("moving_pose")`` (``"map_votes"``,
+        ``"neighbours"``) or
         ``make_stream_front_end("map")`` (``"window"``).
     decoder : {"hsmm", "hmm", "change"}, default="hsmm"
     lag : int, default=15
         Frames after which a label is final (1 s at 15 fps), ``"hsmm"`` and
         ``"hmm"``.
-    evidence_weight : float, default=0.3
+    evidence_weight : float, default=0.5
         Weight of each frame's log posterior in the decoder of the final
         labels (consecutive frames' windows overlap, so their evidence is not
-        independent).
+        independent). The default and ``duration_fraction``'s are the map-votes
+        head's, chosen on the training subjects of MSR-Action3D and PRECOG
+        (docs/online.md); the neighbours head's are 0.3 and 0.5.
     shown_evidence_weight : float, default=0.7
         Weight of each frame's log posterior in the decoder of the label
         shown at the moment (``"hsmm"`` and ``"hmm"``): the same model decoded
         a second time, to the newest frame, trusting each frame more because
         no later frame will confirm it before it is shown. It changes what
         :meth:`update` returns, never the final labels and segments.
-    duration_fraction : float, default=0.5
+    duration_fraction : float, default=1.0
         Fraction of the 10th percentile of each class's training durations
         that the ``"hsmm"`` decoder makes its minimum duration.
     min_segment_length : int, default=5
         Frames a new label must persist, ``"change"`` only.
-    head : {"neighbours", "map_votes", "map", "window"}, default="neighbours"
-        The evidence, see above: the votes of the nearest training-stream
-        frames, the class counts of the best-matching units of a map of
-        those frames, the first map's class distributions over trailing
+    head : {"map_votes", "neighbours", "map", "window"}, default="map_votes"
+        The evidence, see above: the class counts of the best-matching units
+        of a map of the training-stream frames, the votes of the nearest
+        training-stream frames, the first map's class distributions over trailing
         windows, or a logistic regression on windows of map outputs.
     n_neighbors : int, default=10
         Voting training frames, ``head="neighbours"``.
@@ -308,11 +313,11 @@ class StreamRecognizer(BaseEstimator):
         *,
         decoder="hsmm",
         lag=15,
-        evidence_weight=0.3,
+        evidence_weight=0.5,
         shown_evidence_weight=0.7,
-        duration_fraction=0.5,
+        duration_fraction=1.0,
         min_segment_length=5,
-        head="neighbours",
+        head="map_votes",
         n_neighbors=10,
         first="som",
         n_units="auto",
