@@ -89,7 +89,7 @@ def test_segment_of_no_frames_is_a_clear_error(two_actions):
         segment(recognizer, np.empty((0, 20, 3)))
 
 
-@pytest.mark.parametrize("head", ["neighbours", "map"])
+@pytest.mark.parametrize("head", ["map_votes", "neighbours", "map"])
 def test_two_fits_with_one_random_state_are_bit_identical(two_actions, head):
     X, y = two_actions
     first, second = (
@@ -99,4 +99,6 @@ def test_two_fits_with_one_random_state_are_bit_identical(two_actions, head):
     for name, value in vars(first.head_).items():
         if isinstance(value, np.ndarray):
             np.testing.assert_array_equal(value, getattr(second.head_, name), err_msg=name)
+    if head == "map_votes":  # and the map's weights
+        np.testing.assert_array_equal(first.head_.map_.weights_, second.head_.map_.weights_)
     assert (segment(first, stream)[0] == segment(second, stream)[0]).all()

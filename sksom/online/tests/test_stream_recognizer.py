@@ -53,7 +53,7 @@ def stream(data):
 
 @pytest.fixture(scope="module")
 def by_decoder(front_end, data):
-    """One recognizer per decoder on the window head, and the default neighbours head."""
+    """One recognizer per decoder on the window head, the default map-votes head, k-NN."""
     X, y, groups, *_ = data
     fitted = {
         decoder: StreamRecognizer(
@@ -66,8 +66,11 @@ def by_decoder(front_end, data):
         ).fit(X, y, groups)
         for decoder in DECODERS
     }
-    for head in ("neighbours", "map_votes"):
-        fitted[head] = StreamRecognizer(head=head, n_passes=3, random_state=0).fit(X, y, groups)
+    fitted["map_votes"] = StreamRecognizer(n_passes=3, random_state=0).fit(X, y, groups)
+    # The k-NN head with the decoder settings chosen for it.
+    fitted["neighbours"] = StreamRecognizer(
+        head="neighbours", evidence_weight=0.3, duration_fraction=0.5, n_passes=3, random_state=0
+    ).fit(X, y, groups)
     return fitted
 
 
@@ -167,6 +170,7 @@ def test_idle_frames_open_no_segment(by_decoder, data, head):
 def test_the_map_votes_rank_the_true_class_first(by_decoder, stream):
     """Most action frames' evidence puts their own class first; the units are labelled."""
     recognizer = by_decoder["map_votes"]
+    assert recognizer.head == "map_votes"  # the default
     head = recognizer.head_
     outputs, _, observed = recognizer._front.frame_outputs([stream.frames])
     best = head.classes_[np.argmax(head.log_proba(outputs), axis=1)]
@@ -176,16 +180,6 @@ def test_the_map_votes_rank_the_true_class_first(by_decoder, stream):
     # One row of class counts a unit of the map.
     assert head.unit_counts_.min() >= 0
     assert head.map_.n_units_ == len(head.unit_counts_)
-
-
-def test_map_votes_fits_are_identical_for_one_seed(data):
-    X, y, groups, *_ = data
-    fits = [
-        StreamRecognizer(head="map_votes", n_units=30, random_state=0).fit(X, y, groups)
-        for _ in range(2)
-    ]
-    np.testing.assert_array_equal(fits[0].head_.map_.weights_, fits[1].head_.map_.weights_)
-    np.testing.assert_array_equal(fits[0].head_.unit_counts_, fits[1].head_.unit_counts_)
 
 
 def test_the_growing_grid_works_as_the_map(data, stream):
