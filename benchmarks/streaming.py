@@ -435,6 +435,36 @@ def offline_upper_bound(data, train, test, seed):
     return float(np.mean(predicted == np.array([p[1] for p in pieces])))
 
 
+def precog_select(data, args, train):
+    """The decoder settings of the default, by leave-one-person-out inside the training persons.
+
+    Every training person's recordings are scored by the default recognizer
+    fitted on the other training persons' recordings, for every setting of
+    ``GRID``; the test persons are not read.
+    """
+    folds = []
+    for person in PRECOG_TRAIN_PERSONS:
+        inner = train[data.person[train] != person]
+        left_out = train[data.person[train] == person]
+        fitted = precog_models(args)[DEFAULT_ROW]([data.frames[i] for i in inner],
+                                                  [data.labels[i] for i in inner])  # fmt: skip
+        items = [(data.frames[i], data.labels[i], data.segments[i]) for i in left_out]
+        folds.append((fitted, items))
+        print(f"  left out person {person} fitted", flush=True)
+    rows = {}
+    for values in itertools.product(*GRID.values()):
+        settings = dict(zip(GRID, values))
+        means = [mean_scores(scored_recordings(with_settings(fitted, **settings), items))
+                 for fitted, items in folds]  # fmt: skip
+        rows[settings_name(settings)] = {
+            c: (np.mean([m[c][0] for m in means]), np.std([m[c][0] for m in means]))
+            for c in COLUMNS
+        }
+    print_table(rows)
+    best = max(rows, key=lambda name: rows[name]["F1@0.5"][0])
+    print(f"best by mean F1@0.5: {best}\n")
+
+
 def precog_main(args):
     data = load_precog()
     n_frames = sum(len(f) for f in data.frames)
@@ -456,6 +486,10 @@ def precog_main(args):
             print(f"\n{name}:", end="")
             print_latency(model, streams, args)
         return 0
+    if args.select:
+        print("\nLeave one training person out (persons 1-6; mean ± sd over the six left-out "
+              "persons of their recordings' mean):")  # fmt: skip
+        precog_select(data, args, train)
     print("\nPersons 1-6 train (whole recordings), 7-12 test (scored once; mean ± sd over the "
           f"{len(test)} test recordings):")  # fmt: skip
     rows, default, fitted = precog_split_rows(data, args, train, test)
