@@ -417,9 +417,16 @@ class MapVotes(_Head):
         k = min(k, self._weights_t.shape[1])
         d2 = np.empty((len(projected), self._weights_t.shape[1]))
         squared_distances(np.ascontiguousarray(projected), self._weights_t, d2)
-        # Stable: among equal distances the lower unit first, whatever the batch.
-        units = np.argsort(d2, axis=1, kind="stable")[:, :k]
-        distances = np.sqrt(np.take_along_axis(d2, units, axis=1))
+        # The k nearest (a partition: sorting every unit costs more than the distances), then
+        # ranked by distance, among equal distances the lower unit first.
+        if k < d2.shape[1]:
+            units = np.argpartition(d2, k - 1, axis=1)[:, :k]
+        else:
+            units = np.tile(np.arange(k), (len(d2), 1))
+        nearest = np.take_along_axis(d2, units, axis=1)
+        order = np.lexsort((units, nearest), axis=1) if k > 1 else np.zeros_like(units)
+        units = np.take_along_axis(units, order, axis=1)
+        distances = np.sqrt(np.take_along_axis(nearest, order, axis=1))
         activity = np.exp(-(distances - distances[:, :1]) / self.activation_scale_)
         return units, activity / activity.sum(axis=1, keepdims=True)
 
