@@ -113,13 +113,14 @@ MAX_DELAY = 15.0
 # The window head's own choice by the same procedure (docs/online.md).
 WINDOW_HEAD = {
     "head": "window", "scales": (5, 15, 45), "C": 0.1, "duration_fraction": 0.5,
-    "evidence_weight": 0.2,
+    "evidence_weight": 0.2, "shown_evidence_weight": 0.7,
 }  # fmt: skip
 # The heads that are not the default, with the decoder settings chosen for them
 # (docs/online.md): the k-NN head's by --select on MSR-Action3D's training subjects when it
 # was the default, the map head's windows on PRECOG's training persons.
-NEIGHBOURS_HEAD = {"head": "neighbours", "evidence_weight": 0.3, "duration_fraction": 0.5}
-MAP_HEAD = {"head": "map", "evidence_weight": 0.3, "duration_fraction": 0.5}
+_EARLIER_DECODER = {"evidence_weight": 0.3, "duration_fraction": 0.5, "shown_evidence_weight": 0.7}
+NEIGHBOURS_HEAD = {"head": "neighbours", **_EARLIER_DECODER}
+MAP_HEAD = {"head": "map", **_EARLIER_DECODER}
 COLUMNS = [
     "frame acc", "no action", "F1@0.5", "edit", "pred/true", "delay", "detected", "shown acc",
     "shown no action",

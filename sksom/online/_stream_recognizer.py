@@ -221,8 +221,9 @@ class StreamRecognizer(BaseEstimator):
         labels (consecutive frames' windows overlap, so their evidence is not
         independent). The default and ``duration_fraction``'s are the map-votes
         head's, chosen on the training subjects of MSR-Action3D and PRECOG
-        (docs/online.md); the neighbours head's are 0.3 and 0.5.
-    shown_evidence_weight : float, default=0.7
+        (docs/online.md); the neighbours head's are 0.3 and 0.5 (and 0.7 for
+        ``shown_evidence_weight``).
+    shown_evidence_weight : float, default=1.5
         Weight of each frame's log posterior in the decoder of the label
         shown at the moment (``"hsmm"`` and ``"hmm"``): the same model decoded
         a second time, to the newest frame, trusting each frame more because
@@ -314,7 +315,7 @@ class StreamRecognizer(BaseEstimator):
         decoder="hsmm",
         lag=15,
         evidence_weight=0.5,
-        shown_evidence_weight=0.7,
+        shown_evidence_weight=1.5,
         duration_fraction=1.0,
         min_segment_length=5,
         head="map_votes",

@@ -68,8 +68,9 @@ def by_decoder(front_end, data):
     }
     fitted["map_votes"] = StreamRecognizer(n_passes=3, random_state=0).fit(X, y, groups)
     # The k-NN head with the decoder settings chosen for it.
+    earlier = {"evidence_weight": 0.3, "duration_fraction": 0.5, "shown_evidence_weight": 0.7}
     fitted["neighbours"] = StreamRecognizer(
-        head="neighbours", evidence_weight=0.3, duration_fraction=0.5, n_passes=3, random_state=0
+        head="neighbours", **earlier, n_passes=3, random_state=0
     ).fit(X, y, groups)
     return fitted
 
