@@ -1,10 +1,11 @@
 """Online recognition and segmentation of unsegmented skeleton streams.
 
-:class:`StreamRecognizer` segments real streams: a causal front end up to
-the first self-organizing map of an action pipeline, a head on that map's
-activity over trailing windows at several scales with a background ("no
-action") class, trained on annotated recordings and/or on cut-out actions
-joined by realistic transitions, and a duration-aware fixed-lag decoder. The earlier
+:class:`StreamRecognizer` segments real streams: a causal front end (the
+moving pose), a head that gives every frame the evidence for each action and
+for the background ("no action") -- by default a self-organizing map of the
+training frames whose units are labelled by the classes of the frames they
+win --, trained on annotated recordings and/or on cut-out actions joined by
+realistic transitions, and a duration-aware fixed-lag decoder. The earlier
 :class:`OnlineActionRecognizer` classifies windows of key activations with
 the pipeline's second layer and emits segments by a change rule.
 :func:`segment` does either offline, :func:`make_action_stream` builds
