@@ -375,6 +375,9 @@ def precog_models(args):
         DEFAULT_ROW: recognizer(),
         NEIGHBOURS_ROW: recognizer(**NEIGHBOURS_HEAD),
         MAP_ROW: recognizer(**MAP_HEAD),
+        "StreamRecognizer(first='growing_grid') (the default on a growing grid)": recognizer(
+            first="growing_grid"
+        ),
         "plain reference (window logistic regression + fixed-lag Viterbi)": (
             lambda X, y: WindowReference().fit(X, y)
         ),
