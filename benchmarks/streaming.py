@@ -15,7 +15,8 @@ recordings train every model (their real gaps are the background), persons
 ``StreamRecognizer()`` (the map-votes head), ``head="neighbours"`` (k-NN) and
 ``head="map"``, each also on the
 test recordings with their actions reordered (``reorder_actions``: its gaps
-kept; a model that learnt the scripted orders would lose there), and the plain
+kept; a model that learnt the scripted orders would lose there), the default
+on a growing grid (``first="growing_grid"``), and the plain
 reference (:class:`WindowReference`: window logistic regression with a
 background class and a fixed-lag Viterbi on the same recordings); the
 offline upper bound (each true test action classified whole by
