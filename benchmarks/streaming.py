@@ -12,9 +12,11 @@ PRECOG 2016 (``--data precog``): real continuous recordings. Persons 1-6's whole
 recordings train every model (their real gaps are the background), persons
 7-12's recordings are scored once; ``--lopo`` adds leave-one-person-out over all
 12 persons (mean ± sd over the left-out persons). Rows: the default
-``StreamRecognizer()`` (the k-NN head) and ``head="map"``, each also on the
+``StreamRecognizer()`` (the map-votes head), ``head="neighbours"`` (k-NN) and
+``head="map"``, each also on the
 test recordings with their actions reordered (``reorder_actions``: its gaps
-kept; a model that learnt the scripted orders would lose there), and the plain
+kept; a model that learnt the scripted orders would lose there), the default
+on a growing grid (``first="growing_grid"``), and the plain
 reference (:class:`WindowReference`: window logistic regression with a
 background class and a fixed-lag Viterbi on the same recordings); the
 offline upper bound (each true test action classified whole by
@@ -31,9 +33,13 @@ Rows:
 - ``StreamRecognizer`` with each decoder (``hsmm``: duration-aware fixed-lag
   Viterbi; ``hmm``: the same without minimum durations; ``change``: the
   change rule on the same evidence), all on one fitted head (the default
-  ``head="neighbours"``: votes of the nearest training-stream frames in
-  moving-pose features, background included, the training streams built
-  from the training subjects' sequences);
+  ``head="map_votes"``: the class counts of the best-matching unit of a SOM
+  of the training-stream frames' moving-pose features, background
+  included, the training streams built from the training subjects'
+  sequences);
+- ``StreamRecognizer(head="neighbours")`` (votes of the nearest
+  training-stream frames, no map) and ``head="map"``, with the decoder
+  settings chosen for them (``NEIGHBOURS_HEAD``, ``MAP_HEAD``);
 - ``StreamRecognizer(head="window")``: a logistic regression on windows of
   first-map outputs at three scales, with its own settings chosen the same
   way (``WINDOW_HEAD``);
@@ -108,10 +114,14 @@ MAX_DELAY = 15.0
 # The window head's own choice by the same procedure (docs/online.md).
 WINDOW_HEAD = {
     "head": "window", "scales": (5, 15, 45), "C": 0.1, "duration_fraction": 0.5,
-    "evidence_weight": 0.2,
+    "evidence_weight": 0.2, "shown_evidence_weight": 0.7,
 }  # fmt: skip
-# The map head with its own windows (docs/online.md).
-MAP_HEAD = {"head": "map"}
+# The heads that are not the default, with the decoder settings chosen for them
+# (docs/online.md): the k-NN head's by --select on MSR-Action3D's training subjects when it
+# was the default, the map head's windows on PRECOG's training persons.
+_EARLIER_DECODER = {"evidence_weight": 0.3, "duration_fraction": 0.5, "shown_evidence_weight": 0.7}
+NEIGHBOURS_HEAD = {"head": "neighbours", **_EARLIER_DECODER}
+MAP_HEAD = {"head": "map", **_EARLIER_DECODER}
 COLUMNS = [
     "frame acc", "no action", "F1@0.5", "edit", "pred/true", "delay", "detected", "shown acc",
     "shown no action",
@@ -350,8 +360,9 @@ def scored_recordings(model, items):
     return per_recording
 
 
-DEFAULT_ROW = "StreamRecognizer() (default: k-NN votes, no map)"
-MAP_ROW = "StreamRecognizer(head='map') (the map head)"
+DEFAULT_ROW = "StreamRecognizer() (default: labelled units of a map)"
+NEIGHBOURS_ROW = "StreamRecognizer(head='neighbours') (k-NN votes, no map)"
+MAP_ROW = "StreamRecognizer(head='map') (map windows)"
 
 
 def precog_models(args):
@@ -363,7 +374,11 @@ def precog_models(args):
 
     return {
         DEFAULT_ROW: recognizer(),
-        MAP_ROW: recognizer(head="map"),
+        NEIGHBOURS_ROW: recognizer(**NEIGHBOURS_HEAD),
+        MAP_ROW: recognizer(**MAP_HEAD),
+        "StreamRecognizer(first='growing_grid') (the default on a growing grid)": recognizer(
+            first="growing_grid"
+        ),
         "plain reference (window logistic regression + fixed-lag Viterbi)": (
             lambda X, y: WindowReference().fit(X, y)
         ),
@@ -381,7 +396,7 @@ def precog_split_rows(data, args, train, test):
         model = fitted[name] = fit(X, y)
         print(f"  {name}: fitted in {time.perf_counter() - start:.0f} s", flush=True)
         rows[name] = scored_recordings(model, items)
-        if name in (DEFAULT_ROW, MAP_ROW):
+        if name in (DEFAULT_ROW, NEIGHBOURS_ROW, MAP_ROW):
             reordered = [
                 reorder_actions(frames, labels, random_state=args.seed + k)
                 for k, (frames, labels, _) in enumerate(items)
@@ -425,6 +440,36 @@ def offline_upper_bound(data, train, test, seed):
     return float(np.mean(predicted == np.array([p[1] for p in pieces])))
 
 
+def precog_select(data, args, train):
+    """The decoder settings of the default, by leave-one-person-out inside the training persons.
+
+    Every training person's recordings are scored by the default recognizer
+    fitted on the other training persons' recordings, for every setting of
+    ``GRID``; the test persons are not read.
+    """
+    folds = []
+    for person in PRECOG_TRAIN_PERSONS:
+        inner = train[data.person[train] != person]
+        left_out = train[data.person[train] == person]
+        fitted = precog_models(args)[DEFAULT_ROW]([data.frames[i] for i in inner],
+                                                  [data.labels[i] for i in inner])  # fmt: skip
+        items = [(data.frames[i], data.labels[i], data.segments[i]) for i in left_out]
+        folds.append((fitted, items))
+        print(f"  left out person {person} fitted", flush=True)
+    rows = {}
+    for values in itertools.product(*GRID.values()):
+        settings = dict(zip(GRID, values))
+        means = [mean_scores(scored_recordings(with_settings(fitted, **settings), items))
+                 for fitted, items in folds]  # fmt: skip
+        rows[settings_name(settings)] = {
+            c: (np.mean([m[c][0] for m in means]), np.std([m[c][0] for m in means]))
+            for c in COLUMNS
+        }
+    print_table(rows)
+    best = max(rows, key=lambda name: rows[name]["F1@0.5"][0])
+    print(f"best by mean F1@0.5: {best}\n")
+
+
 def precog_main(args):
     data = load_precog()
     n_frames = sum(len(f) for f in data.frames)
@@ -437,7 +482,7 @@ def precog_main(args):
     train = np.flatnonzero(np.isin(data.person, PRECOG_TRAIN_PERSONS))
     test = np.flatnonzero(~np.isin(data.person, PRECOG_TRAIN_PERSONS))
     if args.latency_only:
-        # The default (k-NN head) and the map head, timed in one run.
+        # The default (the map-votes head) and the k-NN head, timed in one run.
         models = precog_models(args)
         streams = [Bunch(frames=data.frames[i]) for i in test]
         for name in list(models)[:2]:
@@ -446,11 +491,18 @@ def precog_main(args):
             print(f"\n{name}:", end="")
             print_latency(model, streams, args)
         return 0
+    if args.select:
+        print("\nLeave one training person out (persons 1-6; mean ± sd over the six left-out "
+              "persons of their recordings' mean):")  # fmt: skip
+        precog_select(data, args, train)
     print("\nPersons 1-6 train (whole recordings), 7-12 test (scored once; mean ± sd over the "
           f"{len(test)} test recordings):")  # fmt: skip
     rows, default, fitted = precog_split_rows(data, args, train, test)
     if args.figure:
-        shown = {"k-NN head (default)": fitted[DEFAULT_ROW], "map head": fitted[MAP_ROW]}
+        shown = {
+            "map-votes head (default)": fitted[DEFAULT_ROW],
+            "k-NN head": fitted[NEIGHBOURS_ROW],
+        }
         draw_recording(shown, data, test[0], args.figure)
     print_table({name: mean_scores(per) for name, per in rows.items()})
     print(
@@ -559,6 +611,7 @@ def main(argv=None):
         return 0
     window_head = StreamRecognizer(random_state=args.seed, **WINDOW_HEAD).fit(X, y, groups)
     map_head = StreamRecognizer(random_state=args.seed, **MAP_HEAD).fit(X, y, groups)
+    neighbours = StreamRecognizer(random_state=args.seed, **NEIGHBOURS_HEAD).fit(X, y, groups)
     pipeline = ordered_hierarchy(args.seed).fit(X, y)
     windowed = fit_on_windows(pipeline, X, y)
     print(
@@ -572,6 +625,7 @@ def main(argv=None):
             with_settings(recognizer, decoder=decoder), streams
         )
     rows["StreamRecognizer, head=map, decoder=hsmm"] = scored(map_head, streams)
+    rows["StreamRecognizer, head=neighbours, decoder=hsmm"] = scored(neighbours, streams)
     rows["StreamRecognizer, head=window, decoder=hsmm"] = scored(window_head, streams)
     rows["earlier recognizer (key windows, change rule)"] = scored(
         OnlineActionRecognizer(windowed), streams

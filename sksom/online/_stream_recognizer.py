@@ -10,7 +10,7 @@ from sklearn.pipeline import Pipeline
 from sklearn.utils import Bunch, check_random_state
 from sklearn.utils.validation import check_is_fitted, column_or_1d
 
-from ..maps import SOMTransformer
+from ..maps import GrowingGridTransformer, SOMTransformer
 from ..pipelines import make_action_pipeline, make_preprocessing
 from ..pipelines._preprocessing import default_link_scaling
 from ..preprocessing import (
@@ -23,7 +23,7 @@ from ..preprocessing import (
 from ..skeleton import get_layout
 from ..utils._deprecation import DEPRECATED, renamed_parameter
 from ._decoder import DurationViterbi
-from ._evidence import FrameNeighbours, MapEvidence, WindowEvidence
+from ._evidence import FrameNeighbours, MapEvidence, MapVotes, WindowEvidence
 from ._frontend import CausalFrontEnd, forward_fill_lost, single_threaded
 from ._recognizer import check_int, checked_frame, checked_frames
 from ._segmenter import LabelSegmenter, runs
@@ -33,7 +33,8 @@ from ._transitions import _LONGEST_GAP_S, _SHORTEST_GAP_S
 __all__ = ["StreamRecognizer", "make_stream_front_end"]
 
 DECODERS = ("hsmm", "hmm", "change")
-HEADS = ("map", "window", "neighbours")
+HEADS = ("map_votes", "map", "window", "neighbours")
+FIRST_MAPS = ("som", "growing_grid")
 
 # Calls with at most this many frames run numba kernels single-threaded.
 _FEW_FRAMES = 32
@@ -47,7 +48,17 @@ _UNIT_PSEUDO_FRAMES = 1e-3
 # The trailing windows (frames) of each head when scales=None: the map head's chosen by
 # leave-one-person-out on PRECOG's training persons, the window head's on MSR-Action3D's
 # training subjects (docs/online.md).
-_HEAD_SCALES = {"map": (3, 9, 27, 81), "window": (5, 15, 45), "neighbours": (1,)}
+_HEAD_SCALES = {
+    "map": (3, 9, 27, 81), "window": (5, 15, 45), "neighbours": (1,), "map_votes": (1,),
+}  # fmt: skip
+# The map-votes head's map when n_units="auto": a unit for every this many training frames
+# (chosen by leave-one-person-out on PRECOG's training persons, docs/online.md).
+_FRAMES_PER_UNIT = 3
+# Votes the map-votes head's pooled unit counts are scaled to: those of the neighbours head.
+_UNIT_VOTES = 10
+# The SOM of the map-votes head ends with a radius of a third of a grid step: close to a
+# vector quantiser, so that neighbouring units keep apart the postures they win.
+_CODEBOOK_SIGMA_FINAL = 0.3
 # Training streams are cut into streams of about this many actions.
 _ACTIONS_PER_STREAM = 20
 # The head is fitted on every n-th frame of the training streams: neighbouring frames'
@@ -152,8 +163,13 @@ class StreamRecognizer(BaseEstimator):
        (as :class:`~sksom.hierarchy.MapLikelihoodClassifier` has it offline),
        and the means of the frames' log likelihoods over trailing windows of
        ``scales`` frames go through a multinomial logistic regression;
-       ``head="neighbours"`` (default), the votes of the ``n_neighbors``
-       nearest training-stream frames in moving-pose features (no map);
+       ``head="map_votes"`` (default), a self-organizing map of the
+       training-stream frames' moving-pose features (``first``, ``n_units``)
+       whose units count the classes of the training frames they win, a
+       frame's evidence the counts of its ``n_best_units`` best units;
+       ``head="neighbours"``, the votes of the ``n_neighbors`` nearest
+       training-stream frames in the same features (no map; with
+       ``evidence_weight=0.3, duration_fraction=0.5``, its own settings);
        ``head="window"``, a multinomial logistic regression on the front
        end's outputs sampled at ``points`` frames over each trailing window.
     2. **Decoder.** ``"hsmm"``: fixed-lag Viterbi over an explicit-duration
@@ -193,33 +209,48 @@ class StreamRecognizer(BaseEstimator):
         "growing_grid")``), whose steps up to that map, with activity output,
         are the front end. None: :meth:`fit` fits ``make_action_pipeline()``
         on the training actions (``head="map"``),
-        ``make_stream_front_end("moving_pose")`` (``"neighbours"``) or
+        ``make_stream_front_end("moving_pose")`` (``"map_votes"``,
+        ``"neighbours"``) or
         ``make_stream_front_end("map")`` (``"window"``).
     decoder : {"hsmm", "hmm", "change"}, default="hsmm"
     lag : int, default=15
         Frames after which a label is final (1 s at 15 fps), ``"hsmm"`` and
         ``"hmm"``.
-    evidence_weight : float, default=0.3
+    evidence_weight : float, default=0.5
         Weight of each frame's log posterior in the decoder of the final
         labels (consecutive frames' windows overlap, so their evidence is not
-        independent).
-    shown_evidence_weight : float, default=0.7
+        independent). The default and ``duration_fraction``'s are the map-votes
+        head's, chosen on the training subjects of MSR-Action3D and PRECOG
+        (docs/online.md); the neighbours head's are 0.3 and 0.5 (and 0.7 for
+        ``shown_evidence_weight``).
+    shown_evidence_weight : float, default=1.5
         Weight of each frame's log posterior in the decoder of the label
         shown at the moment (``"hsmm"`` and ``"hmm"``): the same model decoded
         a second time, to the newest frame, trusting each frame more because
         no later frame will confirm it before it is shown. It changes what
         :meth:`update` returns, never the final labels and segments.
-    duration_fraction : float, default=0.5
+    duration_fraction : float, default=1.0
         Fraction of the 10th percentile of each class's training durations
         that the ``"hsmm"`` decoder makes its minimum duration.
     min_segment_length : int, default=5
         Frames a new label must persist, ``"change"`` only.
-    head : {"neighbours", "map", "window"}, default="neighbours"
-        The evidence, see above: the first map's class distributions over
-        trailing windows, the votes of the nearest training-stream frames,
-        or a logistic regression on windows of map outputs.
+    head : {"map_votes", "neighbours", "map", "window"}, default="map_votes"
+        The evidence, see above: the class counts of the best-matching units
+        of a map of the training-stream frames, the votes of the nearest
+        training-stream frames, the first map's class distributions over trailing
+        windows, or a logistic regression on windows of map outputs.
     n_neighbors : int, default=10
         Voting training frames, ``head="neighbours"``.
+    first : {"som", "growing_grid"}, default="som"
+        The map of ``head="map_votes"``: a square
+        :class:`~sksom.maps.SOMTransformer` (batch training, ending close to
+        a vector quantiser) or a :class:`~sksom.maps.GrowingGridTransformer`
+        that grows to at most ``n_units`` units.
+    n_units : int or "auto", default="auto"
+        Units of that map; ``"auto"``: one for every three training frames
+        the head is fitted on.
+    n_best_units : int, default=1
+        Best-matching units whose class counts vote, ``head="map_votes"``.
     scales : tuple of int, default=None
         Trailing windows of the head, in frames, ``head="map"`` and
         ``"window"``. None: the head's own, ``(3, 9, 27, 81)`` for the map
@@ -249,7 +280,7 @@ class StreamRecognizer(BaseEstimator):
     ----------
     classes_ : ndarray
         The actions' labels.
-    head_ : FrameNeighbours or WindowEvidence
+    head_ : FrameNeighbours, MapVotes, MapEvidence or WindowEvidence
     pipeline_ : sklearn.pipeline.Pipeline
         The fitted pipeline of the front end.
     segments_ : list of Segment
@@ -283,12 +314,15 @@ class StreamRecognizer(BaseEstimator):
         *,
         decoder="hsmm",
         lag=15,
-        evidence_weight=0.3,
-        shown_evidence_weight=0.7,
-        duration_fraction=0.5,
+        evidence_weight=0.5,
+        shown_evidence_weight=1.5,
+        duration_fraction=1.0,
         min_segment_length=5,
-        head="neighbours",
+        head="map_votes",
         n_neighbors=10,
+        first="som",
+        n_units="auto",
+        n_best_units=1,
         scales=None,
         points=4,
         C=0.1,
@@ -308,6 +342,9 @@ class StreamRecognizer(BaseEstimator):
         self.min_segment_length = min_segment_length
         self.head = head
         self.n_neighbors = n_neighbors
+        self.first = first
+        self.n_units = n_units
+        self.n_best_units = n_best_units
         self.scales = scales
         self.points = points
         self.C = C
@@ -324,6 +361,11 @@ class StreamRecognizer(BaseEstimator):
         if self.head not in HEADS:
             raise ValueError(f"head must be one of {HEADS}, got {self.head!r}.")
         check_int("n_neighbors", self.n_neighbors, 1)
+        check_int("n_best_units", self.n_best_units, 1)
+        if self.first not in FIRST_MAPS:
+            raise ValueError(f"first must be one of {FIRST_MAPS}, got {self.first!r}.")
+        if self.n_units != "auto":
+            check_int('n_units ("auto" or an int)', self.n_units, 4)
         check_int("lag", self.lag, 0)
         check_int("min_segment_length", self.min_segment_length, 1)
         check_int("points", self.points, 1)
@@ -392,7 +434,7 @@ class StreamRecognizer(BaseEstimator):
         if self.head == "map":
             self.head_ = self._fitted_map_head(streams, codes)
         else:
-            self.head_ = self._fitted_head(streams, codes)
+            self.head_ = self._fitted_head(streams, codes, rng)
         self._fit_decoder(codes)
         return self.reset()
 
@@ -463,7 +505,7 @@ class StreamRecognizer(BaseEstimator):
             pipeline = make_action_pipeline(layout=self.layout, random_state=rng.randint(2**31 - 1))
             pipeline.fit(X, y)
         else:
-            kind = "moving_pose" if self.head == "neighbours" else "map"
+            kind = "map" if self.head == "window" else "moving_pose"
             front_end = make_stream_front_end(
                 kind, layout=self.layout, random_state=rng.randint(2**31 - 1)
             )
@@ -472,16 +514,29 @@ class StreamRecognizer(BaseEstimator):
             return pipeline, pipeline
         return pipeline, _up_to_first_map(pipeline)
 
-    def _fitted_head(self, streams, codes):
-        """The window or neighbours head, on every third frame of all training streams."""
-        if self.head == "neighbours":
+    def _fitted_head(self, streams, codes, rng):
+        """The map-votes, window or neighbours head, on every third frame of the training streams."""
+        outputs, stream_of, observed = self._front.frame_outputs([s.frames for s in streams])
+        rows = np.arange(0, len(outputs), _FRAME_STRIDE)
+        if self.head == "map_votes":
+            head = MapVotes(self._codebook(len(rows), rng), self.n_best_units, _UNIT_VOTES,
+                            _SEARCH_COMPONENTS)  # fmt: skip
+        elif self.head == "neighbours":
             head = FrameNeighbours(self.n_neighbors, _SEARCH_COMPONENTS)
         else:
             head = WindowEvidence(self._scales(), self.points, self.C)
-        outputs, stream_of, observed = self._front.frame_outputs([s.frames for s in streams])
-        rows = np.arange(0, len(outputs), _FRAME_STRIDE)
         features = head.features(outputs, np.searchsorted(stream_of, stream_of)[rows], rows)
         return head.fit(features, np.concatenate(codes)[observed][rows])
+
+    def _codebook(self, n_frames, rng):
+        """The unfitted map of the map-votes head for ``n_frames`` training frames."""
+        n_units = max(4, n_frames // _FRAMES_PER_UNIT) if self.n_units == "auto" else self.n_units
+        seed = rng.randint(2**31 - 1)
+        if self.first == "growing_grid":
+            return GrowingGridTransformer(max_units=n_units, random_state=seed)
+        side = max(2, round(np.sqrt(n_units)))
+        return SOMTransformer(side, side, algorithm="batch", n_epochs=10, init="pca",
+                              sigma_final=_CODEBOOK_SIGMA_FINAL, random_state=seed)  # fmt: skip
 
     def _fitted_map_head(self, streams, codes):
         """The map head: the classes' unit distributions, then its posterior, stream by stream.
@@ -781,6 +836,8 @@ class StreamRecognizer(BaseEstimator):
         return {name: value for name, value in state.items() if not name.startswith("_")}
 
     def __setstate__(self, state):
+        # A recognizer saved before the map-votes head's parameters existed has their defaults.
+        state = {"first": "som", "n_units": "auto", "n_best_units": 1, **state}
         super().__setstate__(state)
         if "head_" in state:
             self._front = CausalFrontEnd(self.front_end_, self.context, classifier=False)
