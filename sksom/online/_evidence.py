@@ -42,13 +42,14 @@ of the front end's per-frame features, e.g. the moving pose), with half a
 vote added to every class.
 """
 
+import numba
 import numpy as np
 from sklearn.base import clone
 from sklearn.decomposition import PCA
 from sklearn.linear_model import LogisticRegression
 from sklearn.preprocessing import StandardScaler
 
-from ..maps._kernels import squared_distances
+from ..maps._kernels import _squared_distances_to, squared_distances
 
 __all__ = ["FrameNeighbours", "MapEvidence", "MapVotes", "WindowEvidence", "window_features"]
 
@@ -59,6 +60,22 @@ _QUERY_BLOCK = 256
 # Best units a training frame's count is shared among (the map-votes head), by their
 # activity: a frame near a border between units labels both.
 _TRAIN_BEST = 3
+
+
+@numba.njit(cache=True, parallel=True)
+def _nearest_units(X, weights_t):
+    """Best-matching unit of every row of ``X`` (the lowest of equal distances).
+
+    The distances of a row are those of :func:`squared_distances`, and only
+    their minimum is kept: a stream's frame costs its distances and nothing
+    after them.
+    """
+    units = np.empty(X.shape[0], dtype=np.int64)
+    for i in numba.prange(X.shape[0]):
+        d2 = np.empty(weights_t.shape[1])
+        _squared_distances_to(X[i], weights_t, d2)
+        units[i] = np.argmin(d2)
+    return units
 
 
 def _sample_offsets(scales, points):
@@ -391,17 +408,20 @@ class MapVotes(_Head):
         self.map_.fit(projected)
         # sigma_a of the map's own activity exp(-s / sigma_a).
         self.activation_scale_ = self.map_._activation_scale()
-        self._prepare()
+        self._weights_t = np.ascontiguousarray(self.map_.weights_.T)
         codes = np.asarray(labels, dtype=np.int64)
         self.classes_ = np.unique(codes)
         units, shares = self._best_units(projected, _TRAIN_BEST)
         self.unit_counts_ = np.zeros((len(self._weights_t[0]), len(self.classes_)))
         np.add.at(self.unit_counts_, (units, codes[:, None]), shares)
+        self._prepare()
         return self
 
     def _prepare(self):
-        """The feature-major weights the distances read."""
+        """The feature-major weights the distances read, and every unit's evidence alone."""
         self._weights_t = np.ascontiguousarray(self.map_.weights_.T)
+        # With one best unit a frame's evidence is its unit's: a table, looked up per frame.
+        self._unit_log_votes = self._log_votes(self.unit_counts_) if self.n_best == 1 else None
 
     def __getstate__(self):
         """The fitted attributes only: the transposed weights are rebuilt on load."""
@@ -433,8 +453,13 @@ class MapVotes(_Head):
     def log_proba(self, features):
         """Log of the smoothed votes ``(m, n_classes)`` of every frame's best units."""
         projected = (np.asarray(features, dtype=np.float64) - self.mean_) @ self.projection_
+        if self._unit_log_votes is not None:
+            return self._unit_log_votes[_nearest_units(projected, self._weights_t)]
         units, shares = self._best_units(projected, self.n_best)
-        pooled = np.einsum("mk,mkc->mc", shares, self.unit_counts_[units])
+        return self._log_votes(np.einsum("mk,mkc->mc", shares, self.unit_counts_[units]))
+
+    def _log_votes(self, pooled):
+        """Log of the smoothed votes of pooled class counts ``(m, n_classes)``."""
         totals = pooled.sum(axis=1, keepdims=True)
         fractions = np.divide(pooled, totals, where=totals > 0, out=np.zeros(pooled.shape))
         n_classes = len(self.classes_)
