@@ -180,8 +180,10 @@ class DurationViterbi:
             evidence, self.first, self.last, self.log_stay, self.log_switch, self.log_start,
             self.state_class, self._delta, self._ring, self.n_frames, self.lag, shown, decided,
         )  # fmt: skip
+        # Frames before frame lag decide nothing: they lead the chunk.
+        undecided = min(n, max(0, self.lag - self.n_frames))
         self.n_frames += n
-        return shown, decided[decided >= 0]
+        return shown, decided[undecided:]
 
     def pending(self):
         """Classes of the frames not final yet (the last ``lag``), on the current best path."""

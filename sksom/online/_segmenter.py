@@ -9,6 +9,8 @@ __all__ = ["LabelSegmenter", "Segment"]
 
 def runs(codes):
     """Starts, lengths and codes of the runs of equal consecutive codes (``codes`` non-empty)."""
+    if len(codes) == 1:  # a stream's frame: one run, without the searches for changes
+        return np.zeros(1, dtype=np.int64), np.ones(1, dtype=np.int64), codes
     starts = np.concatenate([[0], np.flatnonzero(codes[1:] != codes[:-1]) + 1])
     return starts, np.diff(np.append(starts, len(codes))), codes[starts]
 
@@ -82,7 +84,8 @@ class LabelSegmenter:
         if n == 0:
             return shown
         starts, lengths, run_codes = runs(codes)
-        totals = np.add.reduceat(confidences, starts)
+        # Runs of one frame each (a frame at a time) total their own confidence.
+        totals = confidences if len(starts) == n else np.add.reduceat(confidences, starts)
         for begin, end, code, total in zip(starts, starts + lengths, run_codes, totals):
             self._extend_run(int(code), first_frame + begin, end - begin, float(total))
             if code == self.code:

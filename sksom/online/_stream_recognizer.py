@@ -803,14 +803,16 @@ class StreamRecognizer(BaseEstimator):
         repaired, observed = forward_fill_lost(
             frames, np.zeros(len(frames), dtype=int), self._held, self._front.layout
         )
-        log_posterior = np.full((len(frames), len(self._labels)), -np.inf)
-        log_posterior[:, self._background] = 0.0
-        if not observed.any():
-            return log_posterior
-        prepared = self._front.prepare(repaired[observed])
+        n_observed = int(np.count_nonzero(observed))
+        if n_observed < len(frames):
+            log_posterior = np.full((len(frames), len(self._labels)), -np.inf)
+            log_posterior[:, self._background] = 0.0
+            if not n_observed:
+                return log_posterior
+        prepared = self._front.prepare(repaired[observed] if n_observed < len(frames) else repaired)
         if self._history is not None:
             prepared = np.concatenate([self._history, prepared])
-        at = np.arange(len(prepared) - observed.sum(), len(prepared))
+        at = np.arange(len(prepared) - n_observed, len(prepared))
         outputs = self.head_.frame_values(
             self._front.map_outputs(prepared, self._front.window_starts(0, at), at)
         )
@@ -818,9 +820,12 @@ class StreamRecognizer(BaseEstimator):
             outputs = np.concatenate([self._outputs, outputs])
         # The kept outputs start at the stream's first one until lookback have arrived,
         # so windows reaching further back repeat that first frame, as in training.
-        rows = np.arange(len(outputs) - observed.sum(), len(outputs))
-        features = self.head_.features(outputs, np.zeros(len(rows), dtype=np.int64), rows)
-        log_posterior[observed] = self.head_.log_proba(features)
+        rows = np.arange(len(outputs) - n_observed, len(outputs))
+        features = self.head_.features(outputs, np.zeros(n_observed, dtype=np.int64), rows)
+        if n_observed == len(frames):  # every frame observed: the head's posterior is all
+            log_posterior = self.head_.log_proba(features)
+        else:
+            log_posterior[observed] = self.head_.log_proba(features)
         self._held = repaired[-1]
         self._history = prepared[max(0, len(prepared) - self.context + 1) :]
         self._outputs = outputs[max(0, len(outputs) - self.head_.lookback + 1) :]
