@@ -1,11 +1,13 @@
-"""The neighbours head: its float32-screened search finds the float64 nearest frames."""
+"""The neighbours head: its float32-screened search finds the float64 nearest frames; the
+map-votes head: its one-unit table gives what its pooled votes give."""
 
 import pickle
 
 import numpy as np
 import pytest
 
-from sksom.online._evidence import FrameNeighbours
+from sksom.maps import SOMTransformer
+from sksom.online._evidence import FrameNeighbours, MapVotes
 
 
 def _float64_nearest(head, queries, k):
@@ -75,3 +77,20 @@ def test_a_copied_head_rebuilds_its_float32_screening():
     copied = pickle.loads(pickle.dumps(head))
     queries = rng.normal(size=(20, 6))
     np.testing.assert_array_equal(copied.log_proba(queries), head.log_proba(queries))
+
+
+def test_the_map_votes_table_is_the_pooled_votes_of_the_best_unit():
+    """One best unit: the table lookup, row by row or at once, is the pooled votes bit for bit,
+    and survives a copy."""
+    rng = np.random.default_rng(3)
+    som = SOMTransformer(5, 5, algorithm="batch", n_epochs=5, init="pca", random_state=0)
+    head = MapVotes(som, 1, 10, 4).fit(rng.normal(size=(400, 6)), rng.integers(0, 3, 400))
+    queries = rng.normal(size=(50, 6))
+    projected = (queries - head.mean_) @ head.projection_
+    units, shares = head._best_units(projected, 1)
+    pooled = head._log_votes(np.einsum("mk,mkc->mc", shares, head.unit_counts_[units]))
+    np.testing.assert_array_equal(head.log_proba(queries), pooled)
+    one_by_one = np.concatenate([head.log_proba(q[None]) for q in queries])
+    np.testing.assert_array_equal(one_by_one, pooled)
+    copied = pickle.loads(pickle.dumps(head))
+    np.testing.assert_array_equal(copied.log_proba(queries), pooled)
