@@ -1,5 +1,6 @@
 """The moving pose descriptor: a smoothed pose with its velocity and acceleration."""
 
+import math
 from numbers import Integral, Real
 
 import numpy as np
@@ -74,7 +75,7 @@ def _flat(frames):
     Skeleton frames ``(J, C)`` are their joints' ``C`` values one after
     another; feature frames ``(F,)`` one group of ``F`` values.
     """
-    n_values = int(np.prod(frames.shape[1:], dtype=np.int64))
+    n_values = math.prod(frames.shape[1:])  # not np.prod: a stream's frame pays it five times
     n_coords = frames.shape[-1] if frames.ndim > 1 else 1
     return np.ascontiguousarray(frames).reshape(len(frames), n_values), n_coords
 

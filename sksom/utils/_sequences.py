@@ -117,7 +117,9 @@ class SequenceBatch:
 
     @property
     def lengths(self):
-        return np.diff(self.offsets)
+        # A subtraction, not np.diff: the online front end asks for it several times a frame.
+        offsets = np.asarray(self.offsets)
+        return offsets[1:] - offsets[:-1]
 
     @property
     def frame_shape(self):
