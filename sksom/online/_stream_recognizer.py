@@ -22,10 +22,11 @@ from ..preprocessing import (
 )
 from ..skeleton import get_layout
 from ..utils._deprecation import DEPRECATED, renamed_parameter
+from ..utils._sklearn_compat import Interval, StrOptions
 from ._decoder import DurationViterbi
 from ._evidence import FrameNeighbours, MapEvidence, MapVotes, WindowEvidence
 from ._frontend import CausalFrontEnd, forward_fill_lost, single_threaded
-from ._recognizer import check_int, checked_frame, checked_frames
+from ._recognizer import checked_frame, checked_frames
 from ._segmenter import LabelSegmenter, runs
 from ._streams import make_action_stream, reorder_actions
 from ._transitions import _LONGEST_GAP_S, _SHORTEST_GAP_S
@@ -355,35 +356,40 @@ class StreamRecognizer(BaseEstimator):
         self.layout = layout
         self.random_state = random_state
 
+    _parameter_constraints = {
+        "pipeline": [Pipeline, None],
+        "decoder": [StrOptions(set(DECODERS))],
+        "lag": [Interval(Integral, 0, None, closed="left")],
+        "evidence_weight": [Interval(Real, 0, None, closed="neither")],
+        "shown_evidence_weight": [Interval(Real, 0, None, closed="neither")],
+        "duration_fraction": [Interval(Real, 0, None, closed="left")],
+        "min_segment_length": [Interval(Integral, 1, None, closed="left")],
+        "head": [StrOptions(set(HEADS))],
+        "n_neighbors": [Interval(Integral, 1, None, closed="left")],
+        "first": [StrOptions(set(FIRST_MAPS))],
+        "n_units": [StrOptions({"auto"}), Interval(Integral, 4, None, closed="left")],
+        "n_best_units": [Interval(Integral, 1, None, closed="left")],
+        "scales": ["array-like", None],
+        "points": [Interval(Integral, 1, None, closed="left")],
+        "C": [Interval(Real, 0, None, closed="neither")],
+        "context": [Interval(Integral, 1, None, closed="left")],
+        "frame_rate": [Interval(Real, 0, None, closed="neither")],
+        "n_passes": [Interval(Integral, 1, None, closed="left")],
+        # Any label the actions do not use; fit checks that against y.
+        "unknown_label": "no_validation",
+        # A layout's name or a SkeletonLayout, resolved (and checked) by get_layout.
+        "layout": "no_validation",
+        "random_state": ["random_state"],
+    }
+
     def _check_params(self):
-        if self.decoder not in DECODERS:
-            raise ValueError(f"decoder must be one of {DECODERS}, got {self.decoder!r}.")
-        if self.head not in HEADS:
-            raise ValueError(f"head must be one of {HEADS}, got {self.head!r}.")
-        check_int("n_neighbors", self.n_neighbors, 1)
-        check_int("n_best_units", self.n_best_units, 1)
-        if self.first not in FIRST_MAPS:
-            raise ValueError(f"first must be one of {FIRST_MAPS}, got {self.first!r}.")
-        if self.n_units != "auto":
-            check_int('n_units ("auto" or an int)', self.n_units, 4)
-        check_int("lag", self.lag, 0)
-        check_int("min_segment_length", self.min_segment_length, 1)
-        check_int("points", self.points, 1)
-        check_int("context", self.context, 1)
-        check_int("n_passes", self.n_passes, 1)
+        """The parameters by sklearn's constraints, then the window lengths one by one."""
+        self._validate_params()
         scales = self._scales()
-        if not scales or any(
+        if not len(scales) or any(
             not isinstance(s, Integral) or isinstance(s, bool) or s < 1 for s in scales
         ):
             raise ValueError(f"scales must be window lengths >= 1 frame, got {self.scales!r}.")
-        for name in ("evidence_weight", "shown_evidence_weight", "C", "frame_rate"):
-            value = getattr(self, name)
-            if not isinstance(value, Real) or isinstance(value, bool) or not value > 0:
-                raise ValueError(f"{name} must be a number > 0, got {value!r}.")
-        if not isinstance(self.duration_fraction, Real) or not self.duration_fraction >= 0:
-            raise ValueError(
-                f"duration_fraction must be a number >= 0, got {self.duration_fraction!r}."
-            )
 
     # -- training ------------------------------------------------------------
 

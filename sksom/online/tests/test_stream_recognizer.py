@@ -210,18 +210,27 @@ def test_lost_tracking_holds_the_last_good_frame(by_decoder, stream):
 
 def test_fit_checks_its_inputs(front_end, data):
     X, y, *_ = data
-    with pytest.raises(ValueError, match="decoder must be one of"):
+    with pytest.raises(ValueError, match="'decoder' parameter of StreamRecognizer"):
         StreamRecognizer(front_end, decoder="crf").fit(X, y)
     with pytest.raises(ValueError, match="unknown_label"):
         StreamRecognizer(front_end).fit(X, np.where(y == y[0], -1, y))
     with pytest.raises(ValueError, match="scales"):
         StreamRecognizer(front_end, scales=(0, 5)).fit(X, y)
-    with pytest.raises(ValueError, match="head must be one of"):
+    with pytest.raises(ValueError, match="'head' parameter of StreamRecognizer"):
         StreamRecognizer(front_end, head="forest").fit(X, y)
-    with pytest.raises(ValueError, match="first must be one of"):
+    with pytest.raises(ValueError, match="'first' parameter"):
         StreamRecognizer(head="map_votes", first="kmeans").fit(X, y)
-    with pytest.raises(ValueError, match="n_units"):
+    with pytest.raises(ValueError, match="'n_units' parameter"):
         StreamRecognizer(head="map_votes", n_units=2).fit(X, y)
+    with pytest.raises(ValueError, match="'lag' parameter"):
+        StreamRecognizer(lag=-1).fit(X, y)
+
+
+def test_decoder_settings_are_checked_when_they_take_effect(by_decoder):
+    """set_params without refitting: reset applies the decoder's settings, and checks them."""
+    recognizer = by_decoder["hsmm"].fresh().set_params(evidence_weight=0.0)
+    with pytest.raises(ValueError, match="'evidence_weight' parameter"):
+        recognizer.reset()
 
 
 def test_settings_of_the_decoder_apply_without_refitting(by_decoder, stream):
