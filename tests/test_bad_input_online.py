@@ -82,6 +82,12 @@ def test_unfitted_stream_recognizer_update_many_is_not_fitted(two_actions):
         StreamRecognizer().update_many(X[0])
 
 
+def test_segment_of_something_else_than_a_recognizer_is_a_clear_error(two_actions):
+    X, _ = two_actions
+    with pytest.raises(TypeError, match="recognizer must be a recognizer of sksom.online"):
+        segment(object(), X[0])
+
+
 def test_segment_of_no_frames_is_a_clear_error(two_actions):
     X, y = two_actions
     recognizer = StreamRecognizer(n_passes=1, random_state=0).fit(X, y)

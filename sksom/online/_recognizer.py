@@ -291,6 +291,27 @@ class OnlineActionRecognizer:
         open_segment = self._segmenter.open_segment()
         return self.segments_ + ([open_segment] if open_segment is not None else [])
 
+    def final_labels(self, shown):
+        """Final label of every frame since the last reset, given the labels shown at them.
+
+        The change rule revises nothing it has shown: a frame's final label is
+        the one :meth:`update` showed at it.
+
+        Parameters
+        ----------
+        shown : ndarray of object, shape (n_frames_,)
+            What :meth:`update` (or :meth:`update_many`) returned at every frame.
+
+        Returns
+        -------
+        labels : ndarray of object, shape (n_frames_,)
+        """
+        return np.asarray(shown, dtype=object)
+
+    def fresh(self):
+        """A recognizer with the same settings and a new stream's state."""
+        return type(self)(**self.get_params())
+
     # -- consuming frames ----------------------------------------------------
 
     def update(self, frame):

@@ -2,13 +2,12 @@
 
 import numpy as np
 
-from ._recognizer import OnlineActionRecognizer, checked_frames
-from ._stream_recognizer import StreamRecognizer
-
 __all__ = ["segment"]
 
 # Frames per call of update_many: bounds memory; the state carries over.
 _CHUNK = 4096
+# What segment asks of a recognizer.
+_PROTOCOL = ("fresh", "update_many", "all_segments", "final_labels")
 
 
 def segment(recognizer, stream, *, return_shown=False):
@@ -26,7 +25,8 @@ def segment(recognizer, stream, *, return_shown=False):
     Parameters
     ----------
     recognizer : OnlineActionRecognizer or StreamRecognizer
-        Its pipeline and parameters (and fitted head) are used.
+        Its pipeline and parameters (and fitted head) are used, through its
+        ``fresh``, ``update_many``, ``all_segments`` and ``final_labels``.
     stream : array-like of shape (n_frames, n_joints, 3)
         Raw frames, all zeros where tracking was lost.
     return_shown : bool, default=False
@@ -57,30 +57,19 @@ def segment(recognizer, stream, *, return_shown=False):
     >>> labels.shape == stream.labels.shape
     True
     """
-    if isinstance(recognizer, StreamRecognizer):
-        fresh = recognizer.fresh()
-        fresh._frame_shape()  # NotFittedError for a recognizer that was never fitted
-    elif isinstance(recognizer, OnlineActionRecognizer):
-        fresh = OnlineActionRecognizer(**recognizer.get_params())
-    else:
+    if not all(hasattr(recognizer, name) for name in _PROTOCOL):
         raise TypeError(
-            f"recognizer must be an OnlineActionRecognizer or a StreamRecognizer, got "
+            f"recognizer must be a recognizer of sksom.online (a StreamRecognizer or an "
+            f"OnlineActionRecognizer: methods {', '.join(_PROTOCOL)}), got "
             f"{type(recognizer).__name__}."
         )
-    front = fresh._front
-    # A StreamRecognizer holds a missing joint (NaN) at its last seen position.
-    stream = checked_frames(stream, front.frame_shape, 0, "of the stream", min_frames=1,
-                            max_abs=front.max_coordinate,
-                            allow_missing=isinstance(fresh, StreamRecognizer))  # fmt: skip
-    chunks = [stream[start : start + _CHUNK] for start in range(0, len(stream), _CHUNK)]
-    pieces = [fresh.update_many(chunk) for chunk in chunks]
-    shown = np.concatenate(pieces) if pieces else np.empty(0, dtype=object)
-    segments = fresh.all_segments()
-    labels = shown
-    if isinstance(fresh, StreamRecognizer):
-        labels = np.full(len(stream), fresh.unknown_label, dtype=object)
-        for found in segments:
-            labels[found.start_frame : found.end_frame + 1] = found.label
+    fresh = recognizer.fresh()  # NotFittedError for a recognizer that was never fitted
+    # Each chunk is validated by update_many, its frames counted from the stream's start; an
+    # empty stream is one empty chunk, which it refuses by name, as it does what is no array.
+    n_frames = len(stream) if hasattr(stream, "__len__") else 0
+    chunks = [stream[start : start + _CHUNK] for start in range(0, max(n_frames, 1), _CHUNK)]
+    shown = np.concatenate([fresh.update_many(chunk) for chunk in chunks])
+    labels, segments = fresh.final_labels(shown), fresh.all_segments()
     if return_shown:
         return labels, segments, shown
     return labels, segments

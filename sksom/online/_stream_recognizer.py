@@ -742,6 +742,28 @@ class StreamRecognizer(BaseEstimator):
         open_segment = segmenter.open_segment()
         return list(segmenter.closed) + ([open_segment] if open_segment is not None else [])
 
+    def final_labels(self, shown):
+        """Final label of every frame since the last reset, given the labels shown at them.
+
+        A frame's label is final ``lag`` frames after it; those of the last
+        ``lag`` frames are the best path's at the last frame
+        (:meth:`all_segments`), ``unknown_label`` between segments.
+
+        Parameters
+        ----------
+        shown : ndarray of object, shape (n_frames_,)
+            What :meth:`update` (or :meth:`update_many`) returned at every
+            frame; only their number is used.
+
+        Returns
+        -------
+        labels : ndarray of object, shape (n_frames_,)
+        """
+        labels = np.full(len(shown), self.unknown_label, dtype=object)
+        for found in self.all_segments():
+            labels[found.start_frame : found.end_frame + 1] = found.label
+        return labels
+
     # -- consuming frames --------------------------------------------------------
 
     def update(self, frame):
