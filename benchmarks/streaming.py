@@ -109,6 +109,9 @@ from sksom.pipelines import make_action_pipeline
 TRAIN_SUBJECTS = (1, 3, 5, 7, 9)
 GRID = {"duration_fraction": (0.5, 1.0), "evidence_weight": (0.2, 0.3, 0.5)}
 SHOWN_WEIGHTS = (0.3, 0.5, 0.7, 1.0, 1.5)
+# Best units whose class counts vote (the map's activity as a soft assignment to them),
+# scored by leave-one-person-out on PRECOG's training persons with --select.
+N_BEST_UNITS = (1, 3, 5, 8)
 # The delay target of issue #12: 1 s at 15 fps.
 MAX_DELAY = 15.0
 # The window head's own choice by the same procedure (docs/online.md).
@@ -468,6 +471,41 @@ def precog_select(data, args, train):
     print_table(rows)
     best = max(rows, key=lambda name: rows[name]["F1@0.5"][0])
     print(f"best by mean F1@0.5: {best}\n")
+    precog_select_best_units(data, args, train)
+
+
+def precog_select_best_units(data, args, train):
+    """``n_best_units`` of the default, by leave-one-person-out inside the training persons.
+
+    Each setting is refitted on every fold (the other training persons' recordings); the
+    per-person differences of F1@0.5 from one best unit say whether a mean gain is that of
+    a few persons.
+    """
+    per_setting = {k: [] for k in N_BEST_UNITS}
+    for person in PRECOG_TRAIN_PERSONS:
+        inner = train[data.person[train] != person]
+        left_out = train[data.person[train] == person]
+        items = [(data.frames[i], data.labels[i], data.segments[i]) for i in left_out]
+        for k in N_BEST_UNITS:
+            fitted = StreamRecognizer(layout="kinect_v1", n_best_units=k,
+                                      random_state=args.seed).fit(
+                [data.frames[i] for i in inner], [data.labels[i] for i in inner]
+            )  # fmt: skip
+            per_setting[k].append(mean_scores(scored_recordings(fitted, items)))
+    print("n_best_units of the default, the same folds (each setting refitted on every fold):")
+    print_table({
+        f"n_best_units={k}": {
+            c: (np.mean([m[c][0] for m in means]), np.std([m[c][0] for m in means]))
+            for c in COLUMNS
+        }
+        for k, means in per_setting.items()
+    })  # fmt: skip
+    first = per_setting[N_BEST_UNITS[0]]
+    for k, means in per_setting.items():
+        gains = [m["F1@0.5"][0] - b["F1@0.5"][0] for m, b in zip(means, first)]
+        print(f"  n_best_units={k}: F1@0.5 minus n_best_units={N_BEST_UNITS[0]}'s, left-out "
+              f"persons {list(PRECOG_TRAIN_PERSONS)}: {np.round(gains, 3).tolist()}")  # fmt: skip
+    print()
 
 
 def precog_main(args):
