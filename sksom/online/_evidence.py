@@ -49,7 +49,7 @@ from sklearn.decomposition import PCA
 from sklearn.linear_model import LogisticRegression
 from sklearn.preprocessing import StandardScaler
 
-from ..maps._kernels import _squared_distances_to, squared_distances
+from ..maps._kernels import _squared_distances_to
 
 __all__ = ["FrameNeighbours", "MapEvidence", "MapVotes", "WindowEvidence", "window_features"]
 
@@ -63,19 +63,31 @@ _TRAIN_BEST = 3
 
 
 @numba.njit(cache=True, parallel=True)
-def _nearest_units(X, weights_t):
-    """Best-matching unit of every row of ``X`` (the lowest of equal distances).
+def _nearest_units(X, weights_t, k):
+    """The ``k`` best-matching units of every row of ``X`` and their squared distances.
 
-    The distances of a row are those of :func:`squared_distances`, and only
-    their minimum is kept: a stream's frame costs its distances and nothing
-    after them.
+    Ranked by distance, among equal distances the lower unit first. The
+    distances of a row are those of :func:`~sksom.maps._kernels.squared_distances`;
+    only the ``k`` best are kept, by insertion while scanning the units, so a
+    stream's frame costs its distances and little after them.
     """
-    units = np.empty(X.shape[0], dtype=np.int64)
+    units = np.empty((X.shape[0], k), dtype=np.int64)
+    best = np.empty((X.shape[0], k))
     for i in numba.prange(X.shape[0]):
         d2 = np.empty(weights_t.shape[1])
         _squared_distances_to(X[i], weights_t, d2)
-        units[i] = np.argmin(d2)
-    return units
+        n_kept = 0
+        for unit in range(len(d2)):
+            d = d2[unit]
+            if n_kept == k and d >= best[i, k - 1]:
+                continue  # no better than the k-th (a tie: the lower unit, seen first, stays)
+            j = min(n_kept, k - 1)
+            while j > 0 and best[i, j - 1] > d:
+                best[i, j], units[i, j] = best[i, j - 1], units[i, j - 1]
+                j -= 1
+            best[i, j], units[i, j] = d, unit
+            n_kept = min(n_kept + 1, k)
+    return units, best
 
 
 def _sample_offsets(scales, points):
@@ -435,18 +447,8 @@ class MapVotes(_Head):
     def _best_units(self, projected, k):
         """The ``k`` best units of every row ``(m, k)``, and their shares of its activity."""
         k = min(k, self._weights_t.shape[1])
-        d2 = np.empty((len(projected), self._weights_t.shape[1]))
-        squared_distances(np.ascontiguousarray(projected), self._weights_t, d2)
-        # The k nearest (a partition: sorting every unit costs more than the distances), then
-        # ranked by distance, among equal distances the lower unit first.
-        if k < d2.shape[1]:
-            units = np.argpartition(d2, k - 1, axis=1)[:, :k]
-        else:
-            units = np.tile(np.arange(k), (len(d2), 1))
-        nearest = np.take_along_axis(d2, units, axis=1)
-        order = np.lexsort((units, nearest), axis=1) if k > 1 else np.zeros_like(units)
-        units = np.take_along_axis(units, order, axis=1)
-        distances = np.sqrt(np.take_along_axis(nearest, order, axis=1))
+        units, d2 = _nearest_units(np.ascontiguousarray(projected), self._weights_t, k)
+        distances = np.sqrt(d2)
         activity = np.exp(-(distances - distances[:, :1]) / self.activation_scale_)
         return units, activity / activity.sum(axis=1, keepdims=True)
 
@@ -454,7 +456,8 @@ class MapVotes(_Head):
         """Log of the smoothed votes ``(m, n_classes)`` of every frame's best units."""
         projected = (np.asarray(features, dtype=np.float64) - self.mean_) @ self.projection_
         if self._unit_log_votes is not None:
-            return self._unit_log_votes[_nearest_units(projected, self._weights_t)]
+            units, _ = _nearest_units(np.ascontiguousarray(projected), self._weights_t, 1)
+            return self._unit_log_votes[units[:, 0]]
         units, shares = self._best_units(projected, self.n_best)
         return self._log_votes(np.einsum("mk,mkc->mc", shares, self.unit_counts_[units]))
 

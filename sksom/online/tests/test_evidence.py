@@ -94,3 +94,21 @@ def test_the_map_votes_table_is_the_pooled_votes_of_the_best_unit():
     np.testing.assert_array_equal(one_by_one, pooled)
     copied = pickle.loads(pickle.dumps(head))
     np.testing.assert_array_equal(copied.log_proba(queries), pooled)
+
+
+@pytest.mark.parametrize("k", [1, 3, 25])
+def test_the_best_units_are_those_of_the_sorted_distances(k):
+    """The kept best units are the k nearest, by distance, the lower unit first among equal
+    ones (a map with a repeated prototype has such ties), with their squared distances."""
+    rng = np.random.default_rng(4)
+    som = SOMTransformer(5, 5, algorithm="batch", n_epochs=5, init="pca", random_state=0)
+    head = MapVotes(som, k, 10, None).fit(rng.normal(size=(300, 4)), rng.integers(0, 3, 300))
+    head.map_.weights_[7] = head.map_.weights_[3]  # two units at one place
+    head._prepare()
+    queries = np.vstack([rng.normal(size=(40, 4)), head.map_.weights_[3] + 1e-3])
+    weights = head.map_.weights_
+    d2 = ((queries[:, None, :] - weights[None]) ** 2).sum(axis=2)
+    units, shares = head._best_units(queries, k)
+    np.testing.assert_array_equal(units, np.argsort(d2, axis=1, kind="stable")[:, :k])
+    assert units[-1, 0] == 3 and (k == 1 or units[-1, 1] == 7)
+    np.testing.assert_allclose(shares.sum(axis=1), 1.0)
