@@ -22,10 +22,11 @@ from ..preprocessing import (
 )
 from ..skeleton import get_layout
 from ..utils._deprecation import DEPRECATED, renamed_parameter
+from ..utils._sklearn_compat import Interval, StrOptions
 from ._decoder import DurationViterbi
 from ._evidence import FrameNeighbours, MapEvidence, MapVotes, WindowEvidence
 from ._frontend import CausalFrontEnd, forward_fill_lost, single_threaded
-from ._recognizer import check_int, checked_frame, checked_frames
+from ._recognizer import checked_frame, checked_frames
 from ._segmenter import LabelSegmenter, runs
 from ._streams import make_action_stream, reorder_actions
 from ._transitions import _LONGEST_GAP_S, _SHORTEST_GAP_S
@@ -355,35 +356,40 @@ class StreamRecognizer(BaseEstimator):
         self.layout = layout
         self.random_state = random_state
 
+    _parameter_constraints = {
+        "pipeline": [Pipeline, None],
+        "decoder": [StrOptions(set(DECODERS))],
+        "lag": [Interval(Integral, 0, None, closed="left")],
+        "evidence_weight": [Interval(Real, 0, None, closed="neither")],
+        "shown_evidence_weight": [Interval(Real, 0, None, closed="neither")],
+        "duration_fraction": [Interval(Real, 0, None, closed="left")],
+        "min_segment_length": [Interval(Integral, 1, None, closed="left")],
+        "head": [StrOptions(set(HEADS))],
+        "n_neighbors": [Interval(Integral, 1, None, closed="left")],
+        "first": [StrOptions(set(FIRST_MAPS))],
+        "n_units": [StrOptions({"auto"}), Interval(Integral, 4, None, closed="left")],
+        "n_best_units": [Interval(Integral, 1, None, closed="left")],
+        "scales": ["array-like", None],
+        "points": [Interval(Integral, 1, None, closed="left")],
+        "C": [Interval(Real, 0, None, closed="neither")],
+        "context": [Interval(Integral, 1, None, closed="left")],
+        "frame_rate": [Interval(Real, 0, None, closed="neither")],
+        "n_passes": [Interval(Integral, 1, None, closed="left")],
+        # Any label the actions do not use; fit checks that against y.
+        "unknown_label": "no_validation",
+        # A layout's name or a SkeletonLayout, resolved (and checked) by get_layout.
+        "layout": "no_validation",
+        "random_state": ["random_state"],
+    }
+
     def _check_params(self):
-        if self.decoder not in DECODERS:
-            raise ValueError(f"decoder must be one of {DECODERS}, got {self.decoder!r}.")
-        if self.head not in HEADS:
-            raise ValueError(f"head must be one of {HEADS}, got {self.head!r}.")
-        check_int("n_neighbors", self.n_neighbors, 1)
-        check_int("n_best_units", self.n_best_units, 1)
-        if self.first not in FIRST_MAPS:
-            raise ValueError(f"first must be one of {FIRST_MAPS}, got {self.first!r}.")
-        if self.n_units != "auto":
-            check_int('n_units ("auto" or an int)', self.n_units, 4)
-        check_int("lag", self.lag, 0)
-        check_int("min_segment_length", self.min_segment_length, 1)
-        check_int("points", self.points, 1)
-        check_int("context", self.context, 1)
-        check_int("n_passes", self.n_passes, 1)
+        """The parameters by sklearn's constraints, then the window lengths one by one."""
+        self._validate_params()
         scales = self._scales()
-        if not scales or any(
+        if not len(scales) or any(
             not isinstance(s, Integral) or isinstance(s, bool) or s < 1 for s in scales
         ):
             raise ValueError(f"scales must be window lengths >= 1 frame, got {self.scales!r}.")
-        for name in ("evidence_weight", "shown_evidence_weight", "C", "frame_rate"):
-            value = getattr(self, name)
-            if not isinstance(value, Real) or isinstance(value, bool) or not value > 0:
-                raise ValueError(f"{name} must be a number > 0, got {value!r}.")
-        if not isinstance(self.duration_fraction, Real) or not self.duration_fraction >= 0:
-            raise ValueError(
-                f"duration_fraction must be a number >= 0, got {self.duration_fraction!r}."
-            )
 
     # -- training ------------------------------------------------------------
 
@@ -736,6 +742,28 @@ class StreamRecognizer(BaseEstimator):
         open_segment = segmenter.open_segment()
         return list(segmenter.closed) + ([open_segment] if open_segment is not None else [])
 
+    def final_labels(self, shown):
+        """Final label of every frame since the last reset, given the labels shown at them.
+
+        A frame's label is final ``lag`` frames after it; those of the last
+        ``lag`` frames are the best path's at the last frame
+        (:meth:`all_segments`), ``unknown_label`` between segments.
+
+        Parameters
+        ----------
+        shown : ndarray of object, shape (n_frames_,)
+            What :meth:`update` (or :meth:`update_many`) returned at every
+            frame; only their number is used.
+
+        Returns
+        -------
+        labels : ndarray of object, shape (n_frames_,)
+        """
+        labels = np.full(len(shown), self.unknown_label, dtype=object)
+        for found in self.all_segments():
+            labels[found.start_frame : found.end_frame + 1] = found.label
+        return labels
+
     # -- consuming frames --------------------------------------------------------
 
     def update(self, frame):
@@ -803,14 +831,16 @@ class StreamRecognizer(BaseEstimator):
         repaired, observed = forward_fill_lost(
             frames, np.zeros(len(frames), dtype=int), self._held, self._front.layout
         )
-        log_posterior = np.full((len(frames), len(self._labels)), -np.inf)
-        log_posterior[:, self._background] = 0.0
-        if not observed.any():
-            return log_posterior
-        prepared = self._front.prepare(repaired[observed])
+        n_observed = int(np.count_nonzero(observed))
+        if n_observed < len(frames):
+            log_posterior = np.full((len(frames), len(self._labels)), -np.inf)
+            log_posterior[:, self._background] = 0.0
+            if not n_observed:
+                return log_posterior
+        prepared = self._front.prepare(repaired[observed] if n_observed < len(frames) else repaired)
         if self._history is not None:
             prepared = np.concatenate([self._history, prepared])
-        at = np.arange(len(prepared) - observed.sum(), len(prepared))
+        at = np.arange(len(prepared) - n_observed, len(prepared))
         outputs = self.head_.frame_values(
             self._front.map_outputs(prepared, self._front.window_starts(0, at), at)
         )
@@ -818,9 +848,12 @@ class StreamRecognizer(BaseEstimator):
             outputs = np.concatenate([self._outputs, outputs])
         # The kept outputs start at the stream's first one until lookback have arrived,
         # so windows reaching further back repeat that first frame, as in training.
-        rows = np.arange(len(outputs) - observed.sum(), len(outputs))
-        features = self.head_.features(outputs, np.zeros(len(rows), dtype=np.int64), rows)
-        log_posterior[observed] = self.head_.log_proba(features)
+        rows = np.arange(len(outputs) - n_observed, len(outputs))
+        features = self.head_.features(outputs, np.zeros(n_observed, dtype=np.int64), rows)
+        if n_observed == len(frames):  # every frame observed: the head's posterior is all
+            log_posterior = self.head_.log_proba(features)
+        else:
+            log_posterior[observed] = self.head_.log_proba(features)
         self._held = repaired[-1]
         self._history = prepared[max(0, len(prepared) - self.context + 1) :]
         self._outputs = outputs[max(0, len(outputs) - self.head_.lookback + 1) :]
