@@ -158,15 +158,6 @@ def _private_sklearn_imports(path):
     return found
 
 
-# Private scikit-learn imports in the packages reworked on other branches this session;
-# each goes through sksom.utils._sklearn_compat once its package is free (issue #25).
-KNOWN_PRIVATE_SKLEARN = {
-    "objects/_hybrid.py", "preprocessing/_clean.py", "preprocessing/_common.py",
-    "preprocessing/_dynamics.py", "preprocessing/_ego.py", "preprocessing/_framewise.py",
-    "preprocessing/_joints.py", "preprocessing/_moving_pose.py", "preprocessing/_relative.py",
-}  # fmt: skip
-
-
 def test_private_scikit_learn_api_only_through_the_compatibility_module():
     compat = PACKAGE / "utils" / "_sklearn_compat.py"
     found = {
@@ -174,7 +165,7 @@ def test_private_scikit_learn_api_only_through_the_compatibility_module():
         for path in _package_files()
         if path != compat and _private_sklearn_imports(path)
     }
-    assert found == KNOWN_PRIVATE_SKLEARN
+    assert not found, sorted(found)
 
 
 def test_the_private_import_checks_see_relative_and_absolute_imports(tmp_path, monkeypatch):

@@ -3,13 +3,12 @@
 from numbers import Integral, Real
 
 import numpy as np
-from sklearn.base import BaseEstimator, ClassifierMixin, _fit_context, clone
+from sklearn.base import BaseEstimator, ClassifierMixin, clone
 from sklearn.dummy import DummyClassifier
 from sklearn.linear_model import LogisticRegression
 from sklearn.pipeline import make_pipeline
 from sklearn.preprocessing import StandardScaler
 from sklearn.utils import check_random_state
-from sklearn.utils._param_validation import HasMethods, Hidden, Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted
 
 from ..features import TemporalPyramid
@@ -18,6 +17,7 @@ from ..skeleton import SkeletonLayout, get_layout
 from ..utils import SequenceBatch
 from ..utils._deprecation import DEPRECATED, renamed_parameter
 from ..utils._search_space import Float, Int
+from ..utils._sklearn_compat import HasMethods, Hidden, Interval, StrOptions, _fit_context
 from ._relations import DISPLACEMENT, DISTANCE, candidate_relations
 from ._scenes import check_scenes
 from ._stream import ActorObjectStream

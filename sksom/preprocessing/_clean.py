@@ -1,11 +1,11 @@
 """Repair of frames where the sensor lost track of the body, and of single missing joints."""
 
 import numpy as np
-from sklearn.utils._param_validation import StrOptions
 
 from ..base import BaseSequenceTransformer, SkeletonMixin, last_frames
 from ..utils import lost_frame_mask, lost_skeleton_frame_mask, offsets_from_lengths
 from ..utils._sequences import _one_sequence_hint
+from ..utils._sklearn_compat import StrOptions
 from ._common import LAYOUT_CONSTRAINT, SameFeatureNamesMixin, nearest_good_frame
 
 __all__ = ["LostTrackingInterpolator"]

@@ -1,9 +1,10 @@
 """Helpers shared by the preprocessing transformers."""
 
 import numpy as np
-from sklearn.utils.validation import _check_feature_names_in, check_is_fitted
+from sklearn.utils.validation import check_is_fitted
 
 from ..skeleton import SkeletonLayout
+from ..utils._sklearn_compat import _check_feature_names_in
 
 LAYOUT_CONSTRAINT = [str, SkeletonLayout]
 

@@ -4,11 +4,11 @@ from numbers import Integral, Real
 
 import numpy as np
 from scipy.signal import savgol_filter
-from sklearn.utils._param_validation import Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted
 
 from ..base import BaseSequenceTransformer, SkeletonMixin
 from ..utils._search_space import Categorical
+from ..utils._sklearn_compat import Interval, StrOptions
 from ._common import LAYOUT_CONSTRAINT, frame_feature_names
 
 __all__ = ["DynamicsAugmenter", "sequence_derivative"]

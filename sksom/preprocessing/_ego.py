@@ -3,10 +3,10 @@
 from functools import partial
 
 import numpy as np
-from sklearn.utils._param_validation import StrOptions
 
 from ..base import BaseSequenceTransformer, SkeletonMixin
 from ..utils._search_space import Categorical
+from ..utils._sklearn_compat import StrOptions
 from ._common import (
     LAYOUT_CONSTRAINT,
     SameFeatureNamesMixin,

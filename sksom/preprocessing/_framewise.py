@@ -7,11 +7,11 @@ import numpy as np
 from sklearn.base import clone
 from sklearn.decomposition import PCA
 from sklearn.utils import get_tags
-from sklearn.utils._available_if import available_if
-from sklearn.utils._param_validation import HasMethods
+from sklearn.utils.metaestimators import available_if
 from sklearn.utils.validation import check_is_fitted
 
 from ..base import BaseSequenceTransformer, PerFrameMixin, last_frames
+from ..utils._sklearn_compat import HasMethods
 from ._common import frame_feature_names
 
 __all__ = ["FrameWise"]

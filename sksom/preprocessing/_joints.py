@@ -3,10 +3,10 @@
 from numbers import Integral
 
 import numpy as np
-from sklearn.utils._param_validation import Interval
 from sklearn.utils.validation import check_is_fitted
 
 from ..base import BaseSequenceTransformer, PerFrameMixin, SkeletonMixin
+from ..utils._sklearn_compat import Interval
 from ._common import LAYOUT_CONSTRAINT, frame_feature_names
 
 __all__ = ["JointSelector", "motion_energy"]

@@ -1,10 +1,10 @@
 """Relative joint positions: every joint seen from every other joint."""
 
 import numpy as np
-from sklearn.utils._param_validation import StrOptions
 from sklearn.utils.validation import check_is_fitted
 
 from ..base import BaseSequenceTransformer, PerFrameMixin, SkeletonMixin
+from ..utils._sklearn_compat import StrOptions
 from ._common import LAYOUT_CONSTRAINT, frame_feature_names, row_norms
 
 __all__ = ["RelativeJointPositions", "joint_pairs"]
