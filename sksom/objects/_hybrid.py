@@ -15,9 +15,8 @@ from ..features import TemporalPyramid
 from ..maps import SOMTransformer
 from ..skeleton import SkeletonLayout, get_layout
 from ..utils import SequenceBatch
-from ..utils._deprecation import DEPRECATED, renamed_parameter
 from ..utils._search_space import Float, Int
-from ..utils._sklearn_compat import HasMethods, Hidden, Interval, StrOptions, _fit_context
+from ..utils._sklearn_compat import HasMethods, Interval, _fit_context
 from ._relations import DISPLACEMENT, DISTANCE, candidate_relations
 from ._scenes import check_scenes
 from ._stream import ActorObjectStream
@@ -32,12 +31,6 @@ _PROBABILITY_FLOOR = 1e-6
 # and the pyramid of its relations (pure functions of the frames: never fitted).
 _ACTIVITY_MEANS = TemporalPyramid(levels=2, velocity=False)
 _RELATION_PYRAMID = TemporalPyramid(levels=2)
-# Parameters renamed in 0.1 (docs/index.md, "Names"): old name, new name.
-_RENAMED = (
-    ("object_rows", "object_n_rows"),
-    ("object_columns", "object_n_columns"),
-    ("object_epochs", "object_n_epochs"),
-)
 
 
 def _check_targets(y, objects):
@@ -161,9 +154,6 @@ class ActorObjectClassifier(ClassifierMixin, BaseEstimator):
     random_state : int, RandomState instance or None, default=None
         Seeds the actor path (when built by default), the map and the
         regressions.
-    object_rows, object_columns, object_epochs : int
-        Deprecated: use ``object_n_rows``, ``object_n_columns`` and
-        ``object_n_epochs``; removed in 0.2.
 
     Attributes
     ----------
@@ -215,10 +205,6 @@ class ActorObjectClassifier(ClassifierMixin, BaseEstimator):
         "object_weight": [Interval(Real, 0, None, closed="left")],
         "C": [Interval(Real, 0, None, closed="neither")],
         "random_state": ["random_state"],
-        **{
-            old: [Interval(Integral, 1, None, closed="left"), Hidden(StrOptions({DEPRECATED}))]
-            for old, _ in _RENAMED
-        },
     }
 
     def __init__(
@@ -233,9 +219,6 @@ class ActorObjectClassifier(ClassifierMixin, BaseEstimator):
         object_weight=1.0,
         C=1.0,
         random_state=None,
-        object_rows=DEPRECATED,
-        object_columns=DEPRECATED,
-        object_epochs=DEPRECATED,
     ):
         self.actor = actor
         self.layout = layout
@@ -246,9 +229,6 @@ class ActorObjectClassifier(ClassifierMixin, BaseEstimator):
         self.object_weight = object_weight
         self.C = C
         self.random_state = random_state
-        self.object_rows = object_rows
-        self.object_columns = object_columns
-        self.object_epochs = object_epochs
 
     def _search_space(self):
         return {
@@ -324,16 +304,12 @@ class ActorObjectClassifier(ClassifierMixin, BaseEstimator):
 
     def _fit_descriptors(self, candidates, seed):
         self.relation_scaler_ = StandardScaler().fit(candidates.relations.frames)
-        n_rows, n_columns, n_epochs = (
-            renamed_parameter(type(self).__name__, old, getattr(self, old), new, getattr(self, new))
-            for old, new in _RENAMED
-        )
         self.object_map_ = SOMTransformer(
-            n_rows,
-            n_columns,
+            self.object_n_rows,
+            self.object_n_columns,
             algorithm="batch",
             init="pca",
-            n_epochs=n_epochs,
+            n_epochs=self.object_n_epochs,
             output="activation",
             random_state=seed,
         ).fit(self.relation_scaler_.transform(candidates.relations.frames))
