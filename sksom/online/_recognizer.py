@@ -299,12 +299,12 @@ class OnlineActionRecognizer:
 
         Parameters
         ----------
-        shown : ndarray of object, shape (n_frames_,)
+        shown : ndarray of object, shape (n_frames,)
             What :meth:`update` (or :meth:`update_many`) returned at every frame.
 
         Returns
         -------
-        labels : ndarray of object, shape (n_frames_,)
+        labels : ndarray of object, shape (n_frames,)
         """
         return np.asarray(shown, dtype=object)
 

@@ -751,13 +751,13 @@ class StreamRecognizer(BaseEstimator):
 
         Parameters
         ----------
-        shown : ndarray of object, shape (n_frames_,)
+        shown : ndarray of object, shape (n_frames,)
             What :meth:`update` (or :meth:`update_many`) returned at every
             frame; only their number is used.
 
         Returns
         -------
-        labels : ndarray of object, shape (n_frames_,)
+        labels : ndarray of object, shape (n_frames,)
         """
         labels = np.full(len(shown), self.unknown_label, dtype=object)
         for found in self.all_segments():
