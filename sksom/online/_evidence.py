@@ -283,13 +283,7 @@ class FrameNeighbours(_Head):
     def fit(self, features, labels):
         """Keep the training frames and their classes (codes ``0 .. n_classes - 1``)."""
         features = np.asarray(features, dtype=np.float64)
-        self.mean_ = features.mean(axis=0)
-        if self.n_components is None or self.n_components >= features.shape[1]:
-            self.projection_ = np.eye(features.shape[1])
-        else:
-            # The covariance solver is deterministic: a fit does not depend on a seed.
-            pca = PCA(self.n_components, svd_solver="covariance_eigh")
-            self.projection_ = pca.fit(features).components_.T
+        self.mean_, self.projection_ = _principal_projection(features, self.n_components)
         self.reference_ = (features - self.mean_) @ self.projection_
         self.norms_ = np.einsum("ij,ij->i", self.reference_, self.reference_)
         self.codes_ = np.asarray(labels, dtype=np.int64)
