@@ -146,6 +146,16 @@ class _Head:
         return outputs
 
 
+class _FrameHead(_Head):
+    """A head whose evidence of a frame reads that frame's outputs alone."""
+
+    lookback = 1
+
+    @staticmethod
+    def features(outputs, first_row, rows):
+        return outputs[rows]
+
+
 class _LinearSoftmax(_Head):
     """A multinomial logistic regression on features of trailing windows of ``scales`` frames.
 
@@ -248,7 +258,7 @@ class WindowEvidence(_LinearSoftmax):
         return window_features(outputs, first_row, rows, self.scales, self.points)
 
 
-class FrameNeighbours(_Head):
+class FrameNeighbours(_FrameHead):
     """Class evidence of a frame: the classes of its nearest training-stream frames.
 
     The frames are projected on their first ``n_components`` principal
@@ -270,15 +280,9 @@ class FrameNeighbours(_Head):
         Principal components the search runs in; None: all features.
     """
 
-    lookback = 1
-
     def __init__(self, n_neighbors, n_components):
         self.n_neighbors = int(n_neighbors)
         self.n_components = n_components
-
-    @staticmethod
-    def features(outputs, first_row, rows):
-        return outputs[rows]
 
     def fit(self, features, labels):
         """Keep the training frames and their classes (codes ``0 .. n_classes - 1``)."""
@@ -365,7 +369,7 @@ def _principal_projection(features, n_components):
     return mean, pca.fit(features).components_.T
 
 
-class MapVotes(_Head):
+class MapVotes(_FrameHead):
     """Class evidence of a frame: the labels of its best-matching units on a map of postures.
 
     The map (a :class:`~sksom.maps.SOMTransformer` or
@@ -393,17 +397,11 @@ class MapVotes(_Head):
         Principal components the map is trained on; None: all features.
     """
 
-    lookback = 1
-
     def __init__(self, map, n_best, n_votes, n_components):
         self.map = map
         self.n_best = int(n_best)
         self.n_votes = float(n_votes)
         self.n_components = n_components
-
-    @staticmethod
-    def features(outputs, first_row, rows):
-        return outputs[rows]
 
     def fit(self, features, labels):
         """Train the map on the frames, then count their classes (codes ``0 .. n_classes - 1``)."""
