@@ -5,6 +5,7 @@ from scipy.stats import special_ortho_group
 from sksom.features import CovarianceDescriptor
 from sksom.features._covariance import _frame_bounds, _windows
 from sksom.utils import pad_sequences
+from sksom.utils._testing import gamma
 
 
 def _random_sequences(rng, n=5, n_features=4):
@@ -36,15 +37,19 @@ def test_translation_changes_nothing_and_a_rotation_turns_the_matrices():
     rotation = special_ortho_group.rvs(3, random_state=3)
     cov = CovarianceDescriptor(levels=2).fit([x])
     base, moved, turned = cov.transform([x, x + [5.0, -2.0, 1.0], x @ rotation.T])
-    # Shifting every frame leaves each window's covariance unchanged (to rounding).
-    np.testing.assert_allclose(moved, base, atol=1e-12 * 30 * 25)
+    # Shifting every frame leaves each window's covariance unchanged, to the rounding of
+    # sums of 30 products of centred coordinates (the shifted ones below 8 in size).
+    bound = 4 * gamma(len(x), np.float64) * (np.abs(x).max() + 5.0) ** 2
+    np.testing.assert_allclose(moved, base, rtol=0, atol=bound)
     # A rotation R maps every covariance C to R C R^T: same trace, same eigenvalues.
     upper = np.triu_indices(3)
     for w in range(3):
         full = np.zeros((2, 3, 3))
         full[:, upper[0], upper[1]] = np.stack([base, turned])[:, w * 6 : (w + 1) * 6]
         full = full + np.triu(full, 1).transpose(0, 2, 1)
-        np.testing.assert_allclose(*np.linalg.eigvalsh(full), atol=1e-10)
+        # Rotating and decomposing are backward stable: a few ulps of the largest entry.
+        eig_bound = 20 * gamma(3 * 3, np.float64) * np.abs(full).max()
+        np.testing.assert_allclose(*np.linalg.eigvalsh(full), rtol=0, atol=eig_bound)
 
 
 def test_windows_say_when_features_move_together():
