@@ -33,6 +33,14 @@ observed. A single missing joint (NaN) holds its own last seen position, or,
 when the cleaning step fills bones (``relative_to="parent"``), its last seen
 offset from its parent, moving with it; one not seen yet in the stream is
 left to the pipeline's cleaning step, which puts it on its parent joint.
+Once the joint reappears, the steps that look back (velocities,
+accelerations) would see the held joint jump to where it is now: given
+which joints were held (``missing``), every window whose last frames hold a
+gap that has closed by its last frame re-fills that gap linearly from the
+frames around it within the context window, as the cleaning step fills a
+gap offline (bones, or positions), before those steps see it. A gap still
+open at a window's last frame stays held: no output depends on a later
+frame.
 """
 
 from contextlib import contextmanager
@@ -48,6 +56,7 @@ from ..base import (
     last_frames,
     window_rows,
 )
+from ..preprocessing import LostTrackingInterpolator
 from ..utils import (
     MAX_FEATURE_MAGNITUDE,
     SequenceBatch,
@@ -55,7 +64,14 @@ from ..utils import (
     offsets_from_lengths,
 )
 
-__all__ = ["CausalFrontEnd", "forward_fill_lost", "key_mask", "lost_frames", "single_threaded"]
+__all__ = [
+    "CausalFrontEnd",
+    "forward_fill_lost",
+    "held_joints",
+    "key_mask",
+    "lost_frames",
+    "single_threaded",
+]
 
 # Frames per block of context windows: bounds the memory of vectorised runs.
 _FRAMES_PER_BLOCK = 60_000
@@ -129,6 +145,19 @@ def forward_fill_lost(frames, starts, previous_good=None, layout=None):
     if frames.ndim == 3:
         _hold_missing_joints(repaired, starts, previous_good, layout)
     return repaired, observed
+
+
+def held_joints(frames):
+    """Mask ``(n, J)`` of the joints :func:`forward_fill_lost` holds (NaN) in skeleton frames;
+    None for other frames (nothing to re-fill)."""
+    return np.isnan(frames).any(axis=2) if frames.ndim == 3 else None
+
+
+def _next_seen(missing):
+    """Index of the first frame at or after each frame where each joint is seen (``n``: none)."""
+    n = len(missing)
+    seen_at = np.where(missing, n, np.arange(n)[:, None])
+    return np.minimum.accumulate(seen_at[::-1], axis=0)[::-1]
 
 
 def _hold_missing_joints(frames, starts, previous_good, layout):
@@ -221,8 +250,13 @@ class CausalFrontEnd:
         self.max_coordinate = _coordinate_limit([step for _, step in steps])
         # Missing joints are held as the cleaning step fills them: bones or positions.
         bones = getattr(entry, "relative_to", None) == "parent"
-        self.layout = getattr(entry, "layout_in_", None) if bones else None
+        self._entry_layout = getattr(entry, "layout_in_", None)
+        self.layout = self._entry_layout if bones else None
         self.context = context
+        # Closed gaps of held joints are re-filled as the cleaning step fills them offline.
+        self._refill = LostTrackingInterpolator(
+            relative_to="parent" if bones else None, layout=self.layout
+        )
 
     def _split(self, steps, context):
         """The leading steps that run once per frame, and the output frames each later one gives."""
@@ -246,12 +280,13 @@ class CausalFrontEnd:
         Their output is what :meth:`map_outputs` takes (and what a stream keeps
         of its past frames): it does not depend on the context window.
         """
-        batch = SequenceBatch(frames, np.array([0, len(frames)]))
+        # The layout travels with the frames, as offline: a joint not seen yet sits on its parent.
+        batch = SequenceBatch(frames, np.array([0, len(frames)]), layout=self._entry_layout)
         for step in self._prefix:
             batch = step.transform_last(batch, len(frames))
         return batch.frames
 
-    def map_outputs(self, prepared, window_starts, positions):
+    def map_outputs(self, prepared, window_starts, positions, missing=None):
         """Map output of the frames at ``positions``, each from its context window.
 
         Parameters
@@ -261,6 +296,11 @@ class CausalFrontEnd:
         window_starts, positions : ndarray of int, shape (m,)
             The window of frame ``positions[j]`` is
             ``prepared[window_starts[j] : positions[j] + 1]``.
+        missing : ndarray of bool, shape (n, n_joints), default=None
+            Joints held in ``prepared`` (:func:`held_joints` of the frames
+            before repair). A held joint seen again by a window's last frame
+            is re-filled in that window from the frames around its gap.
+            None: the held values stand.
 
         Returns
         -------
@@ -270,19 +310,54 @@ class CausalFrontEnd:
             return np.empty((0, 0))
         per_block = max(1, _FRAMES_PER_BLOCK // self.context)
         blocks = [slice(b, b + per_block) for b in range(0, len(positions), per_block)]
-        return np.concatenate(
-            [self._last_frames(prepared, window_starts[b], positions[b]) for b in blocks]
-        )
+        # Re-filling works on skeleton frames: the leading steps must have kept the joints.
+        if missing is not None and (prepared.ndim != 3 or prepared.shape[1] != missing.shape[1]):
+            missing = None
+        next_seen = None if missing is None or not missing.any() else _next_seen(missing)
+        return np.concatenate([
+            self._last_frames(prepared, window_starts[b], positions[b], missing, next_seen)
+            for b in blocks
+        ])  # fmt: skip
 
-    def _last_frames(self, prepared, window_starts, positions):
+    def _last_frames(self, prepared, window_starts, positions, missing=None, next_seen=None):
         """Output of the last frame of every window, from its last ``lookback`` frames."""
         starts = np.maximum(window_starts, positions - self.lookback + 1)
         lengths = positions - starts + 1
         offsets = offsets_from_lengths(lengths)
-        batch = SequenceBatch(prepared[window_rows(starts, lengths)], offsets)
+        frames = prepared[window_rows(starts, lengths)]
+        if next_seen is not None:
+            self._refill_closed_gaps(frames, prepared, missing, next_seen, window_starts, starts,
+                                     positions)  # fmt: skip
+        batch = SequenceBatch(frames, offsets)
         for step, n_frames in zip(self._on_windows, self._frames_out):
             batch = step.transform_last(batch, n_frames)
         return last_frames(batch, 1).flat_frames
+
+    def _refill_closed_gaps(self, frames, prepared, missing, next_seen, window_starts, starts,
+                            positions):  # fmt: skip
+        """In place: the windows' last frames (``frames``, from ``starts``) with every held joint
+        whose gap closed by the window's last frame re-filled within its whole context window."""
+        lengths = positions - starts + 1
+        rows = window_rows(starts, lengths)
+        end = np.repeat(positions, lengths)[:, None]
+        closed = missing[rows] & (next_seen[rows] <= end)
+        redo = np.flatnonzero(
+            np.add.reduceat(closed.any(axis=1), offsets_from_lengths(lengths)[:-1])
+        )
+        if not redo.size:
+            return
+        full_lengths = positions[redo] - window_starts[redo] + 1
+        full_rows = window_rows(window_starts[redo], full_lengths)
+        full = prepared[full_rows].copy()
+        gaps = missing[full_rows] & (
+            next_seen[full_rows] <= np.repeat(positions[redo], full_lengths)[:, None]
+        )
+        full[gaps] = np.nan
+        batch = SequenceBatch(full, offsets_from_lengths(full_lengths), layout=self.layout)
+        filled = self._refill._transform(batch).frames
+        # The last frames of each re-filled window go back where its frames were.
+        tail = window_rows(offsets_from_lengths(full_lengths)[1:] - lengths[redo], lengths[redo])
+        frames[window_rows(offsets_from_lengths(lengths)[redo], lengths[redo])] = filled[tail]
 
     def window_starts(self, first_observed, positions):
         """First frame of the context window ending at each position."""
@@ -320,18 +395,19 @@ class CausalFrontEnd:
         lengths = np.array([len(s) for s in sequences])
         offsets = offsets_from_lengths(lengths)
         stream = np.repeat(np.arange(len(sequences)), lengths)
-        repaired, observed = forward_fill_lost(
-            np.concatenate(sequences), offsets[stream], layout=self.layout
-        )
+        frames = np.concatenate(sequences)
+        repaired, observed = forward_fill_lost(frames, offsets[stream], layout=self.layout)
         # Unobserved frames only ever lead a stream: the observed ones of a stream
         # stay consecutive.
         stream = stream[observed]
         prepared = self.prepare(repaired[observed])
         positions = np.arange(len(prepared))
         first_observed = np.searchsorted(stream, stream)
+        missing = held_joints(frames)
         outputs = self.map_outputs(
-            prepared, self.window_starts(first_observed, positions), positions
-        )
+            prepared, self.window_starts(first_observed, positions), positions,
+            None if missing is None else missing[observed],
+        )  # fmt: skip
         return outputs, stream, observed
 
     def trajectories(self, sequences):

@@ -25,7 +25,7 @@ from ..utils._deprecation import DEPRECATED, renamed_parameter
 from ..utils._sklearn_compat import Interval, StrOptions
 from ._decoder import DurationViterbi
 from ._evidence import FrameNeighbours, MapEvidence, MapVotes, WindowEvidence
-from ._frontend import CausalFrontEnd, forward_fill_lost, single_threaded
+from ._frontend import CausalFrontEnd, forward_fill_lost, held_joints, single_threaded
 from ._recognizer import checked_frame, checked_frames
 from ._segmenter import LabelSegmenter, runs
 from ._streams import make_action_stream, reorder_actions
@@ -625,7 +625,7 @@ class StreamRecognizer(BaseEstimator):
         if not any(np.isnan(s).any() for s in X):
             return X
         layout = self.layout if self.pipeline is None else None
-        return list(LostTrackingInterpolator(method="hold", layout=layout).fit_transform(X))
+        return list(LostTrackingInterpolator(method="linear", layout=layout).fit_transform(X))
 
     # -- consuming frames --------------------------------------------------------
 
@@ -838,11 +838,15 @@ class StreamRecognizer(BaseEstimator):
             if not n_observed:
                 return log_posterior
         prepared = self._front.prepare(repaired[observed] if n_observed < len(frames) else repaired)
+        missing = held_joints(frames)
+        if missing is not None and n_observed < len(frames):
+            missing = missing[observed]
         if self._history is not None:
             prepared = np.concatenate([self._history, prepared])
+            missing = None if missing is None else np.concatenate([self._held_history, missing])
         at = np.arange(len(prepared) - n_observed, len(prepared))
         outputs = self.head_.frame_values(
-            self._front.map_outputs(prepared, self._front.window_starts(0, at), at)
+            self._front.map_outputs(prepared, self._front.window_starts(0, at), at, missing)
         )
         if self._outputs is not None:
             outputs = np.concatenate([self._outputs, outputs])
@@ -856,6 +860,9 @@ class StreamRecognizer(BaseEstimator):
             log_posterior[observed] = self.head_.log_proba(features)
         self._held = repaired[-1]
         self._history = prepared[max(0, len(prepared) - self.context + 1) :]
+        self._held_history = (
+            None if missing is None else missing[len(missing) - len(self._history) :]
+        )
         self._outputs = outputs[max(0, len(outputs) - self.head_.lookback + 1) :]
         return log_posterior
 

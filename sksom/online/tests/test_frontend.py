@@ -6,8 +6,10 @@ from sklearn.pipeline import Pipeline
 
 from sksom.datasets import make_skeleton_actions
 from sksom.online import make_stream_front_end
-from sksom.online._frontend import CausalFrontEnd
+from sksom.online._frontend import CausalFrontEnd, forward_fill_lost, held_joints
 from sksom.pipelines._testing import small_action_pipeline
+from sksom.preprocessing import FrameFlattener, LostTrackingInterpolator, MovingPoseDescriptor
+from sksom.skeleton import MSR_ACTION3D
 
 
 @pytest.fixture(scope="module")
@@ -87,3 +89,46 @@ def test_stream_front_ends_equal_public_transform_of_context_windows(data, kind,
     np.testing.assert_allclose(fast, defined, atol=1e-9)
     # The moving pose looks back 5 frames, not the whole context.
     assert front.lookback == (min(context, 5) if kind == "moving_pose" else context)
+
+
+def _with_gaps(frames, gaps):
+    """A copy of ``frames`` with each ``(joint, start, stop)`` set to NaN."""
+    frames = frames.copy()
+    for joint, start, stop in gaps:
+        frames[start:stop, joint] = np.nan
+    return frames
+
+
+@pytest.mark.parametrize("context", [3, 12, 40])
+def test_a_closed_gap_is_refilled_in_the_window_as_the_cleaning_step_fills_it(data, context):
+    """Each frame's output: its window held (a joint seen up to then holds its bone), every gap
+    that has closed by the window's last frame given back as NaN, then the public transform."""
+    X, _ = data
+    pipeline = Pipeline([
+        ("clean", LostTrackingInterpolator()),
+        ("moving_pose", MovingPoseDescriptor()),
+        ("flatten", FrameFlattener()),
+    ]).fit(X)  # fmt: skip
+    frames = X[0][:60]
+    # A hand and its wrist (its parent) gone over overlapping frames, a foot from the start.
+    hand, wrist, foot = (MSR_ACTION3D.index(j) for j in ("left_hand", "left_wrist", "left_foot"))
+    gappy = _with_gaps(frames, [(hand, 10, 22), (wrist, 15, 30), (foot, 0, 6), (hand, 50, 60)])
+    front = CausalFrontEnd(pipeline, context, classifier=False)
+    repaired, _ = forward_fill_lost(gappy, np.zeros(len(gappy), dtype=int), layout=front.layout)
+    positions = np.arange(len(gappy))
+    fast = front.map_outputs(
+        front.prepare(repaired), front.window_starts(0, positions), positions, held_joints(gappy)
+    )
+    missing = np.isnan(gappy).any(axis=2)
+    windows = []
+    for t in positions:
+        start = max(0, t - context + 1)
+        window = repaired[start : t + 1].copy()
+        seen_later = np.flip(np.logical_or.accumulate(~np.flip(missing[start : t + 1]), axis=0))
+        window[missing[start : t + 1] & seen_later] = np.nan
+        windows.append(window)
+    defined = np.stack([out[-1] for out in pipeline.transform(windows)])
+    np.testing.assert_allclose(fast, defined, atol=1e-9)
+    # Without the mask the held joints stand: the outputs differ once a gap has closed.
+    held = front.map_outputs(front.prepare(repaired), front.window_starts(0, positions), positions)
+    assert not np.allclose(held[22:26], fast[22:26])

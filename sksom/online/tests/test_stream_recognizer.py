@@ -272,3 +272,17 @@ def test_bad_frames_are_named(by_decoder, pipeline, stream, kind, bad, error, me
     with pytest.raises(ValueError, match="at least 1"):
         recognizer.update_many(np.empty((0, 20, 3)))
     assert recognizer.n_frames_ == 5
+
+
+def test_missing_joints_in_any_chunks_equal_frame_by_frame(by_decoder, stream):
+    """Gaps re-filled once their joint reappears depend on the frames only, not on the calls."""
+    recognizer = by_decoder["neighbours"].fresh()
+    frames = stream.frames[:200].copy()
+    rng = np.random.default_rng(0)
+    for joint, start in zip(rng.integers(0, frames.shape[1], 12), rng.integers(0, 190, 12)):
+        frames[start : start + rng.integers(2, 12), joint] = np.nan
+    by_frame = np.array([recognizer.update(frame) for frame in frames], dtype=object)
+    recognizer.reset()
+    cuts = np.sort(rng.choice(np.arange(1, len(frames)), 9, replace=False))
+    pieces = [recognizer.update_many(part) for part in np.split(frames, cuts)]
+    np.testing.assert_array_equal(np.concatenate(pieces), by_frame)
