@@ -6,6 +6,7 @@ Usage::
     SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --part msr    # MSR only
     SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --seeds 0 1 2
     SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --part select  # 2-D choices
+    SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --part filling  # missing joints
 
 MSR-Action3D, cross-subject (train on subjects 1, 3, 5, 7, 9, test once on the
 others; every setting is a default, none chosen on the test subjects):
@@ -26,11 +27,12 @@ mean ± std over ``--seeds`` (the model's ``random_state`` and the removal of
 joints; the baselines are deterministic, so their spread on complete data is 0).
 
 ``--part select`` compares the 2-D choices (ego frame, the depth of the bones
-from their foreshortening, the first map's size) and the filling of missing
-joints by leave-one-subject-out on the training subjects only (the test
-subjects are not read). The hierarchy is deterministic given its data (PCA
-initialisation, batch training), so one seed is enough for complete data;
-``--seeds`` also draws the missing joints.
+from their foreshortening, the first map's size) by leave-one-subject-out on
+the training subjects only (the test subjects are not read). The hierarchy is
+deterministic given its data (PCA initialisation, batch training), so one seed
+is enough for complete data. ``--part filling`` compares the filling of
+missing joints the same way, in 3-D and 2-D with 10 % and 30 % of the joints
+missing; there ``--seeds`` also draws the missing joints.
 
 PRECOG 2016 (``--part precog``): the ``StreamRecognizer`` trained on the
 labelled actions cut out of the recordings of persons 1-6 and run on the
@@ -93,13 +95,15 @@ def missing_fraction(sequences):
     return np.mean(np.concatenate([np.isnan(s).any(axis=2).ravel() for s in sequences]))
 
 
+def _msr_data(data):
+    """(dims, sequences, layout): the sensor's 3-D skeletons and their pinhole image."""
+    layout_2d = dataclasses.replace(data.layout, name="msr_action3d_2d", n_dims=2)
+    return [("3-D", data.sequences, data.layout), ("2-D", pinhole(data.sequences), layout_2d)]
+
+
 def msr_conditions(data, fractions, seed):
     """(name, sequences, layout) of every MSR condition, joints removed with ``seed``."""
-    layout_2d = dataclasses.replace(data.layout, name="msr_action3d_2d", n_dims=2)
-    for dims, sequences, layout in (
-        ("3-D", data.sequences, data.layout),
-        ("2-D", pinhole(data.sequences), layout_2d),
-    ):
+    for dims, sequences, layout in _msr_data(data):
         yield dims, sequences, layout
         for fraction in fractions:
             rng = np.random.default_rng([seed, round(100 * fraction)])
@@ -185,8 +189,9 @@ CHOICES_2D = {
 
 # How missing joints are filled (LostTrackingInterpolator), inside the training subjects.
 CHOICES_MISSING = {
-    "bones filled, carried by their parents (the default)": {"clean__relative_to": "parent"},
-    "positions filled": {"clean__relative_to": None},
+    "bones, cubic (the default)": {},
+    "bones, linear": {"clean__method": "linear"},
+    "positions, linear": {"clean__relative_to": None, "clean__method": "linear"},
 }
 
 
@@ -202,7 +207,7 @@ def _inner_scores(X, data, train, seeds, options, step_params):
 
 
 def run_select(seeds):
-    """The 2-D and missing-joint choices by leave-one-subject-out on the training subjects only."""
+    """The 2-D choices by leave-one-subject-out on the training subjects only."""
     data = load_msr_action3d()
     train = np.isin(data.subject, TRAIN_SUBJECTS)
     X = [s for s, t in zip(pinhole(data.sequences), train, strict=True) if t]
@@ -213,15 +218,34 @@ def run_select(seeds):
     for name, (options, step_params) in CHOICES_2D.items():
         scores = _inner_scores(X, data, train, seeds, {"layout": layout, **options}, step_params)
         print(f"| {name} | {np.mean(scores):.3f} ± {np.std(scores):.3f} |", flush=True)
-    print("\nMissing joints (30 % in runs, 2-D, the 2-D default), the same folds")
-    print("| filling | inner accuracy (mean ± std over folds and seeds) |")
-    print("|---|---|")
+
+
+def run_filling(seeds, fractions):
+    """The filling of missing joints by leave-one-subject-out on the training subjects only."""
+    data = load_msr_action3d()
+    train = np.isin(data.subject, TRAIN_SUBJECTS)
+    conditions = [
+        (f"{dims} {fraction:.0%} missing", sequences, layout, fraction)
+        for dims, sequences, layout in _msr_data(data)
+        for fraction in fractions
+    ]
+    print("\nMissing joints, leave-one-subject-out on the training subjects 1, 3, 5, 7, 9")
+    print(f"| filling | {' | '.join(name for name, *_ in conditions)} |")
+    print("|---|" + "---|" * len(conditions))
     for name, step_params in CHOICES_MISSING.items():
-        scores = []
-        for seed in seeds:
-            damaged = remove_in_runs(X, 0.3, np.random.default_rng([seed, 30]))
-            scores += _inner_scores(damaged, data, train, [seed], {"layout": layout}, step_params)
-        print(f"| {name} | {np.mean(scores):.3f} ± {np.std(scores):.3f} |", flush=True)
+        cells = []
+        for _, sequences, layout, fraction in conditions:
+            X = [s for s, t in zip(sequences, train, strict=True) if t]
+            scores = []
+            for seed in seeds:
+                damaged = remove_in_runs(
+                    X, fraction, np.random.default_rng([seed, round(100 * fraction)])
+                )
+                scores += _inner_scores(
+                    damaged, data, train, [seed], {"layout": layout}, step_params
+                )
+            cells.append(f"{np.mean(scores):.3f} ± {np.std(scores):.3f}")
+        print(f"| {name} | {' | '.join(cells)} |", flush=True)
 
 
 def run_precog(seeds, fractions):
@@ -268,12 +292,16 @@ def run_precog(seeds, fractions):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--part", choices=["msr", "precog", "all", "select"], default="all")
+    parser.add_argument(
+        "--part", choices=["msr", "precog", "all", "select", "filling"], default="all"
+    )
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     parser.add_argument("--fractions", type=float, nargs="+", default=[0.1, 0.3])
     args = parser.parse_args()
     if args.part == "select":
         run_select(args.seeds)
+    if args.part == "filling":
+        run_filling(args.seeds, args.fractions)
     if args.part in ("msr", "all"):
         run_msr(args.seeds, args.fractions)
     if args.part in ("precog", "all"):

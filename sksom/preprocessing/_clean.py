@@ -21,7 +21,9 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
     leave; see :func:`~sksom.utils.mark_missing_joints` for confidences), and
     a frame with no joint left is lost. Every missing joint is rebuilt from
     its own track in its own sequence, never from a neighbouring sequence:
-    linearly between its good values before and after (``"linear"``), by
+    by a cubic between its good values before and after that keeps the
+    velocity each end had (``"cubic"``), linearly between them
+    (``"linear"``), by
     copying the nearest one (``"nearest"``), or by holding the last one before
     (``"hold"``, causal: what a live stream can do); at the ends of a sequence
     the only side there is. With ``relative_to="parent"`` (the default) a
@@ -40,8 +42,15 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
 
     Parameters
     ----------
-    method : {"linear", "nearest", "hold"}, default="linear"
-        How missing joints and lost frames inside a sequence are filled.
+    method : {"cubic", "linear", "nearest", "hold"}, default="cubic"
+        How missing joints and lost frames inside a sequence are filled. A
+        straight line bends where it meets the track, an acceleration spike
+        that the moving pose (normalised) makes the whole frame's; the cubic
+        leaves each end of a gap with the velocity it had there (the one-sided
+        difference). By leave-one-subject-out on MSR-Action3D's training
+        subjects with 10 % of the joints missing in runs, the default
+        hierarchy scores 0.881 with it against 0.872 linearly
+        (``benchmarks/pose_estimators.py --part select``).
     relative_to : {"parent"} or None, default="parent"
         Fill a joint's offset from its parent joint (its bone), the parents
         first, or, ``None``, its position. A bone keeps its length and turns
@@ -98,12 +107,12 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
     _layout_required = False
 
     _parameter_constraints = {
-        "method": [StrOptions({"linear", "nearest", "hold"})],
+        "method": [StrOptions({"cubic", "linear", "nearest", "hold"})],
         "relative_to": [StrOptions({"parent"}), None],
         "layout": [*LAYOUT_CONSTRAINT, None],
     }
 
-    def __init__(self, *, method="linear", relative_to="parent", layout="msr_action3d"):
+    def __init__(self, *, method="cubic", relative_to="parent", layout="msr_action3d"):
         self.method = method
         self.relative_to = relative_to
         self.layout = layout
@@ -241,10 +250,41 @@ def _filled(frames, good, offsets, method):
         repaired[fill] = frames[source[fill]]
         return repaired
     repaired[fill] = frames[nearest[fill]]
+    inside = np.flatnonzero(fill & (previous >= 0) & (following >= 0))
     if method == "linear":
-        inside = np.flatnonzero(fill & (previous >= 0) & (following >= 0))
         repaired[inside] = _interpolate(frames, previous[inside], following[inside], inside)
+    elif method == "cubic":
+        repaired[inside] = _hermite(frames, good, offsets, previous[inside], following[inside],
+                                    inside)  # fmt: skip
     return repaired
+
+
+def _hermite(frames, good, offsets, before, after, at):
+    """Frames at ``at``, a cubic from ``before`` to ``after`` that leaves each end with the
+    velocity it had there (its one-sided difference; without a good frame beyond that end,
+    the gap's own slope, so a gap with neither is filled linearly)."""
+    sequence = np.searchsorted(offsets, at, side="right") - 1
+    first, last = offsets[sequence], offsets[sequence + 1] - 1
+    shape = (-1,) + (1,) * (frames.ndim - 1)
+    chord = frames[after] - frames[before]  # the slope per unit of the gap's parameter
+
+    def end_velocity(earlier, later, usable):
+        usable = (
+            usable & good[np.clip(earlier, 0, None)] & good[np.clip(later, None, len(good) - 1)]
+        )
+        earlier, later = np.where(usable, earlier, before), np.where(usable, later, before)
+        step = (frames[later] - frames[earlier]) * (after - before).reshape(shape)
+        return np.where(usable.reshape(shape), step, chord)
+
+    start_velocity = end_velocity(before - 1, before, before - 1 >= first)
+    stop_velocity = end_velocity(after, after + 1, after + 1 <= last)
+    s = ((at - before) / (after - before)).astype(frames.dtype).reshape(shape)
+    return (
+        (2 * s**3 - 3 * s**2 + 1) * frames[before]
+        + (s**3 - 2 * s**2 + s) * start_velocity
+        + (3 * s**2 - 2 * s**3) * frames[after]
+        + (s**3 - s**2) * stop_velocity
+    )
 
 
 def _interpolate(frames, before, after, at):

@@ -41,3 +41,24 @@ def test_a_sequence_without_good_frames_is_named():
     sequences[1] = np.zeros_like(sequences[1])
     with pytest.raises(ValueError, match=r"sequence\(s\) 1 have no good frame"):
         LostTrackingInterpolator().fit_transform(sequences)
+
+
+def test_the_cubic_fill_leaves_a_gap_with_the_velocity_of_the_track():
+    """No kink where the fill meets the track (a straight line has one: an acceleration spike)."""
+    track = 2 + np.sin(np.arange(24.0) / 3)[:, None]  # no all-zero (lost) frame
+    damaged = track.copy()
+    damaged[8:14] = np.nan
+    cubic = LostTrackingInterpolator().fit_transform([damaged])[0]
+    linear = LostTrackingInterpolator(method="linear").fit_transform([damaged])[0]
+    own = np.abs(np.diff(track[:, 0], 2)).max()  # the track's largest second difference
+    assert np.abs(np.diff(cubic[:, 0], 2)).max() <= 1.5 * own
+    assert np.abs(np.diff(linear[:, 0], 2)).max() > 2 * own
+    assert np.abs(cubic - track).max() < np.abs(linear - track).max()
+
+
+def test_the_cubic_fill_is_linear_without_frames_beyond_the_gap():
+    """A gap next to a sequence's end has no velocity there: its own slope stands in."""
+    seq = np.array([[1.0], [np.nan], [np.nan], [4.0]])
+    np.testing.assert_allclose(
+        LostTrackingInterpolator().fit_transform([seq])[0].ravel(), [1, 2, 3, 4]
+    )
