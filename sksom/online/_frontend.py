@@ -36,9 +36,9 @@ left to the pipeline's cleaning step, which puts it on its parent joint.
 Once the joint reappears, the steps that look back (velocities,
 accelerations) would see the held joint jump to where it is now: given
 which joints were held (``missing``), every window whose last frames hold a
-gap that has closed by its last frame re-fills that gap linearly from the
+gap that has closed by its last frame re-fills that gap from the
 frames around it within the context window, as the cleaning step fills a
-gap offline (bones, or positions), before those steps see it. A gap still
+gap offline (by its method; bones, or positions), before those steps see it. A gap still
 open at a window's last frame stays held: no output depends on a later
 frame.
 """
@@ -255,7 +255,9 @@ class CausalFrontEnd:
         self.context = context
         # Closed gaps of held joints are re-filled as the cleaning step fills them offline.
         self._refill = LostTrackingInterpolator(
-            relative_to="parent" if bones else None, layout=self.layout
+            method=getattr(entry, "method", "linear"),
+            relative_to="parent" if bones else None,
+            layout=self.layout,
         )
 
     def _split(self, steps, context):

@@ -67,6 +67,13 @@ _ACTIONS_PER_STREAM = 20
 _FRAME_STRIDE = 3
 
 
+# Missing joints of the stream front end's training sequences and of its closed gaps are
+# filled linearly: inside PRECOG's training persons (one half trained, the other's recordings
+# run, seeds 0 and 1), segment F1 0.401 against 0.367 for the offline default's cubic with
+# 30 % of the joints missing, 0.520 and 0.521 with 10 %.
+STREAM_FILL_METHOD = "linear"
+
+
 def _up_to_first_map(pipeline):
     """The steps of an action pipeline up to its first map (named ``first``), activity out."""
     names = [name for name, _ in pipeline.steps]
@@ -129,7 +136,7 @@ def make_stream_front_end(
     links = default_link_scaling(None if layout is None else get_layout(layout))
     if kind == "moving_pose":
         return Pipeline([
-            ("clean", LostTrackingInterpolator(layout=layout)),
+            ("clean", LostTrackingInterpolator(method=STREAM_FILL_METHOD, layout=layout)),
             *([("links", LinkScaler(layout=None))] if links else []),
             ("moving_pose", MovingPoseDescriptor()),
             ("flatten", FrameFlattener()),
@@ -425,7 +432,7 @@ class StreamRecognizer(BaseEstimator):
         X = [checked_frames(s, np.shape(s)[1:], 0, f"of sequence {i}", min_frames=1,
                             allow_missing=True)
              for i, s in enumerate(X)]  # fmt: skip
-        X = self._joints_held(X)
+        X = self._joints_filled(X)
         actions, action_labels, recordings = self._training_data(X, y)
         rng = check_random_state(self.random_state)
         cut_X, cut_y = self._all_actions(X, actions, action_labels, recordings)
@@ -614,18 +621,21 @@ class StreamRecognizer(BaseEstimator):
             return "realistic"
         return (round(_SHORTEST_GAP_S * self.frame_rate), round(_LONGEST_GAP_S * self.frame_rate))
 
-    def _joints_held(self, X):
-        """Training sequences with every missing (NaN) joint held as a stream holds it.
+    def _joints_filled(self, X):
+        """Training sequences with every missing (NaN) joint filled from its own track.
 
         The training streams are built from these sequences (transitions
-        between them included), so they must be complete; holding each joint's
-        last seen bone along its parent is what the stream does to the frames
-        it is given, so training and stream see the same repairs.
+        between them included), so they must be complete. They are filled as
+        the stream front end re-fills a gap once its joint reappears
+        (linearly, bones along their parents), not held: a held joint jumps
+        when it reappears, a spike in the velocities that the head would
+        learn.
         """
         if not any(np.isnan(s).any() for s in X):
             return X
         layout = self.layout if self.pipeline is None else None
-        return list(LostTrackingInterpolator(method="linear", layout=layout).fit_transform(X))
+        filling = LostTrackingInterpolator(method=STREAM_FILL_METHOD, layout=layout)
+        return list(filling.fit_transform(X))
 
     # -- consuming frames --------------------------------------------------------
 
@@ -775,8 +785,9 @@ class StreamRecognizer(BaseEstimator):
             If the frame is not numbers, has the wrong shape, holds inf or
             absurd coordinates; the state is left as it was. A joint given as
             NaN is missing in this frame: it holds its last seen bone, carried
-            along by its parent joint (a frame with no joint left is lost
-            tracking).
+            along by its parent joint, until it is seen again, when the
+            frames that still reach the head fill its gap from both sides (a
+            frame with no joint left is lost tracking).
         """
         frame = checked_frame(frame, self._frame_shape(), self.n_frames_)
         return self.update_many(frame[np.newaxis])[0]
