@@ -7,6 +7,8 @@ Usage::
     SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --seeds 0 1 2
     SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --part select  # 2-D choices
     SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --part filling  # missing joints
+    SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --part stream_filling --seeds 0 1
+    SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --part diagnose --seeds 0 1 2
 
 MSR-Action3D, cross-subject (train on subjects 1, 3, 5, 7, 9, test once on the
 others; every setting is a default, none chosen on the test subjects):
@@ -27,7 +29,8 @@ mean ± std over ``--seeds`` (the model's ``random_state`` and the removal of
 joints; the baselines are deterministic, so their spread on complete data is 0).
 
 ``--part select`` compares the 2-D choices (ego frame, the depth of the bones
-from their foreshortening, the first map's size) by leave-one-subject-out on
+from their foreshortening, the first map's size, then the moving pose's
+weights and smoothing and the projection around the 2-D default) by leave-one-subject-out on
 the training subjects only (the test subjects are not read). The hierarchy is
 deterministic given its data (PCA initialisation, batch training), so one seed
 is enough for complete data. ``--part filling`` compares the filling of
@@ -38,18 +41,29 @@ PRECOG 2016 (``--part precog``): the ``StreamRecognizer`` trained on the
 labelled actions cut out of the recordings of persons 1-6 and run on the
 continuous recordings of persons 7-12, complete and with joints removed as
 above (training and test); frame accuracy on the action frames and segment F1
-at IoU 0.5, mean ± std over the seeds.
+at IoU 0.5, mean ± std over the seeds. ``--part stream_filling`` compares how
+the stream recognizer fills missing joints inside the training persons only:
+trained on the actions of persons 1-3, run on the recordings of persons 4-6,
+and the reverse.
+
+``--part diagnose`` looks into the hierarchy's loss in 3-D with 10 % of the
+joints missing, per seed and filling: the test sequences it loses against
+complete data (true and predicted actions), how often their most moving joints
+are missing against the sequences kept, and the accuracy with joints missing
+in the training or the test sequences only. It reads the test subjects, to
+explain a result, not to choose anything.
 """
 
 import argparse
 import dataclasses
 import time
+from unittest import mock
 
 import numpy as np
 from sklearn.model_selection import LeaveOneGroupOut, cross_val_score
 
 from sksom.datasets import PRECOG_TRAIN_PERSONS, cut_out_actions, load_msr_action3d, load_precog
-from sksom.online import StreamRecognizer, frame_accuracy, segment, segment_f1
+from sksom.online import StreamRecognizer, _stream_recognizer, frame_accuracy, segment, segment_f1
 from sksom.pipelines import make_action_pipeline, make_moving_pose_baseline, make_svm_baseline
 
 TRAIN_SUBJECTS = (1, 3, 5, 7, 9)
@@ -185,6 +199,14 @@ CHOICES_2D = {
     "no ego frame, bone depth, first map 80 x 80": (
         {"first_n_rows": 80, "first_n_columns": 80}, {},
     ),
+    # Around the 2-D default: the moving pose's weights and smoothing, the projection.
+    "the 2-D default, velocity weight 0.5": ({}, {"dynamics__alpha": 0.5}),
+    "the 2-D default, velocity weight 1.0": ({}, {"dynamics__alpha": 1.0}),
+    "the 2-D default, acceleration weight 0.3": ({}, {"dynamics__beta": 0.3}),
+    "the 2-D default, acceleration weight 0.9": ({}, {"dynamics__beta": 0.9}),
+    "the 2-D default, smoothing sigma 1.5": ({}, {"dynamics__sigma": 1.5}),
+    "the 2-D default, 30 principal components": ({}, {"project__estimator__n_components": 30}),
+    "the 2-D default, 50 principal components": ({}, {"project__estimator__n_components": 50}),
 }  # fmt: skip
 
 # How missing joints are filled (LostTrackingInterpolator), inside the training subjects.
@@ -290,10 +312,96 @@ def run_precog(seeds, fractions):
     )  # fmt: skip
 
 
+def run_stream_filling(seeds, fractions):
+    """The stream's filling of missing joints, inside PRECOG's training persons only."""
+    data = load_precog()
+    actions = cut_out_actions(data)
+    halves = ((1, 2, 3), (4, 5, 6))
+    print("\nStream recognizer, PRECOG training persons: one half trained, the other's recordings")
+    print(f"| filling | {' | '.join(f'segment F1, {f:.0%} missing' for f in fractions)} |")
+    print("|---|" + "---|" * len(fractions))
+    for method in ("linear", "cubic"):
+        cells = []
+        for fraction in fractions:
+            f1 = []
+            for trained, run in (halves, halves[::-1]):
+                mine = np.isin(actions.subject, trained)
+                recordings = np.isin(data.person, run)
+                for seed in seeds:
+                    rng = np.random.default_rng([seed, round(100 * fraction)])
+                    X = remove_in_runs(
+                        [s for s, t in zip(actions.sequences, mine, strict=True) if t],
+                        fraction,
+                        rng,
+                    )
+                    streams = remove_in_runs(
+                        [f for f, t in zip(data.frames, recordings, strict=True) if t],
+                        fraction,
+                        rng,
+                    )
+                    # The stream front end's cleaning, its re-fill and its training sequences.
+                    with mock.patch.object(_stream_recognizer, "STREAM_FILL_METHOD", method):
+                        recognizer = StreamRecognizer(layout=data.layout, random_state=seed).fit(
+                            X, actions.target[mine], actions.subject[mine]
+                        )
+                    truth = [s for s, t in zip(data.segments, recordings, strict=True) if t]
+                    found = [segment(recognizer, stream)[1] for stream in streams]
+                    f1.append(np.mean([segment_f1(t, g) for t, g in zip(truth, found)]))
+            cells.append(f"{np.mean(f1):.3f} ± {np.std(f1):.3f}")
+        print(f"| {method} | {' | '.join(cells)} |", flush=True)
+
+
+def run_diagnose(seeds):
+    """Where the hierarchy loses with 10 % of the 3-D joints missing (reads the test subjects)."""
+    data = load_msr_action3d()
+    train = np.isin(data.subject, TRAIN_SUBJECTS)
+    y_train, y_test = data.target[train], data.target[~train]
+
+    def predicted(sequences_train, sequences_test, seed, method):
+        model = make_action_pipeline(layout=data.layout, random_state=seed)
+        model.set_params(clean__method=method).fit(sequences_train, y_train)
+        return model.predict(sequences_test)
+
+    def split(sequences):
+        return (
+            [s for s, t in zip(sequences, train, strict=True) if t],
+            [s for s, t in zip(sequences, train, strict=True) if not t],
+        )
+
+    complete_train, complete_test = split(data.sequences)
+    # The three joints that travel furthest in each complete test sequence: the acting ones.
+    travel = [np.linalg.norm(np.diff(s, axis=0), axis=2).sum(axis=0) for s in complete_test]
+    moving = [np.argsort(t)[-3:] for t in travel]
+    print("\n3-D, 10 % missing: test sequences lost against complete data")
+    for method in ("linear", "cubic"):
+        complete = predicted(complete_train, complete_test, 0, method) == y_test
+        for seed in seeds:
+            damaged = remove_in_runs(data.sequences, 0.1, np.random.default_rng([seed, 10]))
+            damaged_train, damaged_test = split(damaged)
+            pred = predicted(damaged_train, damaged_test, seed, method)
+            right = pred == y_test
+            lost = complete & ~right
+            kept = complete & right
+            gone = np.array([np.isnan(s[:, m, 0]).mean() for s, m in zip(damaged_test, moving)])
+            confusions = ", ".join(f"{t}->{p}" for t, p in zip(y_test[lost], pred[lost]))
+            only_train = np.mean(predicted(damaged_train, complete_test, seed, method) == y_test)
+            only_test = np.mean(predicted(complete_train, damaged_test, seed, method) == y_test)
+            print(
+                f"  {method:<6s} seed {seed}: accuracy {right.mean():.3f} (complete "
+                f"{complete.mean():.3f}); {lost.sum()} lost ({confusions}), {np.sum(~complete & right)}"
+                f" gained; most moving joints missing in {100 * gone[lost].mean():.1f} % of the "
+                f"lost sequences' frames, {100 * gone[kept].mean():.1f} % of the kept; missing in "
+                f"training only {only_train:.3f}, in test only {only_test:.3f}",
+                flush=True,
+            )
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument(
-        "--part", choices=["msr", "precog", "all", "select", "filling"], default="all"
+        "--part",
+        choices=["msr", "precog", "all", "select", "filling", "stream_filling", "diagnose"],
+        default="all",
     )
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     parser.add_argument("--fractions", type=float, nargs="+", default=[0.1, 0.3])
@@ -302,6 +410,10 @@ def main():
         run_select(args.seeds)
     if args.part == "filling":
         run_filling(args.seeds, args.fractions)
+    if args.part == "stream_filling":
+        run_stream_filling(args.seeds, args.fractions)
+    if args.part == "diagnose":
+        run_diagnose(args.seeds)
     if args.part in ("msr", "all"):
         run_msr(args.seeds, args.fractions)
     if args.part in ("precog", "all"):

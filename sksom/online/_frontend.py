@@ -34,13 +34,12 @@ when the cleaning step fills bones (``relative_to="parent"``), its last seen
 offset from its parent, moving with it; one not seen yet in the stream is
 left to the pipeline's cleaning step, which puts it on its parent joint.
 Once the joint reappears, the steps that look back (velocities,
-accelerations) would see the held joint jump to where it is now: given
-which joints were held (``missing``), every window whose last frames hold a
-gap that has closed by its last frame re-fills that gap from the
-frames around it within the context window, as the cleaning step fills a
-gap offline (by its method; bones, or positions), before those steps see it. A gap still
-open at a window's last frame stays held: no output depends on a later
-frame.
+accelerations) would see the held joint jump to where it is now: given which
+joints were held (``missing``), every window whose last frames hold a gap
+that has closed by its last frame re-fills that gap from the frames around it
+within the context window, as the cleaning step fills a gap offline (by its
+method; bones, or positions), before those steps see it. A gap still open at
+a window's last frame stays held: no output depends on a later frame.
 """
 
 from contextlib import contextmanager

@@ -70,7 +70,8 @@ _FRAME_STRIDE = 3
 # Missing joints of the stream front end's training sequences and of its closed gaps are
 # filled linearly: inside PRECOG's training persons (one half trained, the other's recordings
 # run, seeds 0 and 1), segment F1 0.401 against 0.367 for the offline default's cubic with
-# 30 % of the joints missing, 0.520 and 0.521 with 10 %.
+# 30 % of the joints missing, 0.520 and 0.521 with 10 %
+# (benchmarks/pose_estimators.py --part stream_filling).
 STREAM_FILL_METHOD = "linear"
 
 

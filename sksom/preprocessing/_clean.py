@@ -50,15 +50,15 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
         difference). By leave-one-subject-out on MSR-Action3D's training
         subjects with 10 % of the joints missing in runs, the default
         hierarchy scores 0.881 with it against 0.872 linearly
-        (``benchmarks/pose_estimators.py --part select``).
+        (``benchmarks/pose_estimators.py --part filling``).
     relative_to : {"parent"} or None, default="parent"
         Fill a joint's offset from its parent joint (its bone), the parents
         first, or, ``None``, its position. A bone keeps its length and turns
         little over a few frames while the body carries it along: by
         leave-one-subject-out on MSR-Action3D's training subjects seen by a
         pinhole camera with 30 % of the joints missing in runs, the default
-        hierarchy scores 0.812 with bones filled against 0.685 with positions
-        (``benchmarks/pose_estimators.py --part select``).
+        hierarchy scores 0.798 with bones filled linearly against 0.681 with
+        positions (``benchmarks/pose_estimators.py --part filling``).
     layout : str, SkeletonLayout or None, default="msr_action3d"
         Layout of skeleton frames that carry none (see
         :class:`~sksom.utils.SkeletonSequences`): it names the output
