@@ -24,18 +24,6 @@ from dataclasses import replace
 
 from ._layout import SkeletonLayout, register_layout
 
-__all__ = [
-    "BODY_25",
-    "COCO_17",
-    "H36M_17",
-    "KINECT_V1",
-    "KINECT_V2",
-    "MEDIAPIPE_POSE",
-    "MEDIAPIPE_POSE_2D",
-    "MSR_ACTION3D",
-    "OPENNI",
-]
-
 
 def _body_groups(arm, leg, torso, *, hand="hand", foot="foot", head="head"):
     """The groups every built-in layout has, from one arm's and one leg's joints.

@@ -38,25 +38,6 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-__all__ = [
-    "MAX_FEATURE_MAGNITUDE",
-    "SequenceBatch",
-    "SkeletonArray",
-    "SkeletonSequences",
-    "as_sequence_batch",
-    "carried_layout",
-    "check_sequences",
-    "check_targets",
-    "lost_frame_mask",
-    "lost_skeleton_frame_mask",
-    "offsets_from_lengths",
-    "pack_sequences",
-    "pad_sequences",
-    "sequence_kind",
-    "unpack_sequences",
-    "unpad_sequences",
-]
-
 _FLOAT_DTYPES = (np.float64, np.float32)
 
 MAX_FEATURE_MAGNITUDE = 1e150
