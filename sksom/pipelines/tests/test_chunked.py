@@ -23,9 +23,19 @@ def _float64_model(variant="pyramid"):
     ).set_params(first__dtype="float64")
 
 
-def _pair(variant, chunk_frames):
+def _fitted_pair(variant, chunk_frames, X, y):
+    """The chunked and the plain pipeline fitted on ``X``; their first maps equal to rounding."""
     chunked = _float64_model(variant=variant).set_params(chunk_frames=chunk_frames)
     plain = Pipeline(_float64_model(variant=variant).steps)
+    assert isinstance(chunked, SequencePipeline) and isinstance(chunked, Pipeline)
+    chunked.fit(X, y)
+    plain.fit(X, y)
+    assert_allclose(
+        chunked.named_steps["first"].weights_,
+        plain.named_steps["first"].weights_,
+        rtol=1e-9,
+        atol=1e-12,
+    )
     return chunked, plain
 
 
@@ -44,16 +54,7 @@ def _assert_same_labels(labels, expected, proba):
 @pytest.mark.parametrize(("variant", "chunk_frames"), [("pyramid", 150), ("ordered", 10**6)])
 def test_chunked_fit_and_predict_equal_the_plain_pipeline(data, variant, chunk_frames):
     X, y = data.sequences, data.target
-    chunked, plain = _pair(variant, chunk_frames)
-    assert isinstance(chunked, SequencePipeline) and isinstance(chunked, Pipeline)
-    chunked.fit(X, y)
-    plain.fit(X, y)
-    assert_allclose(
-        chunked.named_steps["first"].weights_,
-        plain.named_steps["first"].weights_,
-        rtol=1e-9,
-        atol=1e-12,
-    )
+    chunked, plain = _fitted_pair(variant, chunk_frames, X, y)
     # BLAS rounds a block of frames differently from the whole: equal to rounding.
     assert_allclose(chunked.predict_proba(X), plain.predict_proba(X), rtol=1e-9, atol=1e-12)
     _assert_same_labels(chunked.predict(X), plain.predict(X), plain.predict_proba(X))
@@ -62,15 +63,7 @@ def test_chunked_fit_and_predict_equal_the_plain_pipeline(data, variant, chunk_f
 @pytest.mark.parametrize("chunk_frames", [1, 97, 10**6])  # 1 frame: a sequence a chunk
 def test_streamed_likelihood_labelling_equals_the_plain_pipeline(data, chunk_frames):
     X, y = data.sequences, data.target
-    chunked, plain = _pair("likelihood", chunk_frames)
-    chunked.fit(X, y)
-    plain.fit(X, y)
-    assert_allclose(
-        chunked.named_steps["first"].weights_,
-        plain.named_steps["first"].weights_,
-        rtol=1e-9,
-        atol=1e-12,
-    )
+    chunked, plain = _fitted_pair("likelihood", chunk_frames, X, y)
     assert_allclose(
         chunked.named_steps["label"].unit_probabilities_,
         plain.named_steps["label"].unit_probabilities_,
