@@ -102,21 +102,23 @@ def test_landmark_csv_named_or_numbered(tmp_path, style):
     assert world.frames.shape == (3, 33, 3)
 
 
-def test_landmark_csv_bad_lines_are_named(tmp_path):
+_HEADER = ",".join(f"{q}_{j}" for j in range(33) for q in ("x", "y", "z", "visibility"))
+_ROW = ",".join(["0.5"] * 132)
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        (f"{_HEADER}\n{_ROW}\n{_ROW[:-3]}oops\n", r"bad.csv, line 3: 'oops' is not a number"),
+        (f"{_HEADER}\n{_ROW}\n{_ROW},0.5\n", r"line 3: 133 values, but line 2 has 132"),
+        (f"{_HEADER.replace('x_7,', 'q_7,')}\n{_ROW}\n", r"line 1: no column for x_7"),
+        (f"{_ROW[:-4]}\n", r"line 1: 131 values; .*132 values, or 133"),
+    ],
+)
+def test_landmark_csv_bad_lines_are_named(tmp_path, text, message):
     path = tmp_path / "bad.csv"
-    header = ",".join(f"{q}_{j}" for j in range(33) for q in ("x", "y", "z", "visibility"))
-    row = ",".join(["0.5"] * 132)
-    path.write_text(f"{header}\n{row}\n{row[:-3]}oops\n")
-    with pytest.raises(ValueError, match=r"bad.csv, line 3: 'oops' is not a number"):
-        read_landmark_csv(path)
-    path.write_text(f"{header}\n{row}\n{row},0.5\n")
-    with pytest.raises(ValueError, match=r"line 3: 133 values, but line 2 has 132"):
-        read_landmark_csv(path)
-    path.write_text(f"{header.replace('x_7,', 'q_7,')}\n{row}\n")
-    with pytest.raises(ValueError, match=r"line 1: no column for x_7"):
-        read_landmark_csv(path)
-    path.write_text(f"{row[:-4]}\n")
-    with pytest.raises(ValueError, match=r"line 1: 131 values; .*132 values, or 133"):
+    path.write_text(text)
+    with pytest.raises(ValueError, match=message):
         read_landmark_csv(path)
 
 
