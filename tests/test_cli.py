@@ -1,7 +1,6 @@
 """The ``sksom`` command: every subcommand runs and says what it did."""
 
 import argparse
-import os
 import re
 import subprocess
 import sys
@@ -12,11 +11,7 @@ from pathlib import Path
 import pytest
 
 from sksom.cli import build_parser, main
-
-needs_data = pytest.mark.skipif(
-    not os.environ.get("SKSOM_DATA"),
-    reason="SKSOM_DATA is not set: real MSR-Action3D tests need it",
-)
+from sksom.utils._testing import needs_data_set
 
 
 def _in_words(text):
@@ -194,7 +189,7 @@ def test_missing_real_data_is_a_clear_error(monkeypatch, capsys):
     assert "SKSOM_DATA is not set" in capsys.readouterr().err
 
 
-@needs_data
+@needs_data_set("msr_action3d")
 def test_data_summarises_the_real_dataset(capsys):
     assert main(["data", "--data", "msr_action3d"]) == 0
     out = capsys.readouterr().out
@@ -211,7 +206,7 @@ def test_subset_names_in_any_case_and_the_data_folder_fix(tmp_path, monkeypatch,
     assert "is the msr_action3d/ folder itself" in err and f"SKSOM_DATA={tmp_path}" in err
 
 
-@needs_data
+@needs_data_set("precog")
 def test_data_describes_precog(capsys):
     assert main(["data", "--data", "precog"]) == 0
     out = capsys.readouterr().out

@@ -6,11 +6,16 @@ the order of the sums. The bounds here hold for *any* order of summation (the st
 bound of a floating-point sum, Higham, *Accuracy and Stability of Numerical Algorithms*,
 2002, ch. 3 and 4), so that a test built on them passes on any machine; and a decision
 (an argmin, an argmax, a label) is compared only where its margin exceeds the bound.
+
+Beside them, the one mark of the tests that read a real data set from ``SKSOM_DATA``.
 """
+
+import os
+from pathlib import Path
 
 import numpy as np
 
-__all__ = ["assert_equal_where_decided", "gamma", "sum_bound"]
+__all__ = ["assert_equal_where_decided", "gamma", "needs_data_set", "sum_bound"]
 
 
 def gamma(n_terms, dtype):
@@ -87,3 +92,21 @@ def assert_equal_where_decided(actual, desired, margin, bound, min_decided=0.5):
             f"only {decided.mean():.0%} of the decisions have a margin above the rounding "
             f"bound (at least {min_decided:.0%} expected): the comparison tests little."
         )
+
+
+def needs_data_set(subfolder):
+    """A pytest mark that skips a test unless ``$SKSOM_DATA/<subfolder>/`` exists.
+
+    Examples
+    --------
+    >>> from sksom.utils._testing import needs_data_set
+    >>> needs_data_set("msr_action3d").name
+    'skipif'
+    """
+    import pytest  # only the tests call this; the package itself does not need pytest
+
+    root = os.environ.get("SKSOM_DATA")
+    return pytest.mark.skipif(
+        not root or not (Path(root) / subfolder).is_dir(),
+        reason=f"real-data test: set SKSOM_DATA to the folder that contains {subfolder}/",
+    )

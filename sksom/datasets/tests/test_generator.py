@@ -1,6 +1,4 @@
-import os
 import re
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -9,6 +7,7 @@ from scipy.spatial.distance import cdist
 from sksom.datasets import ACTION_SUBSETS, MSR_ACTION_NAMES, make_skeleton_actions
 from sksom.datasets._actions import ACTIONS
 from sksom.skeleton import get_layout
+from sksom.utils._testing import needs_data_set
 
 LAYOUT = get_layout("msr_action3d")
 LOADER_FIELDS = {
@@ -314,13 +313,7 @@ def test_cross_subject_nearest_neighbour_is_realistically_hard():
     assert all(e >= r for r, e in zip(raw, ego, strict=True))
 
 
-SKSOM_DATA = os.environ.get("SKSOM_DATA")
-
-
-@pytest.mark.skipif(
-    not SKSOM_DATA or not (Path(SKSOM_DATA) / "msr_action3d").is_dir(),
-    reason="SKSOM_DATA is not set: comparing with the real MSR-Action3D needs it",
-)
+@needs_data_set("msr_action3d")
 def test_bodies_and_lengths_resemble_the_real_recordings():
     from sksom.datasets import load_msr_action3d
 

@@ -11,12 +11,9 @@ from sksom.datasets import (
     read_skeleton_file,
 )
 from sksom.skeleton import get_layout
+from sksom.utils._testing import needs_data_set
 
-SKSOM_DATA = os.environ.get("SKSOM_DATA")
-needs_real_data = pytest.mark.skipif(
-    not SKSOM_DATA or not (Path(SKSOM_DATA) / "msr_action3d").is_dir(),
-    reason="SKSOM_DATA is not set: real MSR-Action3D tests need it",
-)
+needs_real_data = needs_data_set("msr_action3d")
 
 
 def _write_sequence(folder, seq_id, skeletons):
@@ -237,7 +234,7 @@ def test_action_subsets_are_consistent():
 
 @pytest.fixture(scope="module")
 def real_folder():
-    return Path(SKSOM_DATA) / "msr_action3d"
+    return Path(os.environ["SKSOM_DATA"]) / "msr_action3d"
 
 
 @pytest.fixture(scope="module")

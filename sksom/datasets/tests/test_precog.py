@@ -1,6 +1,3 @@
-import os
-from pathlib import Path
-
 import numpy as np
 import pytest
 from sklearn.model_selection import LeaveOneGroupOut
@@ -12,12 +9,9 @@ from sksom.datasets import (
     load_precog,
 )
 from sksom.model_selection import CrossSubjectSplit
+from sksom.utils._testing import needs_data_set
 
-SKSOM_DATA = os.environ.get("SKSOM_DATA")
-needs_real_data = pytest.mark.skipif(
-    not SKSOM_DATA or not (Path(SKSOM_DATA) / "precog").is_dir(),
-    reason="SKSOM_DATA is not set (or has no precog/): real PRECOG tests need it",
-)
+needs_real_data = needs_data_set("precog")
 HEADER = "; ".join(f"Joint{j}" for j in range(20))
 
 

@@ -1,18 +1,14 @@
 """The SOM on real MSR-Action3D skeleton frames."""
 
-import os
-
 import numpy as np
 import pytest
 from numpy.testing import assert_array_equal
 
 from sksom.maps import SOMTransformer
 from sksom.utils import pad_sequences
+from sksom.utils._testing import needs_data_set
 
-pytestmark = pytest.mark.skipif(
-    not os.environ.get("SKSOM_DATA"),
-    reason="real-data test: set SKSOM_DATA to the folder that contains msr_action3d/",
-)
+pytestmark = needs_data_set("msr_action3d")
 
 
 @pytest.fixture(scope="module")

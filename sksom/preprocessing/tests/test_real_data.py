@@ -1,20 +1,16 @@
 """Properties of the preprocessing layer on the real MSR-Action3D skeletons."""
 
-import os
-
 import numpy as np
 import pytest
 
 from sksom.preprocessing import EgoCentricTransformer, LinkScaler, LostTrackingInterpolator
 from sksom.utils import lost_frame_mask
+from sksom.utils._testing import needs_data_set
 
 from ._bodies import MSR, moved, random_rigid_motion
 from .test_common import full_chain
 
-pytestmark = pytest.mark.skipif(
-    not os.environ.get("SKSOM_DATA"),
-    reason="real-data test: set SKSOM_DATA to the folder that contains msr_action3d/",
-)
+pytestmark = needs_data_set("msr_action3d")
 
 
 @pytest.fixture(scope="module")
