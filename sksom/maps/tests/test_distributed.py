@@ -19,10 +19,6 @@ from sksom.maps._distributed import _moment_pca_plane
 from sksom.utils._dask import reduce_partitions
 from sksom.utils._testing import sum_bound
 
-distributed = pytest.importorskip(
-    "distributed", reason="the 'distributed' extra (dask[distributed]) is not installed"
-)
-
 
 @pytest.fixture(scope="module")
 def sequences():

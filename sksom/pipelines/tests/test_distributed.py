@@ -14,10 +14,6 @@ from sksom.pipelines import (
     predict_pipeline_distributed,
 )
 
-distributed = pytest.importorskip(
-    "distributed", reason="the 'distributed' extra (dask[distributed]) is not installed"
-)
-
 
 @pytest.fixture(scope="module")
 def data():
