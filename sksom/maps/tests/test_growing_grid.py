@@ -14,11 +14,6 @@ from sksom.model_selection import search_space
 from sksom.utils import pad_sequences
 
 
-@pytest.fixture(scope="module")
-def square():
-    return np.random.default_rng(0).uniform(size=(2000, 2))
-
-
 def _quick(**params):
     # Few units and short stages keep sklearn's checks fast.
     return GrowingGridTransformer(max_units=9, growth_steps=5, fine_tuning_steps=5, **params)

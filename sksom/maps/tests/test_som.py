@@ -18,8 +18,9 @@ from sksom.utils._testing import gamma
 
 
 @pytest.fixture(scope="module")
-def square():
-    return np.random.default_rng(0).uniform(size=(1500, 2))
+def square(square):
+    # The first 1500 of the shared points (the same draws): the online tests fit many maps.
+    return square[:1500]
 
 
 @pytest.fixture(scope="module")
