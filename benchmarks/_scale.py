@@ -74,8 +74,19 @@ def add_arguments(parser, cache=True, output=False):
         parser.add_argument("--output", default=DEFAULT_OUTPUT, help="rows.jsonl and the figure")
 
 
-def print_row(*cells):
-    """One row of a Markdown table, at once (a long run shows its rows as they come)."""
+def report_row(output, variant, row, second, predict_frames, memory_cells):
+    """Save ``row`` to ``output``/rows.jsonl and print it as a row of the scale tables.
+
+    The tables of ``scale`` and ``scale_cluster`` differ in their second column (sequences,
+    parts), in the frames predict ran on and in their peak-memory columns.
+    """
+    save_row(output, row, variant)
+    cells = (
+        f"{row['frames']:,}", second, row["option"], f"{row['fit_s']:.1f}",
+        f"{row['frames'] / row['fit_s']:,.0f}", f"{predict_frames / row['predict_s']:,.0f}",
+        f"{row['input_mb']:.0f}", *memory_cells, f"{row['qe']:.4f}", f"{row['accuracy']:.3f}",
+    )  # fmt: skip
+    # At once: a long run shows its rows as they come.
     print("| " + " | ".join(cells) + " |", flush=True)
 
 

@@ -34,9 +34,8 @@ from ._scale import (
     figure,
     generated,
     make_model,
-    print_row,
     quality,
-    save_row,
+    report_row,
     timed_fit_predict,
     unseen_subjects,
 )
@@ -79,13 +78,9 @@ def sizes_table(cache, sizes, options, output, variant):
         generated(cache, n_frames)
         for option in options:
             r = in_fresh_process(run_size, cache, n_frames, option, variant)
-            save_row(output, r, variant)
-            print_row(
-                f"{r['frames']:,}", f"{r['sequences']:,}", option, f"{r['fit_s']:.1f}",
-                f"{r['frames'] / r['fit_s']:,.0f}", f"{r['frames'] / r['predict_s']:,.0f}",
-                f"{r['input_mb']:.0f}", f"{r['rss_before']:.0f}", f"{r['rss_fit']:.0f}",
-                f"{r['rss_fit'] / r['input_mb']:.1f}", f"{r['qe']:.4f}", f"{r['accuracy']:.3f}",
-            )  # fmt: skip
+            memory = (f"{r['rss_before']:.0f}", f"{r['rss_fit']:.0f}",
+                      f"{r['rss_fit'] / r['input_mb']:.1f}")  # fmt: skip
+            report_row(output, variant, r, f"{r['sequences']:,}", r["frames"], memory)
     figure(output)
 
 

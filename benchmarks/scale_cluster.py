@@ -32,10 +32,9 @@ from ._scale import (
     add_arguments,
     figure,
     make_model,
-    print_row,
     quality,
     repetitions,
-    save_row,
+    report_row,
     unseen_subjects,
 )
 
@@ -125,13 +124,8 @@ def cluster_table(sizes, options, output, variant):
         for option in options:
             with tempfile.TemporaryDirectory(prefix="sksom-scale-") as folder:
                 r = in_fresh_process(run_cluster, folder, n_frames, option, variant)
-            save_row(output, r, variant)
-            print_row(
-                f"{r['frames']:,}", str(r["parts"]), option, f"{r['fit_s']:.1f}",
-                f"{r['frames'] / r['fit_s']:,.0f}", f"{r['predict_frames'] / r['predict_s']:,.0f}",
-                f"{r['input_mb']:.0f}", f"{r['rss_fit']:.0f}", f"{r['rss_predict']:.0f}",
-                f"{r['rss_client']:.0f}", f"{r['qe']:.4f}", f"{r['accuracy']:.3f}",
-            )  # fmt: skip
+            memory = (f"{r['rss_fit']:.0f}", f"{r['rss_predict']:.0f}", f"{r['rss_client']:.0f}")
+            report_row(output, variant, r, str(r["parts"]), r["predict_frames"], memory)
     figure(output)
 
 
