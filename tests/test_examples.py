@@ -30,8 +30,7 @@ def test_generated_actions_default_folder_is_sksom_output(tmp_path):
     assert (tmp_path / "sksom-output" / "examples" / "generated_actions.png").is_file()
 
 
-@pytest.mark.skipif(not os.environ.get("SKSOM_DATA"), reason="SKSOM_DATA is not set: the "
-                    "preprocessing figures are drawn from real MSR-Action3D data")  # fmt: skip
+# Without SKSOM_DATA the example draws the generated actions: the same two figures.
 def test_preprocessing_figures_never_overwrite_the_docs_by_default(tmp_path):
     pytest.importorskip("matplotlib")
     _run("plot_preprocessing.py", tmp_path)
