@@ -18,7 +18,7 @@ from sklearn.utils.validation import check_is_fitted
 from threadpoolctl import threadpool_limits
 
 from ..base import BaseSequenceTransformer, PerFrameMixin, last_frames
-from ..utils._sklearn_compat import Interval, StrOptions, _check_feature_names_in
+from ..utils._sklearn_compat import Interval, StrOptions, _check_feature_names_in, _fit_context
 from ..utils._threads import blocks_in_threads, thread_buffer
 from ._kernels import (
     RESPONSE_BLOCK,
@@ -125,9 +125,11 @@ class BaseMap(ClassNamePrefixFeaturesOutMixin, PerFrameMixin, BaseSequenceTransf
     ``random_state``, calls :meth:`_set_grid` (again whenever the grid
     changes), sets ``weights_`` (``(n_units, n_features)``, units row-major on
     the grid; :meth:`_initial_weights` draws them by ``init``) and trains with
-    :meth:`_train_online_epoch` or its own steps. This class then provides
-    the outputs (``transform``, ``predict``), the quality measures and the
-    plots, all vectorised over every frame of every sequence. The parameters
+    :meth:`_train_online_epoch` or its own steps; ``_partial_fit(batch,
+    first_call)`` trains one more pass for :meth:`partial_fit`. This class
+    then provides the outputs (``transform``, ``predict``), the quality
+    measures and the plots, all vectorised over every frame of every
+    sequence. The parameters
     below are shared by all maps; subclasses add their own to
     ``_parameter_constraints``.
 
@@ -209,6 +211,31 @@ class BaseMap(ClassNamePrefixFeaturesOutMixin, PerFrameMixin, BaseSequenceTransf
         return pairs, np.linalg.norm(gaps, axis=1)
 
     # -- training helpers ----------------------------------------------------
+
+    @_fit_context(prefer_skip_nested_validation=True)
+    def partial_fit(self, X, y=None):
+        """Continue training with one pass over ``X``.
+
+        The first call on an unfitted map starts it from ``X``. What a pass
+        trains is the map's own (its class's description says): an online
+        epoch of the SOM, more fine-tuning at a fixed size of the growing grid.
+
+        Parameters
+        ----------
+        X : list of array-like of shape (T_i, ...), or ndarray
+            Training sequences (any form of the sequence contract).
+        y : None
+            Ignored.
+
+        Returns
+        -------
+        self : object
+            The updated map.
+        """
+        first_call = not hasattr(self, "weights_")
+        batch = self._validate_sequences(X, reset=first_call)
+        self._partial_fit(batch, first_call)
+        return self
 
     def _initial_weights(self, X, n_rows, n_columns):
         """Initial weights of an ``n_rows × n_columns`` grid, drawn from ``self._rng``.

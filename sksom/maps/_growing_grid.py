@@ -6,7 +6,7 @@ import numpy as np
 from sklearn.utils import check_random_state
 
 from ..utils._search_space import Categorical, Float, Int
-from ..utils._sklearn_compat import Interval, StrOptions, _fit_context
+from ..utils._sklearn_compat import Interval, StrOptions
 from ._base import BaseMap, _as_dtype, decay_schedule
 from ._growing_kernels import train_city_block
 
@@ -97,7 +97,10 @@ class GrowingGridTransformer(BaseMap):
     new random order, continued across phase boundaries. It shares the
     outputs, quality measures and plots of
     :class:`~sksom.maps.SOMTransformer`, so either map can stand in either
-    layer of a pipeline. Read more in ``docs/growing_grid.md``.
+    layer of a pipeline. :meth:`partial_fit` on an unfitted grid is ``fit``
+    (growth and fine-tuning); on a fitted one it keeps the size and continues
+    the fine-tuning schedule, at ``learning_rate_final`` once it is over.
+    Read more in ``docs/growing_grid.md``.
 
     Parameters
     ----------
@@ -275,37 +278,15 @@ class GrowingGridTransformer(BaseMap):
         self._fine_tune(X)
         self._end_epoch()
 
-    @_fit_context(prefer_skip_nested_validation=True)
-    def partial_fit(self, X, y=None):
-        """Continue fine-tuning with one pass over ``X``.
-
-        An unfitted map is fitted on ``X`` (growth and fine-tuning). A fitted
-        map keeps its size and continues the fine-tuning schedule, at
-        ``learning_rate_final`` once it is over.
-
-        Parameters
-        ----------
-        X : list of array-like of shape (T_i, ...), or ndarray
-            Training sequences (any form of the sequence contract).
-        y : None
-            Ignored.
-
-        Returns
-        -------
-        self : object
-            The updated map.
-        """
-        first_call = not hasattr(self, "weights_")
-        batch = self._validate_sequences(X, reset=first_call)
+    def _partial_fit(self, batch, first_call):
         if first_call:
-            self._fit(batch, y)
-            return self
+            self._fit(batch, None)
+            return
         X = _as_dtype(batch.flat_frames, self.weights_.dtype)
         self._order = self._rng.permutation(X.shape[0])
         self._position = 0
         self._present(X, X.shape[0], self._fine_tuning_rates)
         self._end_epoch()
-        return self
 
     # -- phases --------------------------------------------------------------
 

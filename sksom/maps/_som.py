@@ -6,7 +6,7 @@ import numpy as np
 from sklearn.utils import check_random_state
 
 from ..utils._search_space import Float, Int
-from ..utils._sklearn_compat import Interval, StrOptions, _fit_context
+from ..utils._sklearn_compat import Interval, StrOptions
 from ._base import BaseMap, _as_dtype, decay_schedule
 from ._kernels import (
     add_by_unit,
@@ -241,32 +241,13 @@ class SOMTransformer(BaseMap):
             for _ in range(self.n_epochs):
                 self._online_epoch(X)
 
-    @_fit_context(prefer_skip_nested_validation=True)
-    def partial_fit(self, X, y=None):
-        """Continue online training with one pass over ``X``.
-
-        On an unfitted map the first call initialises it from ``X`` and plans
-        the schedules for ``n_epochs`` passes over ``len(X)`` frames.
-
-        Parameters
-        ----------
-        X : list of array-like of shape (T_i, ...), or ndarray
-            Training sequences (any form of the sequence contract).
-        y : None
-            Ignored.
-
-        Returns
-        -------
-        self : object
-            The updated map.
-        """
-        first_call = not hasattr(self, "weights_")
-        batch = self._validate_sequences(X, reset=first_call)
+    def _partial_fit(self, batch, first_call):
+        # The first call initialises the map from X and plans the schedules for
+        # n_epochs passes over len(X) frames (see the Notes).
         X = _as_dtype(batch.flat_frames, self.dtype if first_call else self.weights_.dtype)
         if first_call:
             self._start(X)
         self._online_epoch(X)
-        return self
 
     # -- training ------------------------------------------------------------
 
