@@ -16,10 +16,11 @@ from .utils import (
     as_sequence_batch,
     carried_layout,
     check_targets,
-    offsets_from_lengths,
     sequence_kind,
 )
-from .utils._sequences import check_items_are_sequences
+
+# window_rows: online/_frontend.py (rewritten on the online branch) still imports it from here.
+from .utils._sequences import check_items_are_sequences, last_frames, window_rows  # noqa: F401
 from .utils._sklearn_compat import _check_feature_names_in, _fit_context
 
 __all__ = [
@@ -28,46 +29,7 @@ __all__ = [
     "PerFrameMixin",
     "SequenceEstimatorMixin",
     "SkeletonMixin",
-    "last_frames",
-    "window_rows",
 ]
-
-
-def last_frames(batch, n_frames):
-    """The last ``min(n_frames, length)`` frames of every sequence of a batch.
-
-    Parameters
-    ----------
-    batch : SequenceBatch
-    n_frames : int
-
-    Returns
-    -------
-    tail : SequenceBatch
-        ``batch`` itself when no sequence is longer.
-    """
-    lengths = batch.lengths
-    if lengths.max(initial=0) <= n_frames:
-        return batch
-    lengths = np.minimum(lengths, n_frames)
-    offsets = offsets_from_lengths(lengths)
-    rows = window_rows(batch.offsets[1:] - lengths, lengths)
-    return batch.with_frames(batch.frames[rows], offsets)
-
-
-def window_rows(starts, lengths):
-    """Concatenated ``arange(start, start + length)`` of every window.
-
-    Parameters
-    ----------
-    starts, lengths : ndarray of int, shape (n_windows,)
-
-    Returns
-    -------
-    rows : ndarray of int, shape (lengths.sum(),)
-    """
-    offsets = offsets_from_lengths(lengths)
-    return np.arange(offsets[-1]) - np.repeat(offsets[:-1] - starts, lengths)
 
 
 class SequenceEstimatorMixin:

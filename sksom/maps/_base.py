@@ -17,7 +17,8 @@ from sklearn.utils import gen_batches
 from sklearn.utils.validation import check_is_fitted
 from threadpoolctl import threadpool_limits
 
-from ..base import BaseSequenceTransformer, PerFrameMixin, last_frames
+from ..base import BaseSequenceTransformer, PerFrameMixin
+from ..utils._sequences import last_frames
 from ..utils._sklearn_compat import Interval, StrOptions, _check_feature_names_in, _fit_context
 from ..utils._threads import blocks_in_threads, thread_buffer
 from ._kernels import (

@@ -10,7 +10,8 @@ from sklearn.utils import get_tags
 from sklearn.utils.metaestimators import available_if
 from sklearn.utils.validation import check_is_fitted
 
-from ..base import BaseSequenceTransformer, PerFrameMixin, last_frames
+from ..base import BaseSequenceTransformer, PerFrameMixin
+from ..utils._sequences import last_frames
 from ..utils._sklearn_compat import HasMethods
 from ._common import frame_feature_names
 

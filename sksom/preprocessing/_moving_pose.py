@@ -6,8 +6,9 @@ from numbers import Integral, Real
 import numpy as np
 from sklearn.utils.validation import check_is_fitted
 
-from ..base import BaseSequenceTransformer, SkeletonMixin, last_frames, window_rows
+from ..base import BaseSequenceTransformer, SkeletonMixin
 from ..utils import offsets_from_lengths
+from ..utils._sequences import last_frames, window_rows
 from ..utils._sklearn_compat import Interval
 from ._common import LAYOUT_CONSTRAINT, joint_or_midpoint
 from ._dynamics import DynamicsFeatureNamesMixin

@@ -709,6 +709,60 @@ def unpack_sequences(frames, offsets):
     return [frames[offsets[i] : offsets[i + 1]] for i in range(len(offsets) - 1)]
 
 
+def window_rows(starts, lengths):
+    """Concatenated ``arange(start, start + length)`` of every window.
+
+    Parameters
+    ----------
+    starts, lengths : ndarray of int, shape (n_windows,)
+
+    Returns
+    -------
+    rows : ndarray of int, shape (lengths.sum(),)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from sksom.utils._sequences import window_rows
+    >>> window_rows(np.array([0, 5]), np.array([2, 3])).tolist()
+    [0, 1, 5, 6, 7]
+    """
+    offsets = offsets_from_lengths(lengths)
+    return np.arange(offsets[-1]) - np.repeat(offsets[:-1] - starts, lengths)
+
+
+def last_frames(batch, n_frames):
+    """The last ``min(n_frames, length)`` frames of every sequence of a batch.
+
+    Parameters
+    ----------
+    batch : SequenceBatch
+    n_frames : int
+
+    Returns
+    -------
+    tail : SequenceBatch
+        ``batch`` itself when no sequence is longer.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from sksom.utils import as_sequence_batch
+    >>> from sksom.utils._sequences import last_frames
+    >>> batch = as_sequence_batch([np.arange(4.0)[:, None], np.arange(1.0)[:, None]])
+    >>> tail = last_frames(batch, 2)
+    >>> tail.lengths.tolist(), tail.frames.ravel().tolist()
+    ([2, 1], [2.0, 3.0, 0.0])
+    """
+    lengths = batch.lengths
+    if lengths.max(initial=0) <= n_frames:
+        return batch
+    lengths = np.minimum(lengths, n_frames)
+    offsets = offsets_from_lengths(lengths)
+    rows = window_rows(batch.offsets[1:] - lengths, lengths)
+    return batch.with_frames(batch.frames[rows], offsets)
+
+
 def _convert_table(X, dtype):
     if hasattr(X, "toarray") or hasattr(X, "tocsr"):
         raise TypeError("A sparse matrix was passed, but sksom needs dense data: use X.toarray().")
