@@ -115,9 +115,10 @@ class SequencePipeline(Pipeline):
         -------
         self : SequencePipeline
         """
+        # Before the steps are read to choose the path, so that bad steps are named as such.
+        self._validate_params()
         if not self._streams(params) or self.memory is not None:
             return super().fit(X, y, **params)
-        self._validate_params()
         self._validate_steps()
         frame_steps = self._frame_steps()
         last_stacked = max(
