@@ -77,6 +77,8 @@ sphinx_gallery_conf = {
 # The API reference lists exactly what each sub-package exports, so that a new public name
 # is documented by construction and a removed one disappears.
 _SUBPACKAGES = sorted(sksom._SUBPACKAGES)
+# The public modules that are not sub-packages (no underscore in their path), from theirs.
+_PUBLIC_MODULES = ("base", "utils.discovery")
 
 
 def _own_top_level_names():
@@ -98,12 +100,13 @@ def _section(title, module, members):
 def _api_page():
     lines = ["API reference", "=============", ""]
     lines += [
-        "Every public name of every sub-package, from its ``__all__``. The top-level",
-        "``sksom`` re-exports the most used ones, and defines the model files' functions.",
+        "Every public name of every sub-package and public module, from its ``__all__``.",
+        "The top-level ``sksom`` re-exports the most used ones, and defines the model files'",
+        "functions.",
         "",
     ]
     lines += _section("sksom", "sksom", _own_top_level_names())
-    for name in _SUBPACKAGES:
+    for name in sorted([*_SUBPACKAGES, *_PUBLIC_MODULES]):
         module = importlib.import_module(f"sksom.{name}")
         lines += _section(f"sksom.{name}", f"sksom.{name}", sorted(module.__all__))
     return "\n".join(lines)
