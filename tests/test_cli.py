@@ -1,6 +1,7 @@
 """The ``sksom`` command: every subcommand runs and says what it did."""
 
 import argparse
+import importlib.util
 import re
 import subprocess
 import sys
@@ -227,3 +228,18 @@ def test_the_command_line_page_has_a_sample_of_every_command():
     assert sampled >= {"--help", *commands}
     # Every sample holds output, as docs/_cli_samples.py writes it.
     assert not re.search(r"<!-- sample: .*? -->\n<!-- end sample -->", page)
+
+
+def test_the_help_samples_of_the_command_line_page_are_todays(tmp_path, monkeypatch):
+    """A help text changed without its sample on docs/cli.md (``python docs/_cli_samples.py``)
+    fails here; the other samples hold timings of their run and are rewritten by the docs build."""
+    docs = Path(__file__).resolve().parent.parent / "docs"
+    spec = importlib.util.spec_from_file_location("cli_samples", docs / "_cli_samples.py")
+    samples = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(samples)
+    monkeypatch.setenv("COLUMNS", "80")  # argparse wraps at the terminal's width
+    helps = [m for m in samples._SAMPLE.finditer(samples.PAGE.read_text()) if "--help" in m["args"]]
+    assert len(helps) >= 2
+    for match in helps:
+        printed = samples.run(match["args"], tmp_path).rstrip()
+        assert match["body"] == f"```text\n$ sksom {match['args']}\n{printed}\n```\n", match["args"]

@@ -6,7 +6,8 @@ import time
 from pathlib import Path
 
 from .. import __version__
-from ..datasets import ACTION_SUBSETS, subset_name, summarize_dataset
+from ..datasets import ACTION_SUBSETS, PRECOG_TRAIN_PERSONS, subset_name, summarize_dataset
+from ..model_selection import CrossSubjectSplit
 from ..skeleton import available_layouts, get_layout
 from ._args import (
     OUTPUT_ROOT,
@@ -28,6 +29,11 @@ data, tests it on subjects it has never seen, and writes figures of its maps.
 Real MSR-Action3D data is found through the SKSOM_DATA environment variable
 (the folder that contains msr_action3d/): `sksom evaluate --data msr_action3d`.
 Figures go to a folder of each command and data set in sksom-output/."""
+
+
+# The cross-subject protocol's training subjects, as the help texts name them.
+_MSR_TRAIN = CrossSubjectSplit().train_subjects
+_PRECOG_TRAIN = f"{min(PRECOG_TRAIN_PERSONS)}-{max(PRECOG_TRAIN_PERSONS)}"
 
 
 def _data_args(args):
@@ -148,19 +154,18 @@ def _add_data_options(parser, *, protocol=True):
     parser.add_argument("--cvpr12", action="store_true",
                         help="MSR-Action3D: only the 557 sequences of files_used_in_cvpr12_paper.txt, "
                              "the list most papers report on")  # fmt: skip
-    parser.add_argument(
-        "--n-subjects", type=positive_int, default=10, help="subjects of generated data"
-    )
-    parser.add_argument(
-        "--seed", type=non_negative_int, default=0, help="random_state of data, splits and models"
-    )
+    parser.add_argument("--n-subjects", type=positive_int, default=10,
+                        help="subjects of generated data (default: %(default)s)")  # fmt: skip
+    parser.add_argument("--seed", type=non_negative_int, default=0,
+                        help="random_state of data, splits and models (default: %(default)s)")  # fmt: skip
     if protocol:
         parser.add_argument("--protocol", choices=["cross-subject", "thesis"], default="cross-subject",
-                            help="cross-subject: train on subjects 1,3,5,7,9, test on the others; "
-                                 "thesis: random 25%% of every class held out, repeated")  # fmt: skip
-        parser.add_argument(
-            "--splits", type=positive_int, default=10, help="splits of the thesis protocol"
-        )
+                            help="cross-subject (default): train on subjects "
+                                 f"{','.join(map(str, _MSR_TRAIN))} (precog: persons {_PRECOG_TRAIN}), "
+                                 "test on the others; thesis: random 25%% of every class held out, "
+                                 "--splits times")  # fmt: skip
+        parser.add_argument("--splits", type=positive_int, default=10,
+                            help="splits of the thesis protocol (default: %(default)s)")  # fmt: skip
 
 
 def _add_output_options(parser):
@@ -198,10 +203,10 @@ def build_parser():
         "maps and the confusion matrix.",
         figures=True,
     )  # fmt: skip
-    demo.add_argument("--n-subjects", type=positive_int, default=10, help="subjects to generate")
-    demo.add_argument(
-        "--seed", type=non_negative_int, default=0, help="random_state of data and models"
-    )
+    demo.add_argument("--n-subjects", type=positive_int, default=10,
+                      help="subjects to generate (default: %(default)s)")  # fmt: skip
+    demo.add_argument("--seed", type=non_negative_int, default=0,
+                      help="random_state of data and models (default: %(default)s)")  # fmt: skip
     _add_command(
         commands, "evaluate", _cmd_evaluate, "train and test the hierarchy under a protocol",
         "Train and test the default SOM hierarchy under an evaluation protocol; print accuracy "
@@ -222,13 +227,15 @@ def build_parser():
         "study in the SQLite file sksom-studies.db of --out (or in --storage), named in the "
         "output; --study-name continues one. The search "
         "cross-validates inside the training part (cross-subject: leave one training subject "
-        "out, 5 folds; thesis: 3 folds): a hierarchy trial on MSR-Action3D fits a model in "
+        f"out: {len(_MSR_TRAIN)} folds on msr_action3d, {len(PRECOG_TRAIN_PERSONS)} on precog; thesis: "
+        "3 folds): a hierarchy trial on MSR-Action3D fits a model in "
         "seconds per fold (the default hierarchy fits all 566 sequences in about 2 s, "
         "benchmarks/fit_times.py), more for larger maps; an SVM trial takes seconds. A line is printed after every fold "
         "and every trial (trial n of N, the best score so far, an estimate of the time left).",
         data="protocol",
     )  # fmt: skip
-    tune.add_argument("--model", choices=["hierarchy", "svm"], default="hierarchy")
+    tune.add_argument("--model", choices=["hierarchy", "svm"], default="hierarchy",
+                      help="the model to tune (default: %(default)s)")  # fmt: skip
     tune.add_argument("--trials", type=positive_int, default=20, help="trials to run (default: 20)")
     tune.add_argument(
         "--timeout", type=positive_float, default=None, help="stop after this many seconds"
