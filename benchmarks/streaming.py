@@ -43,10 +43,8 @@ Rows:
 - ``StreamRecognizer(head="window")``: a logistic regression on windows of
   first-map outputs at three scales, with its own settings chosen the same
   way (``WINDOW_HEAD``);
-- the earlier recognizer (``OnlineActionRecognizer`` with the second layer
-  refitted on key windows and its change rule), which has no background;
-- the upper bound: each true action classified whole by the hierarchy
-  (true segmentation given).
+- the upper bound: each true action classified whole, offline, by the
+  default hierarchy ``make_action_pipeline()`` (true segmentation given).
 
 Scores per test stream, then mean (and standard deviation) over the test
 subjects: frame accuracy on action frames, background frames labelled "no
@@ -75,7 +73,6 @@ for _variable in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS"
     os.environ.setdefault(_variable, "1")
 
 import argparse
-import inspect
 import itertools
 import sys
 import time
@@ -93,11 +90,9 @@ from sksom.datasets import (
     make_skeleton_actions,
 )
 from sksom.online import (
-    OnlineActionRecognizer,
     StreamRecognizer,
     detection_delay,
     edit_score,
-    fit_on_windows,
     frame_accuracy,
     make_action_stream,
     reorder_actions,
@@ -129,14 +124,6 @@ COLUMNS = [
     "frame acc", "no action", "F1@0.5", "edit", "pred/true", "delay", "detected", "shown acc",
     "shown no action",
 ]  # fmt: skip
-
-
-def ordered_hierarchy(seed):
-    """The hierarchy with ordered vectors and a second map (the earlier recognizer needs them)."""
-    known = inspect.signature(make_action_pipeline).parameters
-    return make_action_pipeline(
-        random_state=seed, **({"variant": "ordered"} if "variant" in known else {})
-    )
 
 
 def load(args):
@@ -197,12 +184,13 @@ def scored(recognizer, streams):
     return mean_scores(per_stream)
 
 
-def given_true_segmentation(recognizer, streams):
-    """Each true action classified whole: true boundaries, the hierarchy's labels."""
+def given_true_segmentation(pipeline, streams):
+    """Each true action classified whole: true boundaries, the offline hierarchy's labels."""
     per_stream = []
     for stream in streams:
         pieces = [stream.frames[s : e + 1] for s, e, _ in stream.segments]
-        predicted, confidences = recognizer.predict_sequences(pieces)
+        proba = pipeline.predict_proba(pieces)
+        predicted, confidences = pipeline.classes_[proba.argmax(axis=1)], proba.max(axis=1)
         labels = np.full(len(stream.labels), -1, dtype=object)
         segments = []
         for (s, e, _), label, confidence in zip(stream.segments, predicted, confidences):
@@ -650,8 +638,7 @@ def main(argv=None):
     window_head = StreamRecognizer(random_state=args.seed, **WINDOW_HEAD).fit(X, y, groups)
     map_head = StreamRecognizer(random_state=args.seed, **MAP_HEAD).fit(X, y, groups)
     neighbours = StreamRecognizer(random_state=args.seed, **NEIGHBOURS_HEAD).fit(X, y, groups)
-    pipeline = ordered_hierarchy(args.seed).fit(X, y)
-    windowed = fit_on_windows(pipeline, X, y)
+    pipeline = make_action_pipeline(random_state=args.seed).fit(X, y)
     print(
         f"stream recognizer (front end, head and decoder) fitted in {fitted:.1f} s; "
         f"{recognizer.get_params(deep=False)}"
@@ -665,11 +652,8 @@ def main(argv=None):
     rows["StreamRecognizer, head=map, decoder=hsmm"] = scored(map_head, streams)
     rows["StreamRecognizer, head=neighbours, decoder=hsmm"] = scored(neighbours, streams)
     rows["StreamRecognizer, head=window, decoder=hsmm"] = scored(window_head, streams)
-    rows["earlier recognizer (key windows, change rule)"] = scored(
-        OnlineActionRecognizer(windowed), streams
-    )
-    rows["true segmentation given, hierarchy (upper bound)"] = given_true_segmentation(
-        OnlineActionRecognizer(pipeline), streams
+    rows["true segmentation given, hierarchy offline (upper bound)"] = given_true_segmentation(
+        pipeline, streams
     )
     print("\nTest subjects (scored once; mean ± sd over the five test streams):")
     print_table(rows)

@@ -7,26 +7,23 @@ bad-input suite of ``tests/test_bad_input.py``.
 import numpy as np
 import pytest
 from sklearn.exceptions import NotFittedError
-from sklearn.pipeline import Pipeline
 
 from sksom.datasets import make_skeleton_actions
-from sksom.hierarchy import MapLabelClassifier, OrderedVectorEncoder
-from sksom.maps import SOMTransformer
-from sksom.online import OnlineActionRecognizer, StreamRecognizer, segment
-from sksom.pipelines import make_preprocessing
+from sksom.online import StreamRecognizer, segment
+from sksom.pipelines import make_action_pipeline
 from sksom.skeleton import get_layout
 
 
 @pytest.fixture(scope="module")
-def recognizer():
-    data = make_skeleton_actions(n_subjects=2, n_repetitions=1, actions=[1, 2], random_state=0)
-    pipeline = Pipeline(make_preprocessing() + [
-        ("first", SOMTransformer(4, 4, n_epochs=1, output="coordinates", random_state=0)),
-        ("encode", OrderedVectorEncoder(length=5)),
-        ("second", SOMTransformer(3, 3, n_epochs=1, random_state=0)),
-        ("label", MapLabelClassifier(random_state=0)),
-    ]).fit(data.sequences, data.target)  # fmt: skip
-    return OnlineActionRecognizer(pipeline, window=5)
+def two_actions():
+    data = make_skeleton_actions(n_subjects=2, n_repetitions=1, actions=[1, 14], random_state=0)
+    return data.sequences, data.target
+
+
+@pytest.fixture(scope="module")
+def recognizer(two_actions):
+    X, y = two_actions
+    return StreamRecognizer(n_passes=1, random_state=0).fit(X, y)
 
 
 @pytest.mark.parametrize(
@@ -36,9 +33,9 @@ def recognizer():
         (np.full((20, 3), 1e300), ValueError, "Frame 0 of the stream has a coordinate beyond"),
         (np.full((20, 3), 2.1e9), ValueError, "Frame 0 of the stream has a coordinate beyond"),
         (np.zeros((15, 3)), ValueError, r"shape \(15, 3\), but the pipeline expects .*\(20, 3\)"),
-        (np.full((20, 3), np.nan), ValueError, "Frame 0 of the stream contains NaN or inf"),
+        (np.full((20, 3), np.inf), ValueError, "Frame 0 of the stream contains inf"),
     ],
-    ids=["text", "absurd", "int32-overflow", "other-joints", "nan"],
+    ids=["text", "absurd", "int32-overflow", "other-joints", "inf"],
 )
 def test_update_names_the_frame_and_the_problem(recognizer, frames, error, message):
     recognizer.reset()
@@ -51,29 +48,26 @@ def test_update_many_of_no_frames(recognizer):
         recognizer.update_many(np.zeros((0, 20, 3)))
 
 
-def test_window_must_be_positive(recognizer):
-    with pytest.raises(ValueError, match="window must be an integer >= 1, got 0"):
-        OnlineActionRecognizer(recognizer.pipeline, window=0)
+def test_lag_must_be_a_non_negative_integer(two_actions):
+    X, y = two_actions
+    with pytest.raises(ValueError, match="'lag' parameter of StreamRecognizer must be"):
+        StreamRecognizer(lag=-1).fit(X, y)
 
 
-def test_the_stream_and_the_pipeline_share_one_coordinate_limit(recognizer):
+def test_the_stream_and_the_pipeline_share_one_coordinate_limit(recognizer, two_actions):
     # 5e4 is beyond the MSR layout's max_coordinate (1e4) but far from overflowing: the
     # offline pipeline rejects it, so the recognizer must not answer it confidently.
     implausible = np.full((1, 20, 3), 5e4)
     limit = recognizer._front.max_coordinate
 
+    offline = make_action_pipeline(first_n_rows=4, first_n_columns=4, random_state=0)
+    offline.fit(*two_actions)
     with pytest.raises(ValueError, match="values beyond"):
-        recognizer.pipeline.predict([np.concatenate([implausible] * 3)])
+        offline.predict([np.concatenate([implausible] * 3)])
     recognizer.reset()
     with pytest.raises(ValueError, match=f"coordinate beyond {limit:g}"):
         recognizer.update(implausible[0])
     assert limit == get_layout("msr_action3d").max_coordinate
-
-
-@pytest.fixture(scope="module")
-def two_actions():
-    data = make_skeleton_actions(n_subjects=2, n_repetitions=1, actions=[1, 14], random_state=0)
-    return data.sequences, data.target
 
 
 def test_unfitted_stream_recognizer_update_many_is_not_fitted(two_actions):
@@ -88,9 +82,7 @@ def test_segment_of_something_else_than_a_recognizer_is_a_clear_error(two_action
         segment(object(), X[0])
 
 
-def test_segment_of_no_frames_is_a_clear_error(two_actions):
-    X, y = two_actions
-    recognizer = StreamRecognizer(n_passes=1, random_state=0).fit(X, y)
+def test_segment_of_no_frames_is_a_clear_error(recognizer):
     with pytest.raises(ValueError, match="No frame of the stream; at least 1 needed"):
         segment(recognizer, np.empty((0, 20, 3)))
 

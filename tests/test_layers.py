@@ -128,7 +128,7 @@ def _private_imports_of_other_subpackages(path):
 KNOWN_PRIVATE_IMPORTS = {
     "cli/_stream.py": {"online._stream_recognizer"},  # DECODERS, not exported by online
     "objects/_relations.py": {"online._frontend"},
-    "objects/_stream.py": {"online._frontend", "online._recognizer"},
+    "objects/_stream.py": {"online._frontend"},
     # The numba kernel of a frame's distances to every unit, without the map's input
     # validation, which would cost more than the head itself in update (issue #22).
     "online/_evidence.py": {"maps._kernels"},

@@ -20,7 +20,6 @@ from ..datasets import (
     read_skeleton_file,
 )
 from ..online import (
-    OnlineActionRecognizer,
     StreamRecognizer,
     detection_delay,
     edit_score,
@@ -34,7 +33,6 @@ from ..online._stream_recognizer import DECODERS
 from ._args import (
     OUTPUT_ROOT,
     existing_file,
-    fraction,
     new_file,
     non_negative_float,
     non_negative_int,
@@ -100,7 +98,13 @@ def _check_inputs(args):
 
 def _model(args, data, X, y, groups):
     if args.model is not None:
-        return _load_model(args.model, args.allow_pickle), f"model {args.model}"
+        model = _load_model(args.model, args.allow_pickle)
+        if not isinstance(model, StreamRecognizer):
+            raise ValueError(
+                f"--model {args.model}: holds a {type(model).__name__}, not a fitted "
+                "StreamRecognizer; save one with --save-model (or sksom.save)."
+            )
+        return model, f"model {args.model}"
     start = time.perf_counter()
     print(
         f"training the stream recognizer on {len(X)} generated sequences: front end, "
@@ -118,19 +122,6 @@ def _model(args, data, X, y, groups):
         save(model, args.save_model)
         print(f"model saved to {args.save_model} (load it with --model)")
     return model, f"trained on generated subjects 1-{_TRAIN_SUBJECTS} ({len(X)} sequences)"
-
-
-def _recognizer(model, args):
-    """The stream recognizer of a trained or loaded model (a fitted pipeline: the earlier one)."""
-    if isinstance(model, StreamRecognizer):
-        return model.fresh()
-    return OnlineActionRecognizer(
-        model,
-        window=args.window,
-        context=args.context,
-        min_segment_length=args.min_segment_length,
-        min_confidence=args.min_confidence,
-    )
 
 
 def _source(args, shown, target):
@@ -269,7 +260,7 @@ def _cmd_stream(args):
         data, X, y, groups, shown, target = _generated(args)
         model, about_model = _model(args, data, X, y, groups)
         frames, truth, about = _source(args, shown, target)
-        recognizer = _recognizer(model, args)
+        recognizer = model.fresh()
         names = {**MSR_ACTION_NAMES, **data.action_names}
         source = "generated" if args.file is None else args.file.stem
     print(
@@ -348,7 +339,7 @@ def add_stream_command(subparsers):
         "--model",
         type=existing_file,
         default=None,
-        help="model file of a fitted action pipeline, written by --save-model "
+        help="model file of a fitted StreamRecognizer, written by --save-model "
         "or sksom.save (default: train one)",
     )
     stream.add_argument(
@@ -433,30 +424,16 @@ def add_stream_command(subparsers):
         help="replay speed: 1 = real time (default), 2 = twice as fast, 0 = as fast as possible",
     )
     stream.add_argument(
-        "--window",
-        type=positive_int,
-        default=None,
-        help="key activations per window (a --model pipeline: the earlier recognizer; "
-        "default: the window its head was trained with by fit_on_windows, else 10)",
-    )
-    stream.add_argument(
         "--context",
         type=positive_int,
         default=None,
-        help=f"preprocessing context (frames; default {_STREAM_CONTEXT}, or the context a "
-        "--model pipeline's head was trained with)",
+        help=f"preprocessing context of the trained model (frames; default {_STREAM_CONTEXT})",
     )
     stream.add_argument(
         "--min-segment-length",
         type=positive_int,
         default=5,
         help="frames a new label must last (default: 5)",
-    )
-    stream.add_argument(
-        "--min-confidence",
-        type=fraction,
-        default=0.0,
-        help="confidence below which no label is shown (default: 0)",
     )
     stream.add_argument(
         "--seed", type=non_negative_int, default=0, help="random_state (default: 0)"

@@ -1,12 +1,15 @@
 """Frame-by-frame use of a fitted ActorObjectClassifier: causal, at a constant cost per frame."""
 
+from numbers import Integral
+
 import numpy as np
 from sklearn.pipeline import Pipeline
 from sklearn.utils.validation import check_is_fitted
 
 from ..online._frontend import CausalFrontEnd, forward_fill_lost, single_threaded
-from ..online._recognizer import check_int, checked_frames
 from ..skeleton import get_layout
+from ..utils._sklearn_compat import Interval, validate_parameter_constraints
+from ..utils._validation import checked_frames
 from ._relations import DISPLACEMENT, DISTANCE, RunningRelations
 
 __all__ = ["ActorObjectStream"]
@@ -27,8 +30,8 @@ class ActorObjectStream:
     same whatever ``t``: nothing is recomputed from the start of the scene.
 
     - **Actor path.** The actor's steps before its labelling layer run
-      through the causal front end of the online recognizers
-      (:class:`~sksom.online.OnlineActionRecognizer`): a lost-tracking frame
+      through the causal front end of the stream recognizer
+      (:class:`~sksom.online.StreamRecognizer`): a lost-tracking frame
       (all zeros) holds the last good one, and every step sees the trailing
       ``context`` frames (at most), so smoothing and differences look back
       only. The labelling layer's evidence is accumulated: for the default
@@ -64,7 +67,7 @@ class ActorObjectStream:
         returns None.
     context : int, default=40
         Frames of the trailing window the actor's preprocessing sees, as in
-        :class:`~sksom.online.OnlineActionRecognizer` (steps that declare a
+        :class:`~sksom.online.StreamRecognizer` (steps that declare a
         shorter look-back see only that).
 
     Attributes
@@ -89,11 +92,20 @@ class ActorObjectStream:
     (True, True)
     """
 
+    _parameter_constraints = {
+        "min_frames": [Interval(Integral, 1, None, closed="left")],
+        "context": [Interval(Integral, 1, None, closed="left")],
+    }
+
     def __init__(self, classifier, *, min_frames=3, context=40):
         check_is_fitted(classifier)
+        validate_parameter_constraints(
+            self._parameter_constraints,
+            {"min_frames": min_frames, "context": context},
+            caller_name=type(self).__name__,
+        )
         self.classifier = classifier
-        self.min_frames = check_int("min_frames", min_frames, 1)
-        self.context = check_int("context", context, 1)
+        self.min_frames, self.context = int(min_frames), int(context)
         self._actor = _ActorEvidence(classifier.actor_, self.context)
         self._layout = get_layout(classifier.layout)
         self.reset()
@@ -227,7 +239,7 @@ class _ActorEvidence:
                 "whole scene again at every frame; use ActorObjectClassifier.predict on the "
                 "scene, or an actor with per-frame evidence."
             )
-        self._front = CausalFrontEnd(Pipeline(steps[:-1]), context, classifier=False)
+        self._front = CausalFrontEnd(Pipeline(steps[:-1]), context)
         self._label = label
         self.max_coordinate = self._front.max_coordinate
         self.reset()

@@ -5,31 +5,25 @@ moving pose), a head that gives every frame the evidence for each action and
 for the background ("no action") -- by default a self-organizing map of the
 training frames whose units are labelled by the classes of the frames they
 win --, trained on annotated recordings and/or on cut-out actions joined by
-realistic transitions, and a duration-aware fixed-lag decoder. The earlier
-:class:`OnlineActionRecognizer` classifies windows of key activations with
-the pipeline's second layer and emits segments by a change rule.
-:func:`segment` does either offline, :func:`make_action_stream` builds
-streams, :func:`~sksom.datasets.read_annotated_recording` reads a user's recording, and the
-scores below evaluate it all.
+realistic transitions, and a duration-aware fixed-lag decoder; every head
+and decoder is a choice of this one class. :func:`segment` does it offline,
+:func:`make_action_stream` builds streams,
+:func:`~sksom.datasets.read_annotated_recording` reads a user's recording, and
+the scores below evaluate it all.
 """
 
 from ._metrics import detection_delay, edit_score, frame_accuracy, segment_f1
-from ._recognizer import OnlineActionRecognizer
 from ._segment import segment
 from ._segmenter import Segment
 from ._stream_recognizer import StreamRecognizer, make_stream_front_end
 from ._streams import make_action_stream, reorder_actions
-from ._windows import fit_on_windows, key_windows
 
 __all__ = [
-    "OnlineActionRecognizer",
     "Segment",
     "StreamRecognizer",
     "detection_delay",
     "edit_score",
-    "fit_on_windows",
     "frame_accuracy",
-    "key_windows",
     "make_action_stream",
     "make_stream_front_end",
     "reorder_actions",

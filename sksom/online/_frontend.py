@@ -1,20 +1,12 @@
-"""The causal front end shared by the online recognizers and window training.
+"""The causal front end of the stream recognizer and of the actor-object stream.
 
-A fitted action pipeline is cut into three parts by walking its steps:
-
-``steps``
-    Everything before the encoder (all steps if there is none): the
-    preprocessing, the per-frame map (``first``) and any projection after it.
-    A frame's output is what these steps give for the last frame of its
-    *trailing context window*, the frame and the ``context - 1`` frames
-    before it. Whatever the steps do with a sequence (per-sequence ego
-    frames, central differences, interpolation), a frame's output then
-    depends on past frames only.
-``encoder``
-    The step that turns a sequence into one vector (an
-    :class:`~sksom.base.BaseSequenceEncoder`, the ``OrderedVectorEncoder``).
-``head``
-    The steps after the encoder (second map, labelling layer).
+A fitted pipeline's steps before its encoder (all of them if it has none:
+the preprocessing, the per-frame map ``first`` and any projection after it)
+give every frame an output: what they give for the last frame of its
+*trailing context window*, the frame and the ``context - 1`` frames before
+it. Whatever the steps do with a sequence (per-sequence ego frames, central
+differences, interpolation), a frame's output then depends on past frames
+only.
 
 Every step runs through the sequence transformers' online interface
 (:meth:`~sksom.base.BaseSequenceTransformer.look_back`,
@@ -67,7 +59,6 @@ __all__ = [
     "CausalFrontEnd",
     "forward_fill_lost",
     "held_joints",
-    "key_mask",
     "lost_frames",
     "single_threaded",
 ]
@@ -199,23 +190,20 @@ def _coordinate_limit(steps):
 
 
 class CausalFrontEnd:
-    """A fitted action pipeline split into its causal online parts.
+    """A fitted pipeline's steps before any encoder, in their causal online form.
 
     Parameters
     ----------
     pipeline : sklearn.pipeline.Pipeline
-        A fitted pipeline with one sequence encoder (e.g. ``encode``); the
-        step named ``first`` (or, without one, the step just before the
-        encoder) is the per-frame map.
+        A fitted pipeline of sequence transformers: a stream front end of
+        :func:`~sksom.online.make_stream_front_end`, an action pipeline up to
+        its first map, or any action pipeline, whose steps before its encoder
+        (if it has one) are taken.
     context : int
         Frames of the trailing window the preprocessing sees per frame.
-    classifier : bool, default=True
-        Whether the pipeline must classify (an encoder, then a last step with
-        ``predict_proba``). Without, any pipeline of sequence transformers
-        will do (:meth:`map_outputs` only).
     """
 
-    def __init__(self, pipeline, context, classifier=True):
+    def __init__(self, pipeline, context):
         steps = list(getattr(pipeline, "steps", ()))
         if not steps:
             raise TypeError(
@@ -223,27 +211,9 @@ class CausalFrontEnd:
                 f"{type(pipeline).__name__}."
             )
         check_is_fitted(steps[-1][1])
-        names = [name for name, _ in steps]
         encoders = [i for i, (_, s) in enumerate(steps) if isinstance(s, BaseSequenceEncoder)]
-        if not encoders and classifier:
-            raise ValueError(
-                f"pipeline has no step that encodes a sequence into one vector (steps: "
-                f"{names}); the online recognizer needs e.g. an OrderedVectorEncoder."
-            )
         k = encoders[0] if encoders else len(steps)
-        if classifier and k == 0:
-            raise ValueError(f"pipeline has no per-frame map before its encoder {names[k]!r}.")
-        if classifier and not hasattr(steps[-1][1], "predict_proba"):
-            raise ValueError(
-                f"The last step {names[-1]!r} of the pipeline has no predict_proba; the "
-                "online recognizer needs it for the confidence."
-            )
         self._split(_tabulated([_online_step(step) for _, step in steps[:k]]), context)
-        if classifier:
-            self.encoder = steps[k][1]
-            self.encoder_index = k
-            self._classify = _probability_function([step for _, step in steps[k + 1 :]])
-            self.classes = steps[-1][1].classes_
         entry = steps[0][1]
         self.frame_shape = tuple(getattr(entry, "frame_shape_in_", None) or (entry.n_features_in_,))
         self.max_coordinate = _coordinate_limit([step for _, step in steps])
@@ -364,15 +334,6 @@ class CausalFrontEnd:
         """First frame of the context window ending at each position."""
         return np.maximum(first_observed, positions - self.context + 1)
 
-    # -- key activations to class probabilities -----------------------------
-
-    def predict_proba(self, key_windows):
-        """Class probabilities of windows of key activations (one per window)."""
-        lengths = np.array([len(keys) for keys in key_windows])
-        offsets = offsets_from_lengths(lengths)
-        batch = SequenceBatch(np.concatenate(key_windows), offsets)
-        return self._classify(self.encoder._encode(batch))
-
     # -- whole sequences as streams -----------------------------------------
 
     def frame_outputs(self, sequences):
@@ -411,24 +372,6 @@ class CausalFrontEnd:
         )  # fmt: skip
         return outputs, stream, observed
 
-    def trajectories(self, sequences):
-        """Key activations of every sequence, each processed as a stream from reset.
-
-        Parameters
-        ----------
-        sequences : list of ndarray of shape (T_i, *frame_shape)
-            Non-empty, finite raw sequences.
-
-        Returns
-        -------
-        keys : list of ndarray of shape (K_i, n_outputs)
-            Empty for a sequence without any good frame.
-        """
-        outputs, stream, _ = self.frame_outputs(sequences)
-        is_key = key_mask(outputs, stream)
-        counts = np.bincount(stream[is_key], minlength=len(sequences))
-        return np.split(outputs[is_key], np.cumsum(counts)[:-1])
-
 
 def _online_step(step):
     """A pipeline step before the encoder in its prepared online form."""
@@ -447,8 +390,8 @@ def _tabulated(steps):
     ``n_units`` outputs, and per-frame steps after it (the ordered variant's projection)
     one of ``n_units`` results: computed once for every unit, they are looked up by the
     winner. Computed frame by frame instead, BLAS would round the same unit's result
-    differently in blocks of other sizes, and a frame whose winner stays would seem to
-    change (a key activation) depending on how the stream was cut into calls.
+    differently in blocks of other sizes: a frame's output would depend on how the
+    stream was cut into calls.
     """
     for i, step in enumerate(steps):
         som = getattr(step, "som", None)
@@ -477,49 +420,3 @@ class _UnitTable(PerFrameMixin):
         batch = last_frames(batch, n_frames)
         frames = np.ascontiguousarray(batch.flat_frames, dtype=self.prepared_map.weights_t.dtype)
         return batch.with_frames(self.table[self.prepared_map.winners(frames)])
-
-
-def _probability_function(steps):
-    """``table -> class probabilities`` doing what the fitted steps after the encoder do.
-
-    Maps and the labelling layer run prepared (no validation: the encoder's
-    output is a valid table); other steps through their public methods.
-    """
-    *middle, last = steps
-    functions = [_table_function(step) for step in middle]
-    classify = last.prepared().predict_proba if hasattr(last, "prepared") else last.predict_proba
-
-    def predict_proba(X):
-        for function in functions:
-            X = function(X)
-        return classify(X)
-
-    return predict_proba
-
-
-def _table_function(step):
-    if not isinstance(step, BaseSequenceTransformer):
-        return step.transform
-    prepared = step.prepared()
-    return lambda X: (
-        prepared.transform_last(SequenceBatch(X, np.arange(len(X) + 1), "table")).frames
-    )
-
-
-def key_mask(outputs, stream, previous=None):
-    """Frames whose map output differs from the previous frame of the same stream.
-
-    Parameters
-    ----------
-    outputs : ndarray of shape (n, d)
-        Map outputs of consecutive observed frames.
-    stream : ndarray of int, shape (n,)
-        Stream of every frame; a new stream always starts with a key.
-    previous : ndarray of shape (d,), default=None
-        Output of the frame before ``outputs[0]``, in the same stream.
-    """
-    changed = np.ones(len(outputs), dtype=bool)
-    changed[1:] = np.any(outputs[1:] != outputs[:-1], axis=1) | (stream[1:] != stream[:-1])
-    if previous is not None and len(outputs):
-        changed[0] = bool(np.any(outputs[0] != previous))
-    return changed

@@ -16,15 +16,13 @@ def segment(recognizer, stream, *, return_shown=False):
     The stream is fed to a fresh recognizer with the settings of
     ``recognizer`` (whose own state is not touched), in chunks of frames,
     vectorised within each chunk. The result is what ``update`` gives
-    frame by frame. For an :class:`OnlineActionRecognizer` the label of a
-    frame is the one ``update`` shows at it; for a
-    :class:`StreamRecognizer` it is the final one, decided ``lag`` frames
-    later (frames after the last one count as not yet seen: the last
+    frame by frame: the label of a frame is the final one, decided ``lag``
+    frames later (frames after the last one count as not yet seen: the last
     ``lag`` labels are those of the best path at the end).
 
     Parameters
     ----------
-    recognizer : OnlineActionRecognizer or StreamRecognizer
+    recognizer : StreamRecognizer
         Its pipeline and parameters (and fitted head) are used, through its
         ``fresh``, ``update_many``, ``all_segments`` and ``final_labels``.
     stream : array-like of shape (n_frames, n_joints, 3)
@@ -40,18 +38,16 @@ def segment(recognizer, stream, *, return_shown=False):
         All segments, the last one closed at the end of the stream.
     shown : ndarray of object, shape (n_frames,)
         Only with ``return_shown``: the label shown online at every frame
-        (the same as ``labels`` for an :class:`OnlineActionRecognizer`).
+        (the label of the moment, before the lag).
 
     Examples
     --------
     >>> from sksom.datasets import make_skeleton_actions
-    >>> from sksom.online import OnlineActionRecognizer, make_action_stream, segment
-    >>> from sksom.pipelines import make_action_pipeline
+    >>> from sksom.online import StreamRecognizer, make_action_stream, segment
     >>> data = make_skeleton_actions(n_subjects=2, n_repetitions=1, actions=[1, 14],
     ...                              random_state=0)
-    >>> pipe = make_action_pipeline(variant="ordered", first_n_rows=6, first_n_columns=6,
-    ...                             second_n_rows=4, second_n_columns=4, random_state=0)
-    >>> recognizer = OnlineActionRecognizer(pipe.fit(data.sequences, data.target), window=10)
+    >>> recognizer = StreamRecognizer(n_passes=1, random_state=0)
+    >>> recognizer = recognizer.fit(data.sequences, data.target)
     >>> stream = make_action_stream(data.sequences, data.target, random_state=0)
     >>> labels, segments = segment(recognizer, stream.frames)
     >>> labels.shape == stream.labels.shape
@@ -59,8 +55,8 @@ def segment(recognizer, stream, *, return_shown=False):
     """
     if not all(hasattr(recognizer, name) for name in _PROTOCOL):
         raise TypeError(
-            f"recognizer must be a recognizer of sksom.online (a StreamRecognizer or an "
-            f"OnlineActionRecognizer: methods {', '.join(_PROTOCOL)}), got "
+            f"recognizer must be a recognizer of sksom.online (a StreamRecognizer: methods "
+            f"{', '.join(_PROTOCOL)}), got "
             f"{type(recognizer).__name__}."
         )
     fresh = recognizer.fresh()  # NotFittedError for a recognizer that was never fitted

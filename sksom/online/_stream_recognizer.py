@@ -21,12 +21,11 @@ from ..preprocessing import (
     MovingPoseDescriptor,
 )
 from ..skeleton import get_layout
-from ..utils._deprecation import DEPRECATED, renamed_parameter
 from ..utils._sklearn_compat import Interval, StrOptions
+from ..utils._validation import checked_frame, checked_frames
 from ._decoder import DurationViterbi
 from ._evidence import FrameNeighbours, MapEvidence, MapVotes, WindowEvidence
 from ._frontend import CausalFrontEnd, forward_fill_lost, held_joints, single_threaded
-from ._recognizer import checked_frame, checked_frames
 from ._segmenter import LabelSegmenter, runs
 from ._streams import make_action_stream, reorder_actions
 from ._transitions import _LONGEST_GAP_S, _SHORTEST_GAP_S
@@ -98,7 +97,6 @@ def make_stream_front_end(
     first_n_columns=25,
     n_components=20,
     random_state=None,
-    first_shape=DEPRECATED,
 ):
     """The front ends measured for the stream heads.
 
@@ -127,8 +125,6 @@ def make_stream_front_end(
         Principal components of its prototypes (step ``project``).
     random_state : int, RandomState instance or None, default=None
         Seeds the map and the projection.
-    first_shape : tuple of int
-        Deprecated: use ``first_n_rows`` and ``first_n_columns``; removed in 0.2.
 
     Returns
     -------
@@ -147,13 +143,8 @@ def make_stream_front_end(
     steps = make_preprocessing(
         layout=layout, ego="thesis", per_sequence=True, dynamics=(0, 1, 2), standardize=False
     )
-    shape = renamed_parameter(
-        "make_stream_front_end", "first_shape", first_shape,
-        "first_n_rows and first_n_columns", (first_n_rows, first_n_columns),
-    )  # fmt: skip
-    n_rows, n_columns = shape
-    first = SOMTransformer(n_rows, n_columns, algorithm="batch", n_epochs=10, init="pca",
-                           output="prototype", random_state=random_state)  # fmt: skip
+    first = SOMTransformer(first_n_rows, first_n_columns, algorithm="batch", n_epochs=10,
+                           init="pca", output="prototype", random_state=random_state)  # fmt: skip
     projection = FrameWise(PCA(n_components=n_components, random_state=random_state))
     return Pipeline([*steps, ("first", first), ("project", projection)])
 
@@ -162,8 +153,8 @@ class StreamRecognizer(BaseEstimator):
     """Recognise and segment actions in a continuous stream, saying "no action" between them.
 
     Each frame goes through a causal front end (lost tracking held, the
-    preprocessing on the trailing ``context`` frames; see
-    :class:`OnlineActionRecognizer` and :func:`make_stream_front_end`), then:
+    preprocessing on the trailing ``context`` frames; see ``docs/online.md``
+    and :func:`make_stream_front_end`), then:
 
     1. **Evidence** (:mod:`~sksom.online._evidence`) for the actions and the
        background: ``head="map"``, the first self-organizing map
@@ -185,8 +176,9 @@ class StreamRecognizer(BaseEstimator):
        HMM of the classes (:mod:`~sksom.online._decoder`), each class lasting
        at least ``duration_fraction`` times the 10th percentile of its
        training durations; ``"hmm"``: the same with no minimum duration;
-       ``"change"``: the change rule of :class:`OnlineActionRecognizer` on
-       the frame-wise most likely class.
+       ``"change"``: a change rule on the frame-wise most likely class (a
+       label opens a segment once it has lasted ``min_segment_length``
+       frames, dated back to its first frame).
 
     :meth:`fit` learns everything from annotated recordings (their real
     gaps are the background) and/or cut-out actions, which it joins into
@@ -444,7 +436,7 @@ class StreamRecognizer(BaseEstimator):
             *self._training_streams(X, actions, action_labels, groups, rng),
         ]
         codes = [self._codes(stream.labels) for stream in streams]
-        self._front = CausalFrontEnd(self.front_end_, self.context, classifier=False)
+        self._front = CausalFrontEnd(self.front_end_, self.context)
         if self.head == "map":
             self.head_ = self._fitted_map_head(streams, codes)
         else:
@@ -892,7 +884,7 @@ class StreamRecognizer(BaseEstimator):
         state = {"first": "som", "n_units": "auto", "n_best_units": 1, **state}
         super().__setstate__(state)
         if "head_" in state:
-            self._front = CausalFrontEnd(self.front_end_, self.context, classifier=False)
+            self._front = CausalFrontEnd(self.front_end_, self.context)
             self.reset()
 
     def fresh(self):

@@ -64,16 +64,6 @@ def test_map_outputs_equal_public_transform_of_context_windows(data, variant, co
     np.testing.assert_allclose(fast, _defined_map_outputs(pipeline, frames, context), atol=1e-9)
 
 
-@pytest.mark.parametrize("labelling", ["delta", "vote"])
-def test_predict_proba_equals_the_head_pipeline(data, labelling):
-    pipeline = _fitted(data, labelling=labelling)
-    front = CausalFrontEnd(pipeline, 40)
-    keys = front.trajectories(data[0])
-    windows = [k[max(0, end - 6) : end] for k in keys for end in range(1, len(k) + 1, 3)]
-    head = Pipeline(pipeline.steps[_split(pipeline)[1] :])
-    np.testing.assert_allclose(front.predict_proba(windows), head.predict_proba(windows))
-
-
 @pytest.mark.parametrize("kind", ["moving_pose", "map"])
 @pytest.mark.parametrize("context", [2, 40])
 def test_stream_front_ends_equal_public_transform_of_context_windows(data, kind, context):
@@ -81,7 +71,7 @@ def test_stream_front_ends_equal_public_transform_of_context_windows(data, kind,
     X, _ = data
     pipeline = make_stream_front_end(kind, first_n_rows=5, first_n_columns=5, random_state=0).fit(X)
     frames = np.concatenate(X[:2])
-    front = CausalFrontEnd(pipeline, context, classifier=False)
+    front = CausalFrontEnd(pipeline, context)
     positions = np.arange(len(frames))
     fast = front.map_outputs(front.prepare(frames), front.window_starts(0, positions), positions)
     windows = [frames[max(0, t - context + 1) : t + 1] for t in positions]
@@ -113,7 +103,7 @@ def test_a_closed_gap_is_refilled_in_the_window_as_the_cleaning_step_fills_it(da
     # A hand and its wrist (its parent) gone over overlapping frames, a foot from the start.
     hand, wrist, foot = (MSR_ACTION3D.index(j) for j in ("left_hand", "left_wrist", "left_foot"))
     gappy = _with_gaps(frames, [(hand, 10, 22), (wrist, 15, 30), (foot, 0, 6), (hand, 50, 60)])
-    front = CausalFrontEnd(pipeline, context, classifier=False)
+    front = CausalFrontEnd(pipeline, context)
     repaired, _ = forward_fill_lost(gappy, np.zeros(len(gappy), dtype=int), layout=front.layout)
     positions = np.arange(len(gappy))
     fast = front.map_outputs(

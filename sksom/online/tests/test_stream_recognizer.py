@@ -1,12 +1,8 @@
 import numpy as np
 import pytest
-from sklearn.pipeline import Pipeline
 
 import sksom
-from sksom.hierarchy import MapLabelClassifier, OrderedVectorEncoder
-from sksom.maps import SOMTransformer
 from sksom.online import (
-    OnlineActionRecognizer,
     StreamRecognizer,
     edit_score,
     frame_accuracy,
@@ -31,18 +27,6 @@ def data(three_actions):
 def front_end(data):
     X, *_ = data
     return make_stream_front_end(first_n_rows=8, first_n_columns=8, random_state=0).fit(X)
-
-
-@pytest.fixture(scope="module")
-def pipeline(front_end, data):
-    """An action pipeline of the earlier recognizer on the same front end."""
-    X, y, *_ = data
-    head = [
-        ("encode", OrderedVectorEncoder(length=20)),
-        ("second", SOMTransformer(4, 4, output="activation", init="pca", random_state=0)),
-        ("label", MapLabelClassifier(random_state=0)),
-    ]
-    return Pipeline([*front_end.steps, *head]).fit(X, y)
 
 
 @pytest.fixture(scope="module")
@@ -249,7 +233,6 @@ def test_saved_recognizer_gives_the_same_segments(by_decoder, stream, tmp_path):
     np.testing.assert_allclose([s.confidence for s in found], [s.confidence for s in expected])
 
 
-@pytest.mark.parametrize("kind", ["stream", "online"])
 @pytest.mark.parametrize(
     "bad, error, message",
     [
@@ -259,11 +242,8 @@ def test_saved_recognizer_gives_the_same_segments(by_decoder, stream, tmp_path):
         ([[1, 2, 3]] * 19, ValueError, "shape"),
     ],
 )
-def test_bad_frames_are_named(by_decoder, pipeline, stream, kind, bad, error, message):
-    if kind == "stream":
-        recognizer = by_decoder["hsmm"].fresh()
-    else:
-        recognizer = OnlineActionRecognizer(pipeline)
+def test_bad_frames_are_named(by_decoder, stream, bad, error, message):
+    recognizer = by_decoder["hsmm"].fresh()
     recognizer.update_many(stream.frames[:5])
     with pytest.raises(error, match=message) as raised:
         recognizer.update(bad)
