@@ -26,7 +26,8 @@ ALLOWED = {
     "model_selection": {"utils"},
     "evaluation": {"utils"},  # private scikit-learn API through utils._sklearn_compat
     "pipelines": _GROUND | _ESTIMATORS,
-    "online": _GROUND | _ESTIMATORS | {"pipelines"},
+    # The recognizer builds its training streams with the generators of datasets.
+    "online": _GROUND | _ESTIMATORS | {"datasets", "pipelines"},
     "objects": _GROUND | _ESTIMATORS | {"pipelines", "online"},
     "_persistence": {"skeleton", "utils", "__version__"},
     "cli": _GROUND | _ESTIMATORS | {"datasets", "model_selection", "evaluation", "pipelines",
@@ -123,17 +124,7 @@ def _private_imports_of_other_subpackages(path):
     return found
 
 
-# Imports of another sub-package's private module in the packages reworked on other branches
-# this session (online, objects): each goes when its owner exports the name (issue #25).
-KNOWN_PRIVATE_IMPORTS = {
-    "cli/_stream.py": {"online._stream_recognizer"},  # DECODERS, not exported by online
-    "objects/_relations.py": {"online._frontend"},
-    "objects/_stream.py": {"online._frontend"},
-    # The numba kernel of a frame's distances to every unit, without the map's input
-    # validation, which would cost more than the head itself in update (issue #22).
-    "online/_evidence.py": {"maps._kernels"},
-    "online/_stream_recognizer.py": {"pipelines._preprocessing"},  # default_link_scaling
-}
+KNOWN_PRIVATE_IMPORTS = {}
 
 
 def test_no_module_imports_another_subpackages_private_module():

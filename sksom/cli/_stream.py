@@ -20,6 +20,7 @@ from ..datasets import (
     read_skeleton_file,
 )
 from ..online import (
+    DECODERS,
     StreamRecognizer,
     detection_delay,
     edit_score,
@@ -27,9 +28,6 @@ from ..online import (
     make_action_stream,
     segment_f1,
 )
-
-# Not exported by online yet: its package is reworked on another branch (issue #25).
-from ..online._stream_recognizer import DECODERS
 from ._args import (
     OUTPUT_ROOT,
     existing_file,

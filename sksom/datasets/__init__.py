@@ -1,4 +1,4 @@
-"""Datasets: the real MSR-Action3D, NTU RGB+D and PRECOG loaders, skeleton and pose-estimator file readers and the built-in generators."""
+"""Datasets: the real MSR-Action3D, NTU RGB+D and PRECOG loaders, skeleton and pose-estimator file readers, the built-in generators and unsegmented streams built from actions."""
 
 from ._files import load_sequences, save_sequences
 from ._generator import make_skeleton_actions
@@ -18,7 +18,9 @@ from ._pose_files import read_keypoint_array, read_landmark_csv, read_openpose_f
 from ._precog import PRECOG_ACTION_NAMES, PRECOG_TRAIN_PERSONS, cut_out_actions, load_precog
 from ._readers import read_skeleton_file
 from ._recordings import read_annotated_recording, read_segments
+from ._streams import make_action_stream, reorder_actions
 from ._summary import summarize_dataset
+from ._transitions import REALISTIC_GAP_SECONDS
 
 __all__ = [
     "ACTION_SUBSETS",
@@ -28,6 +30,7 @@ __all__ = [
     "OBJECT_ACTIONS",
     "PRECOG_ACTION_NAMES",
     "PRECOG_TRAIN_PERSONS",
+    "REALISTIC_GAP_SECONDS",
     "NTUSkeletons",
     "cut_out_actions",
     "iter_ntu_rgbd",
@@ -35,6 +38,7 @@ __all__ = [
     "load_ntu_rgbd",
     "load_precog",
     "load_sequences",
+    "make_action_stream",
     "make_object_actions",
     "make_skeleton_actions",
     "parse_ntu_name",
@@ -45,6 +49,7 @@ __all__ = [
     "read_openpose_folder",
     "read_segments",
     "read_skeleton_file",
+    "reorder_actions",
     "save_sequences",
     "subset_name",
     "summarize_dataset",

@@ -17,6 +17,7 @@ import threading
 import numpy as np
 from numba import njit, prange
 
+from ..utils._kernels import squared_distances_to
 from ..utils._threads import blocks_in_threads, thread_buffer
 
 # Reassociation lets LLVM vectorise the feature sums; the order is fixed at
@@ -49,21 +50,6 @@ def _count_win(x, weights, wins):
     winner, winner_d2 = _best_unit(x, weights)
     wins[winner] += 1
     return winner, np.sqrt(winner_d2)
-
-
-@njit(cache=True)
-def _squared_distances_to(x, weights_t, out):
-    """``out[u] = ||x - w_u||²`` for weights stored feature-major ``(F, U)``.
-
-    Feature-major weights make the inner loop run over contiguous units, which
-    vectorises without reordering any sum.
-    """
-    out[:] = 0.0
-    for f in range(weights_t.shape[0]):
-        xf = x[f]
-        for unit in range(weights_t.shape[1]):
-            diff = xf - weights_t[f, unit]
-            out[unit] += diff * diff
 
 
 # Frames per block of the matching by matrix products: a block of products
@@ -280,7 +266,7 @@ def squared_distances(X, weights_t, out):
     caller that matches many small batches against one map transposes once.
     """
     for i in prange(X.shape[0]):
-        _squared_distances_to(X[i], weights_t, out[i])
+        squared_distances_to(X[i], weights_t, out[i])
 
 
 @njit(cache=True)

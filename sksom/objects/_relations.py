@@ -12,10 +12,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..online._frontend import forward_fill_lost
 from ..preprocessing import LostTrackingInterpolator
 from ..skeleton import get_layout
 from ..utils import SequenceBatch, offsets_from_lengths
+from ..utils._lost_tracking import forward_fill_lost
 from ._scenes import check_scenes
 
 __all__ = ["RELATION_FEATURES", "hand_object_relations"]

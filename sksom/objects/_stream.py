@@ -6,17 +6,16 @@ import numpy as np
 from sklearn.pipeline import Pipeline
 from sklearn.utils.validation import check_is_fitted
 
-from ..online._frontend import CausalFrontEnd, forward_fill_lost, single_threaded
+from ..online import CausalFrontEnd
 from ..skeleton import get_layout
+from ..utils._lost_tracking import forward_fill_lost
 from ..utils._sklearn_compat import Interval, validate_parameter_constraints
+from ..utils._threads import FEW_FRAMES, single_threaded
 from ..utils._validation import checked_frames
 from ._relations import DISPLACEMENT, DISTANCE, RunningRelations
 
 __all__ = ["ActorObjectStream"]
 
-# Calls with at most this many frames run numba kernels single-threaded (waking the threads
-# costs more than the rows of a few frames).
-_FEW_FRAMES = 32
 # Rows a growing buffer starts with; it doubles when full.
 _FIRST_CAPACITY = 64
 
@@ -183,7 +182,7 @@ class ActorObjectStream:
         object_frames = self._checked_objects(object_frames, len(skeleton_frames))
         if self._objects is None:
             self._objects = _ObjectEvidence(self.classifier, self._layout, object_frames.shape[1])
-        with single_threaded(len(skeleton_frames) <= _FEW_FRAMES):
+        with single_threaded(len(skeleton_frames) <= FEW_FRAMES):
             actor_proba = self._actor.update(skeleton_frames)
             best, object_log_proba = self._objects.update(skeleton_frames, object_frames)
         self._n_frames += len(skeleton_frames)

@@ -49,7 +49,7 @@ from sklearn.decomposition import PCA
 from sklearn.linear_model import LogisticRegression
 from sklearn.preprocessing import StandardScaler
 
-from ..maps._kernels import _squared_distances_to
+from ..utils._kernels import squared_distances_to
 
 __all__ = ["FrameNeighbours", "MapEvidence", "MapVotes", "WindowEvidence", "window_features"]
 
@@ -75,7 +75,7 @@ def _nearest_units(X, weights_t, k):
     best = np.empty((X.shape[0], k))
     for i in numba.prange(X.shape[0]):
         d2 = np.empty(weights_t.shape[1])
-        _squared_distances_to(X[i], weights_t, d2)
+        squared_distances_to(X[i], weights_t, d2)
         n_kept = 0
         for unit in range(len(d2)):
             d = d2[unit]

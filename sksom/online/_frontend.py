@@ -34,9 +34,6 @@ method; bones, or positions), before those steps see it. A gap still open at
 a window's last frame stays held: no output depends on a later frame.
 """
 
-from contextlib import contextmanager
-
-import numba
 import numpy as np
 from sklearn.utils.validation import check_is_fitted
 
@@ -48,99 +45,13 @@ from ..base import (
     window_rows,
 )
 from ..preprocessing import LostTrackingInterpolator
-from ..utils import (
-    MAX_FEATURE_MAGNITUDE,
-    SequenceBatch,
-    lost_skeleton_frame_mask,
-    offsets_from_lengths,
-)
+from ..utils import MAX_FEATURE_MAGNITUDE, SequenceBatch, offsets_from_lengths
+from ..utils._lost_tracking import forward_fill_lost, held_joints
 
-__all__ = [
-    "CausalFrontEnd",
-    "forward_fill_lost",
-    "held_joints",
-    "lost_frames",
-    "single_threaded",
-]
+__all__ = ["CausalFrontEnd"]
 
 # Frames per block of context windows: bounds the memory of vectorised runs.
 _FRAMES_PER_BLOCK = 60_000
-
-
-@contextmanager
-def single_threaded(active=True):
-    """Run numba's parallel kernels on the calling thread only, while active.
-
-    Waking a pool of threads for the few rows of one frame costs far more
-    than the rows; numba's thread count is per calling thread, so other
-    threads keep theirs.
-    """
-    if not active:
-        yield
-        return
-    previous = numba.get_num_threads()
-    numba.set_num_threads(1)
-    try:
-        yield
-    finally:
-        numba.set_num_threads(previous)
-
-
-def lost_frames(frames):
-    """Mask of lost-tracking frames: every value is exactly zero; in skeleton frames, also
-    every joint missing (NaN) or the rest zero (:func:`~sksom.utils.lost_skeleton_frame_mask`)."""
-    if frames.ndim == 3:
-        return lost_skeleton_frame_mask(frames)[0]
-    return ~frames.reshape(frames.shape[0], -1).any(axis=1)
-
-
-def forward_fill_lost(frames, starts, previous_good=None, layout=None):
-    """Hold the last good frame of the same stream over lost-tracking frames.
-
-    In skeleton frames ``(n, J, C)`` a single missing joint (NaN) holds its
-    own last seen position in the stream, or with a ``layout`` its last seen
-    offset from its parent joint (causal, as
-    ``LostTrackingInterpolator(method="hold")`` without or with
-    ``relative_to="parent"``); a joint not seen yet stays NaN for the
-    pipeline's cleaning step.
-
-    Parameters
-    ----------
-    frames : ndarray of shape (n_frames, ...)
-        Frames of one or several streams, packed.
-    starts : ndarray of int, shape (n_frames,)
-        Index of the first frame of each frame's stream.
-    previous_good : ndarray of shape frame_shape, default=None
-        Good frame held from before ``frames`` (only for the first stream).
-    layout : SkeletonLayout, default=None
-        Layout whose tree carries missing joints along with their parents;
-        None: they hold their positions.
-
-    Returns
-    -------
-    repaired : ndarray of shape (n_frames, ...)
-        A new array.
-    observed : ndarray of bool, shape (n_frames,)
-        False for lost frames that have no good frame before them.
-    """
-    lost = lost_frames(frames)
-    index = np.arange(len(frames))
-    held = np.maximum.accumulate(np.where(lost, -1, index))
-    observed = held >= starts
-    repaired = frames[np.maximum(held, 0)]
-    if previous_good is not None:
-        borrowed = ~observed & (starts == 0)
-        repaired[borrowed] = previous_good
-        observed |= borrowed
-    if frames.ndim == 3:
-        _hold_missing_joints(repaired, starts, previous_good, layout)
-    return repaired, observed
-
-
-def held_joints(frames):
-    """Mask ``(n, J)`` of the joints :func:`forward_fill_lost` holds (NaN) in skeleton frames;
-    None for other frames (nothing to re-fill)."""
-    return np.isnan(frames).any(axis=2) if frames.ndim == 3 else None
 
 
 def _next_seen(missing):
@@ -148,33 +59,6 @@ def _next_seen(missing):
     n = len(missing)
     seen_at = np.where(missing, n, np.arange(n)[:, None])
     return np.minimum.accumulate(seen_at[::-1], axis=0)[::-1]
-
-
-def _hold_missing_joints(frames, starts, previous_good, layout):
-    """Every NaN joint of ``frames`` (n, J, C), in place, at its last seen position, or at its
-    parent plus its last seen offset from it (parents first, so they are repaired)."""
-    missing = np.isnan(frames).any(axis=2)
-    if not missing.any():
-        return
-    index = np.arange(len(frames))[:, None]
-    held = np.maximum.accumulate(np.where(missing, -1, index), axis=0)
-    seen = held >= starts[:, None]
-    before = missing & ~seen & (starts == 0)[:, None] if previous_good is not None else None
-    parents = layout.parents if layout is not None else (-1,) * frames.shape[1]
-    order = layout.topological_order() if layout is not None else range(frames.shape[1])
-    for joint in order:
-        parent = parents[joint]
-        rows = np.flatnonzero(missing[:, joint] & seen[:, joint])
-        last = held[rows, joint]
-        frames[rows, joint] = frames[last, joint]
-        if parent >= 0:  # a parent not seen yet in the stream does not move it
-            frames[rows, joint] += np.nan_to_num(frames[rows, parent] - frames[last, parent])
-        if before is None:
-            continue
-        rows = before[:, joint]
-        frames[rows, joint] = previous_good[joint]
-        if parent >= 0:
-            frames[rows, joint] += np.nan_to_num(frames[rows, parent] - previous_good[parent])
 
 
 def _coordinate_limit(steps):
@@ -201,6 +85,26 @@ class CausalFrontEnd:
         (if it has one) are taken.
     context : int
         Frames of the trailing window the preprocessing sees per frame.
+
+    Attributes
+    ----------
+    frame_shape : tuple of int
+        Shape of the raw frames the pipeline takes.
+    max_coordinate : float
+        Largest plausible absolute coordinate (its skeleton layout's).
+    lookback : int
+        Frames of a context window that a frame's output depends on.
+
+    Examples
+    --------
+    >>> from sksom.datasets import make_skeleton_actions
+    >>> from sksom.online import CausalFrontEnd, make_stream_front_end
+    >>> X = make_skeleton_actions(n_subjects=1, n_repetitions=1, actions=[1, 14],
+    ...                           random_state=0).sequences
+    >>> front = CausalFrontEnd(make_stream_front_end("moving_pose").fit(X), context=40)
+    >>> outputs, stream, observed = front.frame_outputs(X)
+    >>> len(outputs) == int(observed.sum()), front.lookback
+    (True, 5)
     """
 
     def __init__(self, pipeline, context):

@@ -10,34 +10,30 @@ from sklearn.pipeline import Pipeline
 from sklearn.utils import Bunch, check_random_state
 from sklearn.utils.validation import check_is_fitted, column_or_1d
 
+from ..datasets import REALISTIC_GAP_SECONDS, make_action_stream, reorder_actions
 from ..maps import GrowingGridTransformer, SOMTransformer
-from ..pipelines import make_action_pipeline, make_preprocessing
-from ..pipelines._preprocessing import default_link_scaling
+from ..pipelines import make_action_pipeline, make_moving_pose_baseline, make_preprocessing
 from ..preprocessing import (
-    FrameFlattener,
     FrameWise,
-    LinkScaler,
     LostTrackingInterpolator,
-    MovingPoseDescriptor,
 )
-from ..skeleton import get_layout
+from ..utils._lost_tracking import forward_fill_lost, held_joints
 from ..utils._sklearn_compat import Interval, StrOptions
+from ..utils._threads import FEW_FRAMES, single_threaded
 from ..utils._validation import checked_frame, checked_frames
 from ._decoder import DurationViterbi
 from ._evidence import FrameNeighbours, MapEvidence, MapVotes, WindowEvidence
-from ._frontend import CausalFrontEnd, forward_fill_lost, held_joints, single_threaded
+from ._frontend import CausalFrontEnd
 from ._segmenter import LabelSegmenter, runs
-from ._streams import make_action_stream, reorder_actions
-from ._transitions import _LONGEST_GAP_S, _SHORTEST_GAP_S
 
-__all__ = ["StreamRecognizer", "make_stream_front_end"]
+__all__ = ["DECODERS", "HEADS", "StreamRecognizer", "make_stream_front_end"]
 
 DECODERS = ("hsmm", "hmm", "change")
+"""The decoders of :class:`StreamRecognizer` (its ``decoder``)."""
 HEADS = ("map_votes", "map", "window", "neighbours")
+"""The evidence heads of :class:`StreamRecognizer` (its ``head``)."""
 FIRST_MAPS = ("som", "growing_grid")
 
-# Calls with at most this many frames run numba kernels single-threaded.
-_FEW_FRAMES = 32
 # Principal components of the frames the neighbours head searches in: the 180 moving-pose
 # features searched among 15,000 training frames cost 1-2 ms a frame, 80 components half
 # of it, for nearly the same segmentation (docs/online.md).
@@ -108,8 +104,10 @@ def make_stream_front_end(
     ``head="neighbours"``): lost frames filled, link scaling and the moving
     pose (:class:`~sksom.preprocessing.MovingPoseDescriptor`: the pose
     centred on the hip with its velocity and acceleration, each scaled to
-    unit norm), flattened. Spelled out here so that the stream recognizer
-    does not change when the offline defaults of
+    unit norm), flattened: the steps of
+    :func:`~sksom.pipelines.make_moving_pose_baseline` before its vote, its
+    lost joints filled linearly. Spelled out here so that the stream
+    recognizer does not change when the offline defaults of
     :func:`~sksom.pipelines.make_action_pipeline` do. Fitted without labels.
 
     Parameters
@@ -130,14 +128,11 @@ def make_stream_front_end(
     -------
     pipeline : sklearn.pipeline.Pipeline
     """
-    links = default_link_scaling(None if layout is None else get_layout(layout))
     if kind == "moving_pose":
-        return Pipeline([
-            ("clean", LostTrackingInterpolator(method=STREAM_FILL_METHOD, layout=layout)),
-            *([("links", LinkScaler(layout=None))] if links else []),
-            ("moving_pose", MovingPoseDescriptor()),
-            ("flatten", FrameFlattener()),
-        ])  # fmt: skip
+        # The Moving Pose baseline's steps without its vote, its lost joints filled as the
+        # stream re-fills them.
+        front_end = make_moving_pose_baseline(layout=layout)[:-1]
+        return front_end.set_params(clean__method=STREAM_FILL_METHOD)
     if kind != "map":
         raise ValueError(f"kind must be 'map' or 'moving_pose', got {kind!r}.")
     steps = make_preprocessing(
@@ -612,7 +607,8 @@ class StreamRecognizer(BaseEstimator):
         walk and turn in, plain transitions of the realistic gaps' range of lengths."""
         if np.shape(X[0])[-1] == 3:
             return "realistic"
-        return (round(_SHORTEST_GAP_S * self.frame_rate), round(_LONGEST_GAP_S * self.frame_rate))
+        shortest, longest = REALISTIC_GAP_SECONDS
+        return (round(shortest * self.frame_rate), round(longest * self.frame_rate))
 
     def _joints_filled(self, X):
         """Training sequences with every missing (NaN) joint filled from its own track.
@@ -812,7 +808,7 @@ class StreamRecognizer(BaseEstimator):
             max_abs=self._front.max_coordinate,
             allow_missing=True,
         )
-        with single_threaded(len(frames) <= _FEW_FRAMES):
+        with single_threaded(len(frames) <= FEW_FRAMES):
             log_posterior = self._log_posterior(frames)
         evidence = self.evidence_weight * log_posterior
         if self._viterbi is None:

@@ -626,6 +626,12 @@ def lost_frame_mask(frames):
     of lost tracking); NaN and inf come from failed conversions. Either way the
     whole frame is unusable.
 
+    This is the rule for frames of features. In skeleton frames ``(n, J, C)``
+    a NaN joint is one missing joint and the frame is lost only when no joint
+    is left (:func:`lost_skeleton_frame_mask`); the cleaning step and the
+    online front end apply that rule to skeleton frames and this one to all
+    others.
+
     Parameters
     ----------
     frames : ndarray of shape (n_frames, ...)

@@ -12,7 +12,11 @@ import numpy as np
 from sklearn.utils import gen_batches
 from threadpoolctl import ThreadpoolController
 
-__all__ = ["blocks_in_threads", "in_threads", "thread_buffer"]
+__all__ = ["FEW_FRAMES", "blocks_in_threads", "in_threads", "single_threaded", "thread_buffer"]
+
+# Calls of the online recognizer and the actor-object stream with at most this many frames
+# run numba's kernels single-threaded: waking the threads costs more than a few frames' rows.
+FEW_FRAMES = 32
 
 
 def in_threads(function, items):
@@ -117,3 +121,22 @@ def _single_threaded_blas():
 def _blas_controller():
     # Finding the loaded BLAS libraries takes milliseconds: once, not at every call.
     return ThreadpoolController()
+
+
+@contextmanager
+def single_threaded(active=True):
+    """Run numba's parallel kernels on the calling thread only, while active.
+
+    Waking a pool of threads for the few rows of one frame costs far more
+    than the rows; numba's thread count is per calling thread, so other
+    threads keep theirs.
+    """
+    if not active:
+        yield
+        return
+    previous = numba.get_num_threads()
+    numba.set_num_threads(1)
+    try:
+        yield
+    finally:
+        numba.set_num_threads(previous)

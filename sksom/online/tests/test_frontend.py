@@ -5,11 +5,11 @@ import pytest
 from sklearn.pipeline import Pipeline
 
 from sksom.datasets import make_skeleton_actions
-from sksom.online import make_stream_front_end
-from sksom.online._frontend import CausalFrontEnd, forward_fill_lost, held_joints
+from sksom.online import CausalFrontEnd, make_stream_front_end
 from sksom.pipelines._testing import small_action_pipeline
 from sksom.preprocessing import FrameFlattener, LostTrackingInterpolator, MovingPoseDescriptor
 from sksom.skeleton import MSR_ACTION3D
+from sksom.utils._lost_tracking import forward_fill_lost, held_joints
 
 
 @pytest.fixture(scope="module")

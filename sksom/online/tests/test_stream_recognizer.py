@@ -2,6 +2,7 @@ import numpy as np
 import pytest
 
 import sksom
+from sksom.datasets._transitions import realistic_gaps
 from sksom.online import (
     StreamRecognizer,
     edit_score,
@@ -11,7 +12,6 @@ from sksom.online import (
     segment,
     segment_f1,
 )
-from sksom.online._transitions import realistic_gaps
 
 DECODERS = ["hsmm", "hmm", "change"]
 RECOGNIZERS = [*DECODERS, "neighbours", "map_votes"]

@@ -5,10 +5,10 @@ import pytest
 
 from sksom.datasets import make_skeleton_actions
 from sksom.online import StreamRecognizer, make_action_stream
-from sksom.online._frontend import forward_fill_lost
 from sksom.pipelines import make_action_pipeline, make_moving_pose_baseline, make_svm_baseline
 from sksom.preprocessing import LostTrackingInterpolator
 from sksom.skeleton import MSR_ACTION3D
+from sksom.utils._lost_tracking import forward_fill_lost
 
 
 def _with_missing_joints(sequences, rng, fraction):

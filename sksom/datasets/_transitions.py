@@ -20,12 +20,14 @@ module builds such gaps between consecutive action sequences:
 
 import numpy as np
 
-from ._frontend import lost_frames
+from ..utils._lost_tracking import lost_frames
 
-__all__ = ["realistic_gaps"]
+__all__ = ["REALISTIC_GAP_SECONDS", "end_pose", "realistic_gaps"]
 
 _UP = 1  # the vertical axis of the sensor frame (MSR-Action3D, generated data)
-_MEDIAN_GAP_S, _GAP_SPREAD, _SHORTEST_GAP_S, _LONGEST_GAP_S = 2.5, 0.5, 0.5, 6.0
+_MEDIAN_GAP_S, _GAP_SPREAD = 2.5, 0.5
+REALISTIC_GAP_SECONDS = (0.5, 6.0)
+"""The shortest and the longest realistic gap between two actions, in seconds."""
 _STEP_M, _MAX_YAW_RAD = 0.3, np.radians(30)
 _SWAY_M, _FIDGET_M, _BOB_M, _STEP_HZ = 0.015, 0.01, 0.02, 2.0
 
@@ -80,7 +82,7 @@ def _smooth_noise(n, shape, scale, frame_rate, rng):
 
 def _gap_lengths(n, frame_rate, rng):
     seconds = rng.lognormal(np.log(_MEDIAN_GAP_S), _GAP_SPREAD, size=n)
-    seconds = np.clip(seconds, _SHORTEST_GAP_S, _LONGEST_GAP_S)
+    seconds = np.clip(seconds, *REALISTIC_GAP_SECONDS)
     return np.maximum(1, np.round(seconds * frame_rate)).astype(int)
 
 
@@ -107,7 +109,8 @@ def _gap(before, after, n, frame_rate, rng):
     return frames
 
 
-def _end_pose(sequence, last):
+def end_pose(sequence, last):
+    """The last (or first) frame of a sequence that is not lost; None if every frame is."""
     good = _good_frames(sequence)
     if not len(good):
         return None
@@ -145,7 +148,7 @@ def realistic_gaps(sequences, frame_rate, rng):
     lengths = _gap_lengths(len(sequences) - 1, frame_rate, rng)
     gaps = []
     for i, n in enumerate(lengths):
-        a, b = _end_pose(placed[i], last=True), _end_pose(placed[i + 1], last=False)
+        a, b = end_pose(placed[i], last=True), end_pose(placed[i + 1], last=False)
         if a is None or b is None:  # an action without a good frame: tracking lost
             gaps.append(np.zeros((n, *placed[i].shape[1:])))
             continue

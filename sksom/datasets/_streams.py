@@ -3,8 +3,7 @@
 import numpy as np
 from sklearn.utils import Bunch, check_random_state
 
-from ._frontend import lost_frames
-from ._transitions import realistic_gaps
+from ._transitions import end_pose, realistic_gaps
 
 __all__ = ["make_action_stream", "reorder_actions"]
 
@@ -20,10 +19,8 @@ def _idle_lengths(idle, n_gaps, rng):
 
 def _good_end(sequence, last):
     """The last (or first) frame of a sequence that is not lost; zeros if none."""
-    good = np.flatnonzero(~lost_frames(sequence))
-    if not len(good):
-        return np.zeros(sequence.shape[1:])
-    return sequence[good[-1] if last else good[0]]
+    pose = end_pose(sequence, last)
+    return np.zeros(sequence.shape[1:]) if pose is None else pose
 
 
 def _transition(before, after, n_frames):
@@ -56,7 +53,7 @@ def make_action_stream(
         body linearly from the last good pose of one action to the first good
         pose of the next. ``"realistic"`` makes the stream look like a
         recording of a person doing one action after another
-        (:func:`~sksom.online._transitions.realistic_gaps`, see
+        (:func:`~sksom.datasets._transitions.realistic_gaps`, see
         ``docs/online.md``): gaps of 0.5-6 s (log-normal, median 2.5 s, about
         half of the frames), in which the person stands, sways, fidgets and
         walks and turns to where the next action is performed (every action
