@@ -87,7 +87,7 @@ def test_segment_of_no_frames_is_a_clear_error(recognizer):
         segment(recognizer, np.empty((0, 20, 3)))
 
 
-@pytest.mark.parametrize("head", ["map_votes", "neighbours", "map"])
+@pytest.mark.parametrize("head", ["map_votes", "neighbours", "map", "window"])
 def test_two_fits_with_one_random_state_are_bit_identical(two_actions, head):
     X, y = two_actions
     first, second = (
@@ -100,3 +100,7 @@ def test_two_fits_with_one_random_state_are_bit_identical(two_actions, head):
     if head == "map_votes":  # and the map's weights
         np.testing.assert_array_equal(first.head_.map_.weights_, second.head_.map_.weights_)
     assert (segment(first, stream)[0] == segment(second, stream)[0]).all()
+    # Every frame's log posterior, to the bit (what the decoders and the confidences read).
+    np.testing.assert_array_equal(
+        first.fresh()._log_posterior(stream), second.fresh()._log_posterior(stream)
+    )

@@ -8,7 +8,6 @@ from sklearn.utils.validation import check_is_fitted
 
 from ..online import CausalFrontEnd
 from ..skeleton import get_layout
-from ..utils._lost_tracking import forward_fill_lost
 from ..utils._sklearn_compat import Interval, validate_parameter_constraints
 from ..utils._threads import FEW_FRAMES, single_threaded
 from ..utils._validation import checked_frames
@@ -244,28 +243,18 @@ class _ActorEvidence:
         self.reset()
 
     def reset(self):
-        self._held = None  # last good frame, held over lost tracking
-        self._history = None  # prepared frames that the next frames' windows reach back to
+        self._stream = self._front.stream()
         self._sum = np.zeros(len(self._label.classes_))
         self._count = 0
 
     def update(self, frames):
         """The actor's class probabilities after each of the new (checked) frames."""
-        n = len(frames)
-        repaired, observed = forward_fill_lost(
-            frames, np.zeros(n, dtype=np.int64), self._held, self._front.layout
-        )
-        scores = np.zeros((n, len(self._sum)))
-        evidence = np.zeros(n, dtype=bool)
-        if observed.any():
-            prepared = self._front.prepare(repaired[observed])
-            if self._history is not None:
-                prepared = np.concatenate([self._history, prepared])
-            at = np.arange(len(prepared) - observed.sum(), len(prepared))
-            outputs = self._front.map_outputs(prepared, self._front.window_starts(0, at), at)
+        outputs, observed, state = self._stream.outputs(frames)
+        scores = np.zeros((len(frames), len(self._sum)))
+        evidence = np.zeros(len(frames), dtype=bool)
+        if outputs is not None:
             scores[observed], evidence[observed] = self._label.frame_scores(outputs)
-            self._held = repaired[-1]
-            self._history = prepared[max(0, len(prepared) - self._front.lookback + 1) :]
+        self._stream.commit(state)
         sums = self._sum + np.cumsum(scores, axis=0)
         counts = self._count + np.cumsum(evidence)
         self._sum, self._count = sums[-1], int(counts[-1])

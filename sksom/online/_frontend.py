@@ -48,7 +48,7 @@ from ..preprocessing import LostTrackingInterpolator
 from ..utils import MAX_FEATURE_MAGNITUDE, SequenceBatch, offsets_from_lengths
 from ..utils._lost_tracking import forward_fill_lost, held_joints
 
-__all__ = ["CausalFrontEnd"]
+__all__ = ["CausalFrontEnd", "FrontEndState"]
 
 # Frames per block of context windows: bounds the memory of vectorised runs.
 _FRAMES_PER_BLOCK = 60_000
@@ -238,6 +238,15 @@ class CausalFrontEnd:
         """First frame of the context window ending at each position."""
         return np.maximum(first_observed, positions - self.context + 1)
 
+    def stream(self):
+        """A new stream's state: what :meth:`map_outputs` needs of the frames before a call.
+
+        Returns
+        -------
+        state : FrontEndState
+        """
+        return FrontEndState(self)
+
     # -- whole sequences as streams -----------------------------------------
 
     def frame_outputs(self, sequences):
@@ -275,6 +284,65 @@ class CausalFrontEnd:
             None if missing is None else missing[observed],
         )  # fmt: skip
         return outputs, stream, observed
+
+
+class FrontEndState:
+    """One stream's memory of a :class:`CausalFrontEnd`, for consuming its frames call by call.
+
+    It holds the last good frame (held over lost tracking) and the prepared
+    frames, with their held joints, of the last ``context - 1`` observed frames:
+    what the windows of the next frames reach back to. The stream recognizer and
+    the actor-object stream keep one each (:meth:`CausalFrontEnd.stream`).
+    """
+
+    def __init__(self, front):
+        self._front = front
+        self._held = self._history = self._held_history = None
+
+    def outputs(self, frames):
+        """Map outputs of the observed frames among the next (checked, raw) frames.
+
+        Nothing changes until :meth:`commit` is given the returned state, so
+        that a caller that fails later leaves the stream as it was.
+
+        Parameters
+        ----------
+        frames : ndarray of shape (n, *frame_shape)
+
+        Returns
+        -------
+        outputs : ndarray of shape (n_observed, n_outputs) or None
+            None when no frame is observed (no good frame yet in the stream).
+        observed : ndarray of bool, shape (n,)
+        state : tuple or None
+            The state after the frames, for :meth:`commit`.
+        """
+        front = self._front
+        repaired, observed = forward_fill_lost(
+            frames, np.zeros(len(frames), dtype=np.int64), self._held, front.layout
+        )
+        n_observed = int(np.count_nonzero(observed))
+        if not n_observed:
+            return None, observed, None
+        every = n_observed == len(frames)
+        prepared = front.prepare(repaired if every else repaired[observed])
+        missing = held_joints(frames)
+        if missing is not None and not every:
+            missing = missing[observed]
+        if self._history is not None:
+            prepared = np.concatenate([self._history, prepared])
+            missing = None if missing is None else np.concatenate([self._held_history, missing])
+        at = np.arange(len(prepared) - n_observed, len(prepared))
+        outputs = front.map_outputs(prepared, front.window_starts(0, at), at, missing)
+        # The windows of later frames reach back context - 1 frames, re-filled gaps included.
+        history = prepared[max(0, len(prepared) - front.context + 1) :]
+        held_history = None if missing is None else missing[len(missing) - len(history) :]
+        return outputs, observed, (repaired[-1], history, held_history)
+
+    def commit(self, state):
+        """Take the state that :meth:`outputs` returned (None: no frame observed)."""
+        if state is not None:
+            self._held, self._history, self._held_history = state
 
 
 def _online_step(step):

@@ -17,7 +17,6 @@ from ..preprocessing import (
     FrameWise,
     LostTrackingInterpolator,
 )
-from ..utils._lost_tracking import forward_fill_lost, held_joints
 from ..utils._sklearn_compat import Interval, StrOptions
 from ..utils._threads import FEW_FRAMES, single_threaded
 from ..utils._validation import checked_frame, checked_frames
@@ -700,9 +699,8 @@ class StreamRecognizer(BaseEstimator):
         self._check_params()
         self._labels = np.array([*self.classes_.tolist(), self.unknown_label], dtype=object)
         self._background = len(self.classes_)
-        self._history = None  # prepared frames of the last context - 1 observed frames
-        self._outputs = None  # map outputs of the last lookback - 1 observed frames
-        self._held = self._last_evidence = None
+        self._stream = self._front.stream()
+        self._outputs = None  # the head's frame values of the last lookback - 1 observed frames
         self._pending = np.empty((0, len(self._labels)))  # posteriors of undecided frames
         self._viterbi = self._shown_viterbi = None
         if self.decoder == "change":
@@ -828,26 +826,14 @@ class StreamRecognizer(BaseEstimator):
 
     def _log_posterior(self, frames):
         """Log posterior of every frame; before the first good frame, surely no action."""
-        repaired, observed = forward_fill_lost(
-            frames, np.zeros(len(frames), dtype=int), self._held, self._front.layout
-        )
-        n_observed = int(np.count_nonzero(observed))
+        outputs, observed, state = self._stream.outputs(frames)
+        n_observed = 0 if outputs is None else len(outputs)
         if n_observed < len(frames):
             log_posterior = np.full((len(frames), len(self._labels)), -np.inf)
             log_posterior[:, self._background] = 0.0
             if not n_observed:
                 return log_posterior
-        prepared = self._front.prepare(repaired[observed] if n_observed < len(frames) else repaired)
-        missing = held_joints(frames)
-        if missing is not None and n_observed < len(frames):
-            missing = missing[observed]
-        if self._history is not None:
-            prepared = np.concatenate([self._history, prepared])
-            missing = None if missing is None else np.concatenate([self._held_history, missing])
-        at = np.arange(len(prepared) - n_observed, len(prepared))
-        outputs = self.head_.frame_values(
-            self._front.map_outputs(prepared, self._front.window_starts(0, at), at, missing)
-        )
+        outputs = self.head_.frame_values(outputs)
         if self._outputs is not None:
             outputs = np.concatenate([self._outputs, outputs])
         # The kept outputs start at the stream's first one until lookback have arrived,
@@ -858,11 +844,7 @@ class StreamRecognizer(BaseEstimator):
             log_posterior = self.head_.log_proba(features)
         else:
             log_posterior[observed] = self.head_.log_proba(features)
-        self._held = repaired[-1]
-        self._history = prepared[max(0, len(prepared) - self.context + 1) :]
-        self._held_history = (
-            None if missing is None else missing[len(missing) - len(self._history) :]
-        )
+        self._stream.commit(state)
         self._outputs = outputs[max(0, len(outputs) - self.head_.lookback + 1) :]
         return log_posterior
 
