@@ -102,6 +102,19 @@ def evaluate(data, title, cv, *, out, seed=0, first="som", verbose=False, echo=p
     return result, figures
 
 
+def pyplot_or_none(echo, what="figure"):
+    """matplotlib's pyplot drawing to files (Agg), or None, said with ``echo``, without it."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        echo(f"matplotlib is not installed (pip install 'sksom[plot]'): no {what} written")
+        return None
+    return plt
+
+
 def save_figure(fig, path):
     """Save a figure whole: the legends sit outside the axes, beyond a fixed layout's reach.
 
@@ -121,13 +134,8 @@ def echo_written(echo, written):
 
 def _write_figures(data, cv, result, out, echo):
     """Draw the maps of the model fitted on the first split, and the confusion matrix."""
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        echo("matplotlib is not installed (pip install 'sksom[plot]'): no figures written")
+    plt = pyplot_or_none(echo, "figures")
+    if plt is None:
         return []
     from ..evaluation import plot_class_hits, plot_confusion_matrix, plot_trajectory
 
@@ -168,12 +176,7 @@ def compare(data, title, cv, *, out=None, seed=0, echo=print):
 
 
 def _write_per_class(results, data, out, echo):
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-    except ImportError:
-        echo("matplotlib is not installed (pip install 'sksom[plot]'): no figure written")
+    if pyplot_or_none(echo) is None:
         return
     from ..evaluation import plot_per_class_accuracy
 

@@ -280,16 +280,12 @@ def _cmd_stream(args):
 
 def _write_stream_figure(rows, args, names, source):
     """The true, recognised and shown labels over time, in the stream's own output folder."""
-    try:
-        import matplotlib
+    from ._jobs import echo_written, pyplot_or_none, save_figure
 
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print("matplotlib is not installed (pip install 'sksom[plot]'): no figure written")
+    plt = pyplot_or_none(print)
+    if plt is None:
         return
     from ..evaluation import plot_stream_segments
-    from ._jobs import echo_written, save_figure
 
     out = args.out if args.out is not None else Path(OUTPUT_ROOT) / f"stream-{source}"
     out.mkdir(parents=True, exist_ok=True)

@@ -90,6 +90,31 @@ def _within_scene(descriptors, scene):
     return np.hstack([descriptors, descriptors - lowest[scene], descriptors - highest[scene]])
 
 
+def _accuracy_of(column, name, what):
+    """The method ``name``: the accuracy of one column of ``y`` (action or object).
+
+    Both scores are one computation with one docstring but for ``what``.
+    """
+
+    def accuracy(self, X, y):
+        return self._accuracies(X, y)[column]
+
+    accuracy.__name__ = name
+    accuracy.__qualname__ = f"ActorObjectClassifier.{name}"
+    accuracy.__doc__ = f"""Accuracy of {what}.
+
+    Parameters
+    ----------
+    X : list of (skeleton, objects) pairs
+    y : array-like of shape (n_scenes, 2)
+
+    Returns
+    -------
+    accuracy : float
+    """
+    return accuracy
+
+
 class ActorObjectClassifier(ClassifierMixin, BaseEstimator):
     """Recognise an action and the object it acts on, from the actor and the objects.
 
@@ -509,33 +534,10 @@ class ActorObjectClassifier(ClassifierMixin, BaseEstimator):
             float(np.mean(predicted[:, 1].astype(np.int64) == targets)),
         )
 
-    def action_score(self, X, y):
-        """Accuracy of the action (column 0 of ``y``).
-
-        Parameters
-        ----------
-        X : list of (skeleton, objects) pairs
-        y : array-like of shape (n_scenes, 2)
-
-        Returns
-        -------
-        accuracy : float
-        """
-        return self._accuracies(X, y)[0]
-
-    def object_score(self, X, y):
-        """Accuracy of the object acted on (column 1 of ``y``; -1 must be predicted as -1).
-
-        Parameters
-        ----------
-        X : list of (skeleton, objects) pairs
-        y : array-like of shape (n_scenes, 2)
-
-        Returns
-        -------
-        accuracy : float
-        """
-        return self._accuracies(X, y)[1]
+    action_score = _accuracy_of(0, "action_score", "the action (column 0 of ``y``)")
+    object_score = _accuracy_of(
+        1, "object_score", "the object acted on (column 1 of ``y``; -1 must be predicted as -1)"
+    )
 
     def score(self, X, y, sample_weight=None):
         """Mean of the action accuracy and the object accuracy.
