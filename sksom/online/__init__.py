@@ -19,12 +19,11 @@ from ._frontend import CausalFrontEnd
 from ._metrics import detection_delay, edit_score, frame_accuracy, segment_f1
 from ._segment import segment
 from ._segmenter import Segment
-from ._stream_recognizer import DECODERS, HEADS, StreamRecognizer, make_stream_front_end
+from ._stream_recognizer import DECODERS, StreamRecognizer, make_stream_front_end
 
 __all__ = [
     "CausalFrontEnd",
     "DECODERS",
-    "HEADS",
     "Segment",
     "StreamRecognizer",
     "detection_delay",

@@ -25,7 +25,7 @@ from ._evidence import FrameNeighbours, MapEvidence, MapVotes, WindowEvidence
 from ._frontend import CausalFrontEnd
 from ._segmenter import LabelSegmenter, runs
 
-__all__ = ["DECODERS", "HEADS", "StreamRecognizer", "make_stream_front_end"]
+__all__ = ["DECODERS", "StreamRecognizer", "make_stream_front_end"]
 
 DECODERS = ("hsmm", "hmm", "change")
 """The decoders of :class:`StreamRecognizer` (its ``decoder``)."""
