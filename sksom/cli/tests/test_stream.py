@@ -135,3 +135,15 @@ def test_stream_command_refuses_a_training_recording():
     args = _parse(["stream", "--data", "precog", "--recording", "Seq1_1", "--speed", "0"])
     with pytest.raises(ValueError, match="not a recording of the held-out persons 7-12"):
         args.handler(args)
+
+
+def test_stream_command_names_a_model_that_is_no_stream_recognizer(tmp_path):
+    from sksom import save
+    from sksom.pipelines import make_action_pipeline
+
+    data = make_skeleton_actions(n_subjects=1, n_repetitions=1, actions=[1, 16], random_state=0)
+    pipeline = make_action_pipeline(first_n_rows=3, first_n_columns=3, random_state=0)
+    model = save(pipeline.fit(data.sequences, data.target), tmp_path / "pipeline.skops")
+    args = _parse(["stream", "--speed", "0", "--actions", "1", "16", "--model", str(model)])
+    with pytest.raises(ValueError, match="holds a SequencePipeline, not a fitted StreamRecognizer"):
+        args.handler(args)
