@@ -254,7 +254,7 @@ class CausalFrontEnd:
 
         Parameters
         ----------
-        sequences : list of ndarray of shape (T_i, *frame_shape)
+        sequences : list of ndarray of shape (T_i, ...)
             Non-empty, finite raw sequences.
 
         Returns
@@ -307,7 +307,7 @@ class FrontEndState:
 
         Parameters
         ----------
-        frames : ndarray of shape (n, *frame_shape)
+        frames : ndarray of shape (n, ...)
 
         Returns
         -------
