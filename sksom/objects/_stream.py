@@ -1,19 +1,20 @@
 """Frame-by-frame use of a fitted ActorObjectClassifier: causal, at a constant cost per frame."""
 
+from numbers import Integral
+
 import numpy as np
 from sklearn.pipeline import Pipeline
 from sklearn.utils.validation import check_is_fitted
 
-from ..online._frontend import CausalFrontEnd, forward_fill_lost, single_threaded
-from ..online._recognizer import check_int, checked_frames
+from ..online import CausalFrontEnd
 from ..skeleton import get_layout
+from ..utils._sklearn_compat import Interval, validate_parameter_constraints
+from ..utils._threads import FEW_FRAMES, single_threaded
+from ..utils._validation import checked_frames
 from ._relations import DISPLACEMENT, DISTANCE, RunningRelations
 
 __all__ = ["ActorObjectStream"]
 
-# Calls with at most this many frames run numba kernels single-threaded (waking the threads
-# costs more than the rows of a few frames).
-_FEW_FRAMES = 32
 # Rows a growing buffer starts with; it doubles when full.
 _FIRST_CAPACITY = 64
 
@@ -27,8 +28,8 @@ class ActorObjectStream:
     same whatever ``t``: nothing is recomputed from the start of the scene.
 
     - **Actor path.** The actor's steps before its labelling layer run
-      through the causal front end of the online recognizers
-      (:class:`~sksom.online.OnlineActionRecognizer`): a lost-tracking frame
+      through the causal front end of the stream recognizer
+      (:class:`~sksom.online.StreamRecognizer`): a lost-tracking frame
       (all zeros) holds the last good one, and every step sees the trailing
       ``context`` frames (at most), so smoothing and differences look back
       only. The labelling layer's evidence is accumulated: for the default
@@ -64,7 +65,7 @@ class ActorObjectStream:
         returns None.
     context : int, default=40
         Frames of the trailing window the actor's preprocessing sees, as in
-        :class:`~sksom.online.OnlineActionRecognizer` (steps that declare a
+        :class:`~sksom.online.StreamRecognizer` (steps that declare a
         shorter look-back see only that).
 
     Attributes
@@ -89,11 +90,20 @@ class ActorObjectStream:
     (True, True)
     """
 
+    _parameter_constraints = {
+        "min_frames": [Interval(Integral, 1, None, closed="left")],
+        "context": [Interval(Integral, 1, None, closed="left")],
+    }
+
     def __init__(self, classifier, *, min_frames=3, context=40):
         check_is_fitted(classifier)
+        validate_parameter_constraints(
+            self._parameter_constraints,
+            {"min_frames": min_frames, "context": context},
+            caller_name=type(self).__name__,
+        )
         self.classifier = classifier
-        self.min_frames = check_int("min_frames", min_frames, 1)
-        self.context = check_int("context", context, 1)
+        self.min_frames, self.context = int(min_frames), int(context)
         self._actor = _ActorEvidence(classifier.actor_, self.context)
         self._layout = get_layout(classifier.layout)
         self.reset()
@@ -171,7 +181,7 @@ class ActorObjectStream:
         object_frames = self._checked_objects(object_frames, len(skeleton_frames))
         if self._objects is None:
             self._objects = _ObjectEvidence(self.classifier, self._layout, object_frames.shape[1])
-        with single_threaded(len(skeleton_frames) <= _FEW_FRAMES):
+        with single_threaded(len(skeleton_frames) <= FEW_FRAMES):
             actor_proba = self._actor.update(skeleton_frames)
             best, object_log_proba = self._objects.update(skeleton_frames, object_frames)
         self._n_frames += len(skeleton_frames)
@@ -227,34 +237,24 @@ class _ActorEvidence:
                 "whole scene again at every frame; use ActorObjectClassifier.predict on the "
                 "scene, or an actor with per-frame evidence."
             )
-        self._front = CausalFrontEnd(Pipeline(steps[:-1]), context, classifier=False)
+        self._front = CausalFrontEnd(Pipeline(steps[:-1]), context)
         self._label = label
         self.max_coordinate = self._front.max_coordinate
         self.reset()
 
     def reset(self):
-        self._held = None  # last good frame, held over lost tracking
-        self._history = None  # prepared frames that the next frames' windows reach back to
+        self._stream = self._front.stream()
         self._sum = np.zeros(len(self._label.classes_))
         self._count = 0
 
     def update(self, frames):
         """The actor's class probabilities after each of the new (checked) frames."""
-        n = len(frames)
-        repaired, observed = forward_fill_lost(
-            frames, np.zeros(n, dtype=np.int64), self._held, self._front.layout
-        )
-        scores = np.zeros((n, len(self._sum)))
-        evidence = np.zeros(n, dtype=bool)
-        if observed.any():
-            prepared = self._front.prepare(repaired[observed])
-            if self._history is not None:
-                prepared = np.concatenate([self._history, prepared])
-            at = np.arange(len(prepared) - observed.sum(), len(prepared))
-            outputs = self._front.map_outputs(prepared, self._front.window_starts(0, at), at)
+        outputs, observed, state = self._stream.outputs(frames)
+        scores = np.zeros((len(frames), len(self._sum)))
+        evidence = np.zeros(len(frames), dtype=bool)
+        if outputs is not None:
             scores[observed], evidence[observed] = self._label.frame_scores(outputs)
-            self._held = repaired[-1]
-            self._history = prepared[max(0, len(prepared) - self._front.lookback + 1) :]
+        self._stream.commit(state)
         sums = self._sum + np.cumsum(scores, axis=0)
         counts = self._count + np.cumsum(evidence)
         self._sum, self._count = sums[-1], int(counts[-1])

@@ -1,20 +1,12 @@
-"""The causal front end shared by the online recognizers and window training.
+"""The causal front end of the stream recognizer and of the actor-object stream.
 
-A fitted action pipeline is cut into three parts by walking its steps:
-
-``steps``
-    Everything before the encoder (all steps if there is none): the
-    preprocessing, the per-frame map (``first``) and any projection after it.
-    A frame's output is what these steps give for the last frame of its
-    *trailing context window*, the frame and the ``context - 1`` frames
-    before it. Whatever the steps do with a sequence (per-sequence ego
-    frames, central differences, interpolation), a frame's output then
-    depends on past frames only.
-``encoder``
-    The step that turns a sequence into one vector (an
-    :class:`~sksom.base.BaseSequenceEncoder`, the ``OrderedVectorEncoder``).
-``head``
-    The steps after the encoder (second map, labelling layer).
+A fitted pipeline's steps before its encoder (all of them if it has none:
+the preprocessing, the per-frame map ``first`` and any projection after it)
+give every frame an output: what they give for the last frame of its
+*trailing context window*, the frame and the ``context - 1`` frames before
+it. Whatever the steps do with a sequence (per-sequence ego frames, central
+differences, interpolation), a frame's output then depends on past frames
+only.
 
 Every step runs through the sequence transformers' online interface
 (:meth:`~sksom.base.BaseSequenceTransformer.look_back`,
@@ -42,9 +34,6 @@ method; bones, or positions), before those steps see it. A gap still open at
 a window's last frame stays held: no output depends on a later frame.
 """
 
-from contextlib import contextmanager
-
-import numba
 import numpy as np
 from sklearn.utils.validation import check_is_fitted
 
@@ -56,100 +45,13 @@ from ..base import (
     window_rows,
 )
 from ..preprocessing import LostTrackingInterpolator
-from ..utils import (
-    MAX_FEATURE_MAGNITUDE,
-    SequenceBatch,
-    lost_skeleton_frame_mask,
-    offsets_from_lengths,
-)
+from ..utils import MAX_FEATURE_MAGNITUDE, SequenceBatch, offsets_from_lengths
+from ..utils._lost_tracking import forward_fill_lost, held_joints
 
-__all__ = [
-    "CausalFrontEnd",
-    "forward_fill_lost",
-    "held_joints",
-    "key_mask",
-    "lost_frames",
-    "single_threaded",
-]
+__all__ = ["CausalFrontEnd", "FrontEndState"]
 
 # Frames per block of context windows: bounds the memory of vectorised runs.
 _FRAMES_PER_BLOCK = 60_000
-
-
-@contextmanager
-def single_threaded(active=True):
-    """Run numba's parallel kernels on the calling thread only, while active.
-
-    Waking a pool of threads for the few rows of one frame costs far more
-    than the rows; numba's thread count is per calling thread, so other
-    threads keep theirs.
-    """
-    if not active:
-        yield
-        return
-    previous = numba.get_num_threads()
-    numba.set_num_threads(1)
-    try:
-        yield
-    finally:
-        numba.set_num_threads(previous)
-
-
-def lost_frames(frames):
-    """Mask of lost-tracking frames: every value is exactly zero; in skeleton frames, also
-    every joint missing (NaN) or the rest zero (:func:`~sksom.utils.lost_skeleton_frame_mask`)."""
-    if frames.ndim == 3:
-        return lost_skeleton_frame_mask(frames)[0]
-    return ~frames.reshape(frames.shape[0], -1).any(axis=1)
-
-
-def forward_fill_lost(frames, starts, previous_good=None, layout=None):
-    """Hold the last good frame of the same stream over lost-tracking frames.
-
-    In skeleton frames ``(n, J, C)`` a single missing joint (NaN) holds its
-    own last seen position in the stream, or with a ``layout`` its last seen
-    offset from its parent joint (causal, as
-    ``LostTrackingInterpolator(method="hold")`` without or with
-    ``relative_to="parent"``); a joint not seen yet stays NaN for the
-    pipeline's cleaning step.
-
-    Parameters
-    ----------
-    frames : ndarray of shape (n_frames, ...)
-        Frames of one or several streams, packed.
-    starts : ndarray of int, shape (n_frames,)
-        Index of the first frame of each frame's stream.
-    previous_good : ndarray of shape frame_shape, default=None
-        Good frame held from before ``frames`` (only for the first stream).
-    layout : SkeletonLayout, default=None
-        Layout whose tree carries missing joints along with their parents;
-        None: they hold their positions.
-
-    Returns
-    -------
-    repaired : ndarray of shape (n_frames, ...)
-        A new array.
-    observed : ndarray of bool, shape (n_frames,)
-        False for lost frames that have no good frame before them.
-    """
-    lost = lost_frames(frames)
-    index = np.arange(len(frames))
-    held = np.maximum.accumulate(np.where(lost, -1, index))
-    observed = held >= starts
-    repaired = frames[np.maximum(held, 0)]
-    if previous_good is not None:
-        borrowed = ~observed & (starts == 0)
-        repaired[borrowed] = previous_good
-        observed |= borrowed
-    if frames.ndim == 3:
-        _hold_missing_joints(repaired, starts, previous_good, layout)
-    return repaired, observed
-
-
-def held_joints(frames):
-    """Mask ``(n, J)`` of the joints :func:`forward_fill_lost` holds (NaN) in skeleton frames;
-    None for other frames (nothing to re-fill)."""
-    return np.isnan(frames).any(axis=2) if frames.ndim == 3 else None
 
 
 def _next_seen(missing):
@@ -157,33 +59,6 @@ def _next_seen(missing):
     n = len(missing)
     seen_at = np.where(missing, n, np.arange(n)[:, None])
     return np.minimum.accumulate(seen_at[::-1], axis=0)[::-1]
-
-
-def _hold_missing_joints(frames, starts, previous_good, layout):
-    """Every NaN joint of ``frames`` (n, J, C), in place, at its last seen position, or at its
-    parent plus its last seen offset from it (parents first, so they are repaired)."""
-    missing = np.isnan(frames).any(axis=2)
-    if not missing.any():
-        return
-    index = np.arange(len(frames))[:, None]
-    held = np.maximum.accumulate(np.where(missing, -1, index), axis=0)
-    seen = held >= starts[:, None]
-    before = missing & ~seen & (starts == 0)[:, None] if previous_good is not None else None
-    parents = layout.parents if layout is not None else (-1,) * frames.shape[1]
-    order = layout.topological_order() if layout is not None else range(frames.shape[1])
-    for joint in order:
-        parent = parents[joint]
-        rows = np.flatnonzero(missing[:, joint] & seen[:, joint])
-        last = held[rows, joint]
-        frames[rows, joint] = frames[last, joint]
-        if parent >= 0:  # a parent not seen yet in the stream does not move it
-            frames[rows, joint] += np.nan_to_num(frames[rows, parent] - frames[last, parent])
-        if before is None:
-            continue
-        rows = before[:, joint]
-        frames[rows, joint] = previous_good[joint]
-        if parent >= 0:
-            frames[rows, joint] += np.nan_to_num(frames[rows, parent] - previous_good[parent])
 
 
 def _coordinate_limit(steps):
@@ -199,23 +74,40 @@ def _coordinate_limit(steps):
 
 
 class CausalFrontEnd:
-    """A fitted action pipeline split into its causal online parts.
+    """A fitted pipeline's steps before any encoder, in their causal online form.
 
     Parameters
     ----------
     pipeline : sklearn.pipeline.Pipeline
-        A fitted pipeline with one sequence encoder (e.g. ``encode``); the
-        step named ``first`` (or, without one, the step just before the
-        encoder) is the per-frame map.
+        A fitted pipeline of sequence transformers: a stream front end of
+        :func:`~sksom.online.make_stream_front_end`, an action pipeline up to
+        its first map, or any action pipeline, whose steps before its encoder
+        (if it has one) are taken.
     context : int
         Frames of the trailing window the preprocessing sees per frame.
-    classifier : bool, default=True
-        Whether the pipeline must classify (an encoder, then a last step with
-        ``predict_proba``). Without, any pipeline of sequence transformers
-        will do (:meth:`map_outputs` only).
+
+    Attributes
+    ----------
+    frame_shape : tuple of int
+        Shape of the raw frames the pipeline takes.
+    max_coordinate : float
+        Largest plausible absolute coordinate (its skeleton layout's).
+    lookback : int
+        Frames of a context window that a frame's output depends on.
+
+    Examples
+    --------
+    >>> from sksom.datasets import make_skeleton_actions
+    >>> from sksom.online import CausalFrontEnd, make_stream_front_end
+    >>> X = make_skeleton_actions(n_subjects=1, n_repetitions=1, actions=[1, 14],
+    ...                           random_state=0).sequences
+    >>> front = CausalFrontEnd(make_stream_front_end("moving_pose").fit(X), context=40)
+    >>> outputs, stream, observed = front.frame_outputs(X)
+    >>> len(outputs) == int(observed.sum()), front.lookback
+    (True, 5)
     """
 
-    def __init__(self, pipeline, context, classifier=True):
+    def __init__(self, pipeline, context):
         steps = list(getattr(pipeline, "steps", ()))
         if not steps:
             raise TypeError(
@@ -223,27 +115,9 @@ class CausalFrontEnd:
                 f"{type(pipeline).__name__}."
             )
         check_is_fitted(steps[-1][1])
-        names = [name for name, _ in steps]
         encoders = [i for i, (_, s) in enumerate(steps) if isinstance(s, BaseSequenceEncoder)]
-        if not encoders and classifier:
-            raise ValueError(
-                f"pipeline has no step that encodes a sequence into one vector (steps: "
-                f"{names}); the online recognizer needs e.g. an OrderedVectorEncoder."
-            )
         k = encoders[0] if encoders else len(steps)
-        if classifier and k == 0:
-            raise ValueError(f"pipeline has no per-frame map before its encoder {names[k]!r}.")
-        if classifier and not hasattr(steps[-1][1], "predict_proba"):
-            raise ValueError(
-                f"The last step {names[-1]!r} of the pipeline has no predict_proba; the "
-                "online recognizer needs it for the confidence."
-            )
         self._split(_tabulated([_online_step(step) for _, step in steps[:k]]), context)
-        if classifier:
-            self.encoder = steps[k][1]
-            self.encoder_index = k
-            self._classify = _probability_function([step for _, step in steps[k + 1 :]])
-            self.classes = steps[-1][1].classes_
         entry = steps[0][1]
         self.frame_shape = tuple(getattr(entry, "frame_shape_in_", None) or (entry.n_features_in_,))
         self.max_coordinate = _coordinate_limit([step for _, step in steps])
@@ -364,14 +238,14 @@ class CausalFrontEnd:
         """First frame of the context window ending at each position."""
         return np.maximum(first_observed, positions - self.context + 1)
 
-    # -- key activations to class probabilities -----------------------------
+    def stream(self):
+        """A new stream's state: what :meth:`map_outputs` needs of the frames before a call.
 
-    def predict_proba(self, key_windows):
-        """Class probabilities of windows of key activations (one per window)."""
-        lengths = np.array([len(keys) for keys in key_windows])
-        offsets = offsets_from_lengths(lengths)
-        batch = SequenceBatch(np.concatenate(key_windows), offsets)
-        return self._classify(self.encoder._encode(batch))
+        Returns
+        -------
+        state : FrontEndState
+        """
+        return FrontEndState(self)
 
     # -- whole sequences as streams -----------------------------------------
 
@@ -380,7 +254,7 @@ class CausalFrontEnd:
 
         Parameters
         ----------
-        sequences : list of ndarray of shape (T_i, *frame_shape)
+        sequences : list of ndarray of shape (T_i, ...)
             Non-empty, finite raw sequences.
 
         Returns
@@ -411,23 +285,64 @@ class CausalFrontEnd:
         )  # fmt: skip
         return outputs, stream, observed
 
-    def trajectories(self, sequences):
-        """Key activations of every sequence, each processed as a stream from reset.
+
+class FrontEndState:
+    """One stream's memory of a :class:`CausalFrontEnd`, for consuming its frames call by call.
+
+    It holds the last good frame (held over lost tracking) and the prepared
+    frames, with their held joints, of the last ``context - 1`` observed frames:
+    what the windows of the next frames reach back to. The stream recognizer and
+    the actor-object stream keep one each (:meth:`CausalFrontEnd.stream`).
+    """
+
+    def __init__(self, front):
+        self._front = front
+        self._held = self._history = self._held_history = None
+
+    def outputs(self, frames):
+        """Map outputs of the observed frames among the next (checked, raw) frames.
+
+        Nothing changes until :meth:`commit` is given the returned state, so
+        that a caller that fails later leaves the stream as it was.
 
         Parameters
         ----------
-        sequences : list of ndarray of shape (T_i, *frame_shape)
-            Non-empty, finite raw sequences.
+        frames : ndarray of shape (n, ...)
 
         Returns
         -------
-        keys : list of ndarray of shape (K_i, n_outputs)
-            Empty for a sequence without any good frame.
+        outputs : ndarray of shape (n_observed, n_outputs) or None
+            None when no frame is observed (no good frame yet in the stream).
+        observed : ndarray of bool, shape (n,)
+        state : tuple or None
+            The state after the frames, for :meth:`commit`.
         """
-        outputs, stream, _ = self.frame_outputs(sequences)
-        is_key = key_mask(outputs, stream)
-        counts = np.bincount(stream[is_key], minlength=len(sequences))
-        return np.split(outputs[is_key], np.cumsum(counts)[:-1])
+        front = self._front
+        repaired, observed = forward_fill_lost(
+            frames, np.zeros(len(frames), dtype=np.int64), self._held, front.layout
+        )
+        n_observed = int(np.count_nonzero(observed))
+        if not n_observed:
+            return None, observed, None
+        every = n_observed == len(frames)
+        prepared = front.prepare(repaired if every else repaired[observed])
+        missing = held_joints(frames)
+        if missing is not None and not every:
+            missing = missing[observed]
+        if self._history is not None:
+            prepared = np.concatenate([self._history, prepared])
+            missing = None if missing is None else np.concatenate([self._held_history, missing])
+        at = np.arange(len(prepared) - n_observed, len(prepared))
+        outputs = front.map_outputs(prepared, front.window_starts(0, at), at, missing)
+        # The windows of later frames reach back context - 1 frames, re-filled gaps included.
+        history = prepared[max(0, len(prepared) - front.context + 1) :]
+        held_history = None if missing is None else missing[len(missing) - len(history) :]
+        return outputs, observed, (repaired[-1], history, held_history)
+
+    def commit(self, state):
+        """Take the state that :meth:`outputs` returned (None: no frame observed)."""
+        if state is not None:
+            self._held, self._history, self._held_history = state
 
 
 def _online_step(step):
@@ -447,8 +362,8 @@ def _tabulated(steps):
     ``n_units`` outputs, and per-frame steps after it (the ordered variant's projection)
     one of ``n_units`` results: computed once for every unit, they are looked up by the
     winner. Computed frame by frame instead, BLAS would round the same unit's result
-    differently in blocks of other sizes, and a frame whose winner stays would seem to
-    change (a key activation) depending on how the stream was cut into calls.
+    differently in blocks of other sizes: a frame's output would depend on how the
+    stream was cut into calls.
     """
     for i, step in enumerate(steps):
         som = getattr(step, "som", None)
@@ -477,49 +392,3 @@ class _UnitTable(PerFrameMixin):
         batch = last_frames(batch, n_frames)
         frames = np.ascontiguousarray(batch.flat_frames, dtype=self.prepared_map.weights_t.dtype)
         return batch.with_frames(self.table[self.prepared_map.winners(frames)])
-
-
-def _probability_function(steps):
-    """``table -> class probabilities`` doing what the fitted steps after the encoder do.
-
-    Maps and the labelling layer run prepared (no validation: the encoder's
-    output is a valid table); other steps through their public methods.
-    """
-    *middle, last = steps
-    functions = [_table_function(step) for step in middle]
-    classify = last.prepared().predict_proba if hasattr(last, "prepared") else last.predict_proba
-
-    def predict_proba(X):
-        for function in functions:
-            X = function(X)
-        return classify(X)
-
-    return predict_proba
-
-
-def _table_function(step):
-    if not isinstance(step, BaseSequenceTransformer):
-        return step.transform
-    prepared = step.prepared()
-    return lambda X: (
-        prepared.transform_last(SequenceBatch(X, np.arange(len(X) + 1), "table")).frames
-    )
-
-
-def key_mask(outputs, stream, previous=None):
-    """Frames whose map output differs from the previous frame of the same stream.
-
-    Parameters
-    ----------
-    outputs : ndarray of shape (n, d)
-        Map outputs of consecutive observed frames.
-    stream : ndarray of int, shape (n,)
-        Stream of every frame; a new stream always starts with a key.
-    previous : ndarray of shape (d,), default=None
-        Output of the frame before ``outputs[0]``, in the same stream.
-    """
-    changed = np.ones(len(outputs), dtype=bool)
-    changed[1:] = np.any(outputs[1:] != outputs[:-1], axis=1) | (stream[1:] != stream[:-1])
-    if previous is not None and len(outputs):
-        changed[0] = bool(np.any(outputs[0] != previous))
-    return changed

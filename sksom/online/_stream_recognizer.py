@@ -10,35 +10,29 @@ from sklearn.pipeline import Pipeline
 from sklearn.utils import Bunch, check_random_state
 from sklearn.utils.validation import check_is_fitted, column_or_1d
 
+from ..datasets import REALISTIC_GAP_SECONDS, make_action_stream, reorder_actions
 from ..maps import GrowingGridTransformer, SOMTransformer
-from ..pipelines import make_action_pipeline, make_preprocessing
-from ..pipelines._preprocessing import default_link_scaling
+from ..pipelines import make_action_pipeline, make_moving_pose_baseline, make_preprocessing
 from ..preprocessing import (
-    FrameFlattener,
     FrameWise,
-    LinkScaler,
     LostTrackingInterpolator,
-    MovingPoseDescriptor,
 )
-from ..skeleton import get_layout
-from ..utils._deprecation import DEPRECATED, renamed_parameter
 from ..utils._sklearn_compat import Interval, StrOptions
+from ..utils._threads import FEW_FRAMES, single_threaded
+from ..utils._validation import checked_frame, checked_frames
 from ._decoder import DurationViterbi
 from ._evidence import FrameNeighbours, MapEvidence, MapVotes, WindowEvidence
-from ._frontend import CausalFrontEnd, forward_fill_lost, held_joints, single_threaded
-from ._recognizer import checked_frame, checked_frames
+from ._frontend import CausalFrontEnd
 from ._segmenter import LabelSegmenter, runs
-from ._streams import make_action_stream, reorder_actions
-from ._transitions import _LONGEST_GAP_S, _SHORTEST_GAP_S
 
-__all__ = ["StreamRecognizer", "make_stream_front_end"]
+__all__ = ["DECODERS", "StreamRecognizer", "make_stream_front_end"]
 
 DECODERS = ("hsmm", "hmm", "change")
+"""The decoders of :class:`StreamRecognizer` (its ``decoder``)."""
 HEADS = ("map_votes", "map", "window", "neighbours")
+"""The evidence heads of :class:`StreamRecognizer` (its ``head``)."""
 FIRST_MAPS = ("som", "growing_grid")
 
-# Calls with at most this many frames run numba kernels single-threaded.
-_FEW_FRAMES = 32
 # Principal components of the frames the neighbours head searches in: the 180 moving-pose
 # features searched among 15,000 training frames cost 1-2 ms a frame, 80 components half
 # of it, for nearly the same segmentation (docs/online.md).
@@ -98,7 +92,6 @@ def make_stream_front_end(
     first_n_columns=25,
     n_components=20,
     random_state=None,
-    first_shape=DEPRECATED,
 ):
     """The front ends measured for the stream heads.
 
@@ -110,8 +103,10 @@ def make_stream_front_end(
     ``head="neighbours"``): lost frames filled, link scaling and the moving
     pose (:class:`~sksom.preprocessing.MovingPoseDescriptor`: the pose
     centred on the hip with its velocity and acceleration, each scaled to
-    unit norm), flattened. Spelled out here so that the stream recognizer
-    does not change when the offline defaults of
+    unit norm), flattened: the steps of
+    :func:`~sksom.pipelines.make_moving_pose_baseline` before its vote, its
+    lost joints filled linearly. Spelled out here so that the stream
+    recognizer does not change when the offline defaults of
     :func:`~sksom.pipelines.make_action_pipeline` do. Fitted without labels.
 
     Parameters
@@ -127,33 +122,23 @@ def make_stream_front_end(
         Principal components of its prototypes (step ``project``).
     random_state : int, RandomState instance or None, default=None
         Seeds the map and the projection.
-    first_shape : tuple of int
-        Deprecated: use ``first_n_rows`` and ``first_n_columns``; removed in 0.2.
 
     Returns
     -------
     pipeline : sklearn.pipeline.Pipeline
     """
-    links = default_link_scaling(None if layout is None else get_layout(layout))
     if kind == "moving_pose":
-        return Pipeline([
-            ("clean", LostTrackingInterpolator(method=STREAM_FILL_METHOD, layout=layout)),
-            *([("links", LinkScaler(layout=None))] if links else []),
-            ("moving_pose", MovingPoseDescriptor()),
-            ("flatten", FrameFlattener()),
-        ])  # fmt: skip
+        # The Moving Pose baseline's steps without its vote, its lost joints filled as the
+        # stream re-fills them.
+        front_end = make_moving_pose_baseline(layout=layout)[:-1]
+        return front_end.set_params(clean__method=STREAM_FILL_METHOD)
     if kind != "map":
         raise ValueError(f"kind must be 'map' or 'moving_pose', got {kind!r}.")
     steps = make_preprocessing(
         layout=layout, ego="thesis", per_sequence=True, dynamics=(0, 1, 2), standardize=False
     )
-    shape = renamed_parameter(
-        "make_stream_front_end", "first_shape", first_shape,
-        "first_n_rows and first_n_columns", (first_n_rows, first_n_columns),
-    )  # fmt: skip
-    n_rows, n_columns = shape
-    first = SOMTransformer(n_rows, n_columns, algorithm="batch", n_epochs=10, init="pca",
-                           output="prototype", random_state=random_state)  # fmt: skip
+    first = SOMTransformer(first_n_rows, first_n_columns, algorithm="batch", n_epochs=10,
+                           init="pca", output="prototype", random_state=random_state)  # fmt: skip
     projection = FrameWise(PCA(n_components=n_components, random_state=random_state))
     return Pipeline([*steps, ("first", first), ("project", projection)])
 
@@ -162,8 +147,8 @@ class StreamRecognizer(BaseEstimator):
     """Recognise and segment actions in a continuous stream, saying "no action" between them.
 
     Each frame goes through a causal front end (lost tracking held, the
-    preprocessing on the trailing ``context`` frames; see
-    :class:`OnlineActionRecognizer` and :func:`make_stream_front_end`), then:
+    preprocessing on the trailing ``context`` frames; see ``docs/online.md``
+    and :func:`make_stream_front_end`), then:
 
     1. **Evidence** (:mod:`~sksom.online._evidence`) for the actions and the
        background: ``head="map"``, the first self-organizing map
@@ -185,8 +170,9 @@ class StreamRecognizer(BaseEstimator):
        HMM of the classes (:mod:`~sksom.online._decoder`), each class lasting
        at least ``duration_fraction`` times the 10th percentile of its
        training durations; ``"hmm"``: the same with no minimum duration;
-       ``"change"``: the change rule of :class:`OnlineActionRecognizer` on
-       the frame-wise most likely class.
+       ``"change"``: a change rule on the frame-wise most likely class (a
+       label opens a segment once it has lasted ``min_segment_length``
+       frames, dated back to its first frame).
 
     :meth:`fit` learns everything from annotated recordings (their real
     gaps are the background) and/or cut-out actions, which it joins into
@@ -444,7 +430,7 @@ class StreamRecognizer(BaseEstimator):
             *self._training_streams(X, actions, action_labels, groups, rng),
         ]
         codes = [self._codes(stream.labels) for stream in streams]
-        self._front = CausalFrontEnd(self.front_end_, self.context, classifier=False)
+        self._front = CausalFrontEnd(self.front_end_, self.context)
         if self.head == "map":
             self.head_ = self._fitted_map_head(streams, codes)
         else:
@@ -620,7 +606,8 @@ class StreamRecognizer(BaseEstimator):
         walk and turn in, plain transitions of the realistic gaps' range of lengths."""
         if np.shape(X[0])[-1] == 3:
             return "realistic"
-        return (round(_SHORTEST_GAP_S * self.frame_rate), round(_LONGEST_GAP_S * self.frame_rate))
+        shortest, longest = REALISTIC_GAP_SECONDS
+        return (round(shortest * self.frame_rate), round(longest * self.frame_rate))
 
     def _joints_filled(self, X):
         """Training sequences with every missing (NaN) joint filled from its own track.
@@ -712,9 +699,8 @@ class StreamRecognizer(BaseEstimator):
         self._check_params()
         self._labels = np.array([*self.classes_.tolist(), self.unknown_label], dtype=object)
         self._background = len(self.classes_)
-        self._history = None  # prepared frames of the last context - 1 observed frames
-        self._outputs = None  # map outputs of the last lookback - 1 observed frames
-        self._held = self._last_evidence = None
+        self._stream = self._front.stream()
+        self._outputs = None  # the head's frame values of the last lookback - 1 observed frames
         self._pending = np.empty((0, len(self._labels)))  # posteriors of undecided frames
         self._viterbi = self._shown_viterbi = None
         if self.decoder == "change":
@@ -820,7 +806,7 @@ class StreamRecognizer(BaseEstimator):
             max_abs=self._front.max_coordinate,
             allow_missing=True,
         )
-        with single_threaded(len(frames) <= _FEW_FRAMES):
+        with single_threaded(len(frames) <= FEW_FRAMES):
             log_posterior = self._log_posterior(frames)
         evidence = self.evidence_weight * log_posterior
         if self._viterbi is None:
@@ -840,26 +826,14 @@ class StreamRecognizer(BaseEstimator):
 
     def _log_posterior(self, frames):
         """Log posterior of every frame; before the first good frame, surely no action."""
-        repaired, observed = forward_fill_lost(
-            frames, np.zeros(len(frames), dtype=int), self._held, self._front.layout
-        )
-        n_observed = int(np.count_nonzero(observed))
+        outputs, observed, state = self._stream.outputs(frames)
+        n_observed = 0 if outputs is None else len(outputs)
         if n_observed < len(frames):
             log_posterior = np.full((len(frames), len(self._labels)), -np.inf)
             log_posterior[:, self._background] = 0.0
             if not n_observed:
                 return log_posterior
-        prepared = self._front.prepare(repaired[observed] if n_observed < len(frames) else repaired)
-        missing = held_joints(frames)
-        if missing is not None and n_observed < len(frames):
-            missing = missing[observed]
-        if self._history is not None:
-            prepared = np.concatenate([self._history, prepared])
-            missing = None if missing is None else np.concatenate([self._held_history, missing])
-        at = np.arange(len(prepared) - n_observed, len(prepared))
-        outputs = self.head_.frame_values(
-            self._front.map_outputs(prepared, self._front.window_starts(0, at), at, missing)
-        )
+        outputs = self.head_.frame_values(outputs)
         if self._outputs is not None:
             outputs = np.concatenate([self._outputs, outputs])
         # The kept outputs start at the stream's first one until lookback have arrived,
@@ -870,11 +844,7 @@ class StreamRecognizer(BaseEstimator):
             log_posterior = self.head_.log_proba(features)
         else:
             log_posterior[observed] = self.head_.log_proba(features)
-        self._held = repaired[-1]
-        self._history = prepared[max(0, len(prepared) - self.context + 1) :]
-        self._held_history = (
-            None if missing is None else missing[len(missing) - len(self._history) :]
-        )
+        self._stream.commit(state)
         self._outputs = outputs[max(0, len(outputs) - self.head_.lookback + 1) :]
         return log_posterior
 
@@ -892,7 +862,7 @@ class StreamRecognizer(BaseEstimator):
         state = {"first": "som", "n_units": "auto", "n_best_units": 1, **state}
         super().__setstate__(state)
         if "head_" in state:
-            self._front = CausalFrontEnd(self.front_end_, self.context, classifier=False)
+            self._front = CausalFrontEnd(self.front_end_, self.context)
             self.reset()
 
     def fresh(self):
