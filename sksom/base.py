@@ -18,9 +18,7 @@ from .utils import (
     check_targets,
     sequence_kind,
 )
-
-# window_rows: online/_frontend.py (rewritten on the online branch) still imports it from here.
-from .utils._sequences import check_items_are_sequences, last_frames, window_rows  # noqa: F401
+from .utils._sequences import check_items_are_sequences, last_frames
 from .utils._sklearn_compat import _check_feature_names_in, _fit_context
 
 __all__ = [

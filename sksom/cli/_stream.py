@@ -323,8 +323,8 @@ def add_stream_command(subparsers):
         help="replay a recorded or generated stream and recognise actions online",
         description="Replay a skeleton stream frame by frame at real speed, print the "
         "running label when it changes and every segment as it closes. Without --model, "
-        "a model is first trained on generated data (a few seconds, printed: 5.9 s measured "
-        "on a shared 2-core machine at load 7; --save-model keeps it for --model next time); "
+        "a model is first trained on generated data (a few seconds; the time taken is printed; "
+        "--save-model keeps it for --model next time); "
         "without --file, the stream is generated from an unseen subject's actions. When the truth is "
         "known (a generated stream, or --labels), the true label is shown beside the "
         "recognised one, the recognition is scored, and a figure of both over time is written.",

@@ -37,16 +37,11 @@ a window's last frame stays held: no output depends on a later frame.
 import numpy as np
 from sklearn.utils.validation import check_is_fitted
 
-from ..base import (
-    BaseSequenceEncoder,
-    BaseSequenceTransformer,
-    PerFrameMixin,
-    last_frames,
-    window_rows,
-)
+from ..base import BaseSequenceEncoder, BaseSequenceTransformer, PerFrameMixin
 from ..preprocessing import LostTrackingInterpolator
 from ..utils import MAX_FEATURE_MAGNITUDE, SequenceBatch, offsets_from_lengths
 from ..utils._lost_tracking import forward_fill_lost, held_joints
+from ..utils._sequences import last_frames, window_rows
 
 __all__ = ["CausalFrontEnd", "FrontEndState"]
 

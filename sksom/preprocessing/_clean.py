@@ -2,9 +2,9 @@
 
 import numpy as np
 
-from ..base import BaseSequenceTransformer, SkeletonMixin, last_frames
+from ..base import BaseSequenceTransformer, SkeletonMixin
 from ..utils import lost_frame_mask, lost_skeleton_frame_mask, offsets_from_lengths
-from ..utils._sequences import _one_sequence_hint
+from ..utils._sequences import _one_sequence_hint, last_frames
 from ..utils._sklearn_compat import StrOptions
 from ._common import LAYOUT_CONSTRAINT, SameFeatureNamesMixin, nearest_good_frame
 
