@@ -508,6 +508,182 @@ def precog_select_best_units(data, args, train):
     print()
 
 
+# -- PRECOG: where the action frames' errors come from (training persons only) --------
+
+# Frames from a true segment's start or end counted as its boundary.
+BOUNDARY_FRAMES = 8
+# The halves of the training persons: one trains, the other's recordings are run.
+DIAGNOSIS_HALVES = (((1, 2, 3), (4, 5, 6)), ((4, 5, 6), (1, 2, 3)))
+# Changes of the default scored by leave-one-person-out inside persons 1-6 (--diagnose):
+# the map-votes head on short trajectories instead of one frame's features (refitted), and a
+# longer lag of the final labels (the same fits).
+DIAGNOSIS_HEADS = {"default": {}, "scales=(5,) points=2": {"scales": (5,), "points": 2},
+                   "scales=(3, 9) points=2": {"scales": (3, 9), "points": 2}}  # fmt: skip
+DIAGNOSIS_LAGS = (15, 25, 40)
+
+
+def smoothed_marginals(recognizer, log_posterior):
+    """Class of every frame by its posterior marginal under the recognizer's decoder model.
+
+    Forward-backward over the whole recording (not causal) on the states of
+    the ``"hsmm"`` decoder, with the evidence weighted as its final labels'
+    are: the labelling that maximises the expected frame accuracy of that
+    model, so a bound for any decoder of the same evidence.
+    """
+    from scipy.special import logsumexp
+
+    from sksom.online._decoder import DurationViterbi
+
+    model = DurationViterbi(*recognizer._durations(), recognizer.switch_, recognizer.start_, 1)
+    n_states = len(model.state_class)
+    transitions = np.full((n_states, n_states), -np.inf)
+    for c in range(model.n_classes):
+        chain = np.arange(model.first[c], model.last[c])
+        transitions[chain, chain + 1] = 0.0
+        transitions[model.last[c], model.last[c]] = model.log_stay[c]
+        others = np.delete(np.arange(model.n_classes), c)
+        transitions[model.last[c], model.first[others]] = model.log_switch[c, others]
+    evidence = recognizer.evidence_weight * log_posterior[:, model.state_class]
+    forward = np.empty_like(evidence)
+    start = np.full(n_states, -np.inf)
+    start[model.first] = model.log_start
+    score = start + evidence[0]
+    forward[0] = score - logsumexp(score)
+    for t in range(1, len(evidence)):
+        score = logsumexp(forward[t - 1][:, None] + transitions, axis=0) + evidence[t]
+        forward[t] = score - logsumexp(score)
+    backward = np.zeros_like(evidence)
+    for t in range(len(evidence) - 1, 0, -1):
+        score = logsumexp(transitions + (evidence[t] + backward[t])[None, :], axis=1)
+        backward[t - 1] = score - score.max()
+    states = forward + backward
+    classes = np.full((len(evidence), model.n_classes), -np.inf)
+    for c in range(model.n_classes):
+        classes[:, c] = logsumexp(states[:, model.state_class == c], axis=1)
+    return np.argmax(classes, axis=1)
+
+
+def error_breakdown(recognizer, items, names):
+    """Counts of the action frames' errors by kind, position and confused pair."""
+    labels_of = np.append(recognizer.classes_, -1)
+    counts = dict.fromkeys(
+        ["frames", "right", "none, boundary", "none, inside", "other action, boundary",
+         "other action, inside", "head right", "smoothed right", "background",
+         "background kept"], 0,
+    )  # fmt: skip
+    majority = {"right": [0, 0], "no action": [0, 0], "another action": [0, 0]}
+    by_tenth = np.zeros((3, 10))  # final errors, head errors, frames
+    pairs, summed_right, n_segments = {}, 0, 0
+    for frames, true, segments in items:
+        labels = np.asarray(segment(recognizer, frames)[0], dtype=np.int64)
+        log_posterior = recognizer.fresh()._log_posterior(frames)
+        head = labels_of[np.argmax(log_posterior, axis=1)]
+        smoothed = labels_of[smoothed_marginals(recognizer, log_posterior)]
+        counts["background"] += np.count_nonzero(true == -1)
+        counts["background kept"] += np.count_nonzero(labels[true == -1] == -1)
+        for start, end, label in segments:
+            at = np.arange(start, end + 1)
+            found = labels[at]
+            near = np.minimum(at - start, end - at) < BOUNDARY_FRAMES
+            none, other = found == -1, (found != -1) & (found != label)
+            counts["frames"] += len(at)
+            counts["right"] += np.count_nonzero(found == label)
+            counts["head right"] += np.count_nonzero(head[at] == label)
+            counts["smoothed right"] += np.count_nonzero(smoothed[at] == label)
+            counts["none, boundary"] += np.count_nonzero(none & near)
+            counts["none, inside"] += np.count_nonzero(none & ~near)
+            counts["other action, boundary"] += np.count_nonzero(other & near)
+            counts["other action, inside"] += np.count_nonzero(other & ~near)
+            for wrong in found[other]:
+                pairs[label, wrong] = pairs.get((label, wrong), 0) + 1
+            tenth = (at - start) * 10 // len(at)
+            np.add.at(by_tenth[0], tenth, found != label)
+            np.add.at(by_tenth[1], tenth, head[at] != label)
+            np.add.at(by_tenth[2], tenth, 1)
+            values, frequency = np.unique(found, return_counts=True)
+            most = values[np.argmax(frequency)]
+            kind = "right" if most == label else "no action" if most == -1 else "another action"
+            majority[kind][0] += 1
+            majority[kind][1] += np.count_nonzero(found != label)
+            # The true segment classified by its frames' summed evidence (true boundaries).
+            summed_right += (
+                recognizer.classes_[np.argmax(log_posterior[at, :-1].sum(axis=0))] == label
+            )
+            n_segments += 1
+    n = counts["frames"]
+    print(
+        f'  frame accuracy (action frames) {counts["right"] / n:.3f}; "no action" kept '
+        f"{counts['background kept'] / counts['background']:.3f}; the action frames' errors:"
+    )
+    for kind in (
+        "none, boundary",
+        "none, inside",
+        "other action, boundary",
+        "other action, inside",
+    ):
+        print(f"    labelled {kind:<24} {counts[kind] / n:.3f} of the action frames")
+    print(f"  (boundary: within {BOUNDARY_FRAMES} frames of the true segment's start or end)")
+    print("  true segments by the label most of their frames get:")
+    for kind, (segments_, wrong) in majority.items():
+        print(
+            f"    {kind:<15} {segments_ / n_segments:.3f} of the segments, their wrong frames "
+            f"{wrong / n:.3f} of the action frames"
+        )
+    print(
+        "  error rate by tenth of the true segment, final labels: "
+        f"{np.round(by_tenth[0] / by_tenth[2], 2).tolist()}"
+    )
+    print(
+        "  the same, the head's most likely class per frame:        "
+        f"{np.round(by_tenth[1] / by_tenth[2], 2).tolist()}"
+    )
+    print(
+        f"  the head's most likely class per frame: frame accuracy {counts['head right'] / n:.3f}; "
+        f"true segments classified by their frames' summed evidence: {summed_right / n_segments:.3f}"
+    )
+    print(
+        "  posterior marginals of the decoder's model, forward-backward over the whole "
+        f"recording (a bound for any decoder of this evidence): {counts['smoothed right'] / n:.3f}"
+    )
+    top = sorted(pairs.items(), key=lambda item: -item[1])[:6]
+    print("  most confused (true -> labelled, frames): " + "; ".join(
+        f"{names[a]} -> {names[b]} {c}" for (a, b), c in top))  # fmt: skip
+
+
+def precog_diagnose(data, args, train):
+    """Where the action frames' errors come from, inside the training persons only."""
+    for trained, run in DIAGNOSIS_HALVES:
+        fit_on = train[np.isin(data.person[train], trained)]
+        run_on = train[np.isin(data.person[train], run)]
+        recognizer = precog_models(args)[DEFAULT_ROW]([data.frames[i] for i in fit_on],
+                                                      [data.labels[i] for i in fit_on])  # fmt: skip
+        items = [(data.frames[i], data.labels[i], data.segments[i]) for i in run_on]
+        print(f"\nThe default, persons {trained} train, the recordings of persons {run} run:")
+        error_breakdown(recognizer, items, data.action_names)
+    print("\nChanges scored by leave-one-person-out inside persons 1-6 (mean ± sd over the six "
+          "left-out persons of their recordings' mean):")  # fmt: skip
+    rows = {}
+    for name, settings in DIAGNOSIS_HEADS.items():
+        folds = []
+        for person in PRECOG_TRAIN_PERSONS:
+            inner = train[data.person[train] != person]
+            left_out = train[data.person[train] == person]
+            fitted = StreamRecognizer(layout="kinect_v1", random_state=args.seed,
+                                      **settings).fit([data.frames[i] for i in inner],
+                                                      [data.labels[i] for i in inner])  # fmt: skip
+            folds.append((fitted, [(data.frames[i], data.labels[i], data.segments[i])
+                                   for i in left_out]))  # fmt: skip
+        lags = DIAGNOSIS_LAGS if name == "default" else DIAGNOSIS_LAGS[:1]
+        for lag in lags:
+            means = [mean_scores(scored_recordings(with_settings(fitted, lag=lag), items))
+                     for fitted, items in folds]  # fmt: skip
+            rows[f"{name} lag={lag}"] = {
+                c: (np.mean([m[c][0] for m in means]), np.std([m[c][0] for m in means]))
+                for c in COLUMNS
+            }
+    print_table(rows)
+
+
 def precog_main(args):
     data = load_precog()
     n_frames = sum(len(f) for f in data.frames)
@@ -528,6 +704,9 @@ def precog_main(args):
             latency(model.fresh(), data.frames[test[0]][:100])  # compiled kernels loaded
             print(f"\n{name}:", end="")
             print_latency(model, streams, args)
+        return 0
+    if args.diagnose:
+        precog_diagnose(data, args, train)
         return 0
     if args.select:
         print("\nLeave one training person out (persons 1-6; mean ± sd over the six left-out "
@@ -573,6 +752,10 @@ def main(argv=None):
     parser.add_argument(
         "--lopo", action="store_true", help="precog: also leave one person out over all 12"
     )
+    parser.add_argument(
+        "--diagnose", action="store_true",
+        help="precog: where the action frames' errors come from, training persons only",
+    )  # fmt: skip
     parser.add_argument(
         "--figure", default=None, help="precog: draw the first test recording's segments here"
     )

@@ -369,7 +369,7 @@ def _principal_projection(features, n_components):
     return mean, pca.fit(features).components_.T
 
 
-class MapVotes(_FrameHead):
+class MapVotes(_Head):
     """Class evidence of a frame: the labels of its best-matching units on a map of postures.
 
     The map (a :class:`~sksom.maps.SOMTransformer` or
@@ -381,6 +381,12 @@ class MapVotes(_FrameHead):
     ``sigma_a`` the map's activation scale). A frame's evidence pools the
     counts of its ``n_best`` best units the same way, as fractions of
     ``n_votes`` votes, with half a vote added to every class.
+
+    With ``scales`` other than ``(1,)`` a frame's features are those of the
+    distinct frames sampled at ``points`` over each trailing window (the
+    frames before a stream's first repeat it), newest last: the map then
+    quantises short trajectories, as the thesis's second map does with
+    ordered vectors of the first map's winners.
 
     Distances are computed row by row in a fixed order, so a frame's
     evidence does not depend on the frames computed with it.
@@ -395,13 +401,34 @@ class MapVotes(_FrameHead):
         Votes the pooled counts are scaled to.
     n_components : int or None
         Principal components the map is trained on; None: all features.
+    scales : tuple of int, default=(1,)
+        Trailing windows in frames; ``(1,)``: the frame alone.
+    points : int, default=1
+        Frames sampled per window.
     """
 
-    def __init__(self, map, n_best, n_votes, n_components):
+    def __init__(self, map, n_best, n_votes, n_components, scales=(1,), points=1):
         self.map = map
         self.n_best = int(n_best)
         self.n_votes = float(n_votes)
         self.n_components = n_components
+        self.scales = tuple(int(s) for s in scales)
+        self.points = int(points)
+
+    @property
+    def lookback(self):
+        """Frames of per-frame features, up to the current one, a frame's evidence uses."""
+        return max(self.scales)
+
+    def features(self, outputs, first_row, rows):
+        """The per-frame features of the distinct frames sampled in the trailing windows.
+
+        ``outputs`` are consecutive frames' features; windows reaching before
+        ``first_row`` (each row's stream's first frame) repeat that frame.
+        """
+        offsets = np.unique(_sample_offsets(self.scales, self.points))[::-1]
+        sampled = np.maximum(rows[:, None] - offsets[None, :], first_row[:, None])
+        return outputs[sampled].reshape(len(rows), -1)
 
     def fit(self, features, labels):
         """Train the map on the frames, then count their classes (codes ``0 .. n_classes - 1``)."""

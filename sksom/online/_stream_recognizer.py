@@ -261,12 +261,15 @@ class StreamRecognizer(BaseEstimator):
     n_best_units : int, default=1
         Best-matching units whose class counts vote, ``head="map_votes"``.
     scales : tuple of int, default=None
-        Trailing windows of the head, in frames, ``head="map"`` and
-        ``"window"``. None: the head's own, ``(3, 9, 27, 81)`` for the map
-        head (chosen by leave-one-person-out on PRECOG's training persons)
-        and ``(5, 15, 45)`` for the window head (docs/online.md).
+        Trailing windows of the head, in frames, ``head="map"``, ``"window"``
+        and ``"map_votes"`` (whose map then quantises the features of the
+        frames sampled in them, a short trajectory, instead of one frame's).
+        None: the head's own, ``(3, 9, 27, 81)`` for the map head (chosen by
+        leave-one-person-out on PRECOG's training persons), ``(5, 15, 45)``
+        for the window head and ``(1,)``, the frame alone, for the map-votes
+        head (docs/online.md).
     points : int, default=4
-        Frames sampled per window.
+        Frames sampled per window (``"map_votes"``: the distinct ones).
     C : float, default=0.1
         Inverse regularisation of the head's logistic regression (``"map"``
         and ``"window"``).
@@ -534,7 +537,7 @@ class StreamRecognizer(BaseEstimator):
         rows = np.arange(0, len(outputs), _FRAME_STRIDE)
         if self.head == "map_votes":
             head = MapVotes(self._codebook(len(rows), rng), self.n_best_units, _UNIT_VOTES,
-                            _SEARCH_COMPONENTS)  # fmt: skip
+                            _SEARCH_COMPONENTS, self._scales(), self.points)  # fmt: skip
         elif self.head == "neighbours":
             head = FrameNeighbours(self.n_neighbors, _SEARCH_COMPONENTS)
         else:

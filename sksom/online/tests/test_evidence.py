@@ -112,3 +112,22 @@ def test_the_best_units_are_those_of_the_sorted_distances(k):
     np.testing.assert_array_equal(units, np.argsort(d2, axis=1, kind="stable")[:, :k])
     assert units[-1, 0] == 3 and (k == 1 or units[-1, 1] == 7)
     np.testing.assert_allclose(shares.sum(axis=1), 1.0)
+
+
+def test_the_map_votes_window_features_are_the_sampled_frames_clipped_at_the_stream_start():
+    """scales=(1,): a frame's own features; a trailing window: the distinct sampled frames,
+    newest last, the stream's first frame repeated before it, whatever the other streams."""
+    som = SOMTransformer(3, 3, random_state=0)
+    outputs = np.arange(20.0).reshape(10, 2)  # two streams: rows 0-5 and 6-9
+    first_row = np.array([0, 0, 6, 6])
+    rows = np.array([1, 5, 6, 9])
+    alone = MapVotes(som, 1, 10, None)
+    np.testing.assert_array_equal(alone.features(outputs, first_row, rows), outputs[rows])
+    assert alone.lookback == 1
+    # Offsets 4, 3, 1, 0 and 2, 0 of a 5- and a 3-frame window: 4, 3, 2, 1, 0 once each.
+    windows = MapVotes(som, 1, 10, None, scales=(5, 3), points=4)
+    expected = [[0, 0, 0, 0, 1], [1, 2, 3, 4, 5], [6, 6, 6, 6, 6], [6, 6, 7, 8, 9]]
+    np.testing.assert_array_equal(
+        windows.features(outputs, first_row, rows), outputs[expected].reshape(4, -1)
+    )
+    assert windows.lookback == 5

@@ -18,7 +18,7 @@ from sksom.online import (
 from sksom.online._transitions import realistic_gaps
 
 DECODERS = ["hsmm", "hmm", "change"]
-RECOGNIZERS = [*DECODERS, "neighbours", "map_votes"]
+RECOGNIZERS = [*DECODERS, "neighbours", "map_votes", "map_votes_windows"]
 
 
 @pytest.fixture(scope="module")
@@ -67,6 +67,10 @@ def by_decoder(front_end, data):
         for decoder in DECODERS
     }
     fitted["map_votes"] = StreamRecognizer(n_passes=3, random_state=0).fit(X, y, groups)
+    # The map-votes head on short trajectories (the frame and those 2 and 8 before it).
+    fitted["map_votes_windows"] = StreamRecognizer(
+        scales=(3, 9), points=2, n_passes=3, random_state=0
+    ).fit(X, y, groups)
     # The k-NN head with the decoder settings chosen for it.
     earlier = {"evidence_weight": 0.3, "duration_fraction": 0.5, "shown_evidence_weight": 0.7}
     fitted["neighbours"] = StreamRecognizer(
