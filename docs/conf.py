@@ -143,7 +143,8 @@ def _documented_constant(qualified_name):
     package_name, _, attribute = qualified_name.rpartition(".")
     package = importlib.import_module(package_name)
     for _, module in inspect.getmembers(package, inspect.ismodule):
-        if module.__name__.startswith(package_name + "."):
+        # getattr: a test folder imported by pytest is a namespace package, without a file.
+        if module.__name__.startswith(package_name + ".") and getattr(module, "__file__", None):
             docstring = _docstring_after_assignment(module, attribute)
             if docstring is not None:
                 return docstring.splitlines()
