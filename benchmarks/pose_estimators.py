@@ -212,6 +212,7 @@ CHOICES_2D = {
 # How missing joints are filled (LostTrackingInterpolator), inside the training subjects.
 CHOICES_MISSING = {
     "bones, cubic (the default)": {},
+    "bones, quintic": {"clean__method": "quintic"},
     "bones, linear": {"clean__method": "linear"},
     "positions, linear": {"clean__relative_to": None, "clean__method": "linear"},
 }
@@ -242,7 +243,7 @@ def run_select(seeds):
         print(f"| {name} | {np.mean(scores):.3f} ± {np.std(scores):.3f} |", flush=True)
 
 
-def run_filling(seeds, fractions):
+def run_filling(seeds, fractions, choices=None):
     """The filling of missing joints by leave-one-subject-out on the training subjects only."""
     data = load_msr_action3d()
     train = np.isin(data.subject, TRAIN_SUBJECTS)
@@ -255,6 +256,8 @@ def run_filling(seeds, fractions):
     print(f"| filling | {' | '.join(name for name, *_ in conditions)} |")
     print("|---|" + "---|" * len(conditions))
     for name, step_params in CHOICES_MISSING.items():
+        if choices and name not in choices:
+            continue
         cells = []
         for _, sequences, layout, fraction in conditions:
             X = [s for s, t in zip(sequences, train, strict=True) if t]
