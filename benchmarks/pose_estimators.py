@@ -9,6 +9,7 @@ Usage::
     SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --part filling  # missing joints
     SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --part stream_filling --seeds 0 1
     SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --part diagnose --seeds 0 1 2
+    SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --part weights --seeds 0 1 2
 
 MSR-Action3D, cross-subject (train on subjects 1, 3, 5, 7, 9, test once on the
 others; every setting is a default, none chosen on the test subjects):
@@ -52,6 +53,13 @@ complete data (true and predicted actions), how often their most moving joints
 are missing against the sequences kept, and the accuracy with joints missing
 in the training or the test sequences only. It reads the test subjects, to
 explain a result, not to choose anything.
+
+``--part weights`` asks, inside the training subjects (leave-one-subject-out,
+3-D, 10 % missing), whether frames whose joints were filled should count
+less: a frame weight (the share of the joints seen in the frames its moving
+pose reads) in the likelihood layer's class counts and in its mean over a
+sequence's frames, or the first map trained on the frames seen (nearly)
+whole only.
 """
 
 import argparse
@@ -60,6 +68,7 @@ import time
 from unittest import mock
 
 import numpy as np
+from sklearn.base import clone
 from sklearn.model_selection import LeaveOneGroupOut, cross_val_score
 
 from sksom.datasets import PRECOG_TRAIN_PERSONS, cut_out_actions, load_msr_action3d, load_precog
@@ -207,12 +216,18 @@ CHOICES_2D = {
     "the 2-D default, smoothing sigma 1.5": ({}, {"dynamics__sigma": 1.5}),
     "the 2-D default, 30 principal components": ({}, {"project__estimator__n_components": 30}),
     "the 2-D default, 50 principal components": ({}, {"project__estimator__n_components": 50}),
+    # Round 3, around the 2-D default: the ego frame, attention, the map's activity and size.
+    "the 2-D default with the ego frame in the image": ({"ego": "robust"}, {}),
+    "the 2-D default, the 15 most moving joints": ({"n_joints": 15}, {}),
+    "the 2-D default, activation contrast 8": ({"activation_contrast": 8.0}, {}),
+    "the 2-D default, first map 75 x 75": ({"first_n_rows": 75, "first_n_columns": 75}, {}),
+    "the 2-D default, bone depth from the 95 % quantile": ({}, {"depth__quantile": 0.95}),
+    "the 2-D default, likelihood smoothing 0.01": ({}, {"label__alpha": 1e-2}),
 }  # fmt: skip
 
 # How missing joints are filled (LostTrackingInterpolator), inside the training subjects.
 CHOICES_MISSING = {
     "bones, cubic (the default)": {},
-    "bones, quintic": {"clean__method": "quintic"},
     "bones, linear": {"clean__method": "linear"},
     "positions, linear": {"clean__relative_to": None, "clean__method": "linear"},
 }
@@ -243,7 +258,7 @@ def run_select(seeds):
         print(f"| {name} | {np.mean(scores):.3f} ± {np.std(scores):.3f} |", flush=True)
 
 
-def run_filling(seeds, fractions, choices=None):
+def run_filling(seeds, fractions):
     """The filling of missing joints by leave-one-subject-out on the training subjects only."""
     data = load_msr_action3d()
     train = np.isin(data.subject, TRAIN_SUBJECTS)
@@ -256,8 +271,6 @@ def run_filling(seeds, fractions, choices=None):
     print(f"| filling | {' | '.join(name for name, *_ in conditions)} |")
     print("|---|" + "---|" * len(conditions))
     for name, step_params in CHOICES_MISSING.items():
-        if choices and name not in choices:
-            continue
         cells = []
         for _, sequences, layout, fraction in conditions:
             X = [s for s, t in zip(sequences, train, strict=True) if t]
@@ -271,6 +284,108 @@ def run_filling(seeds, fractions, choices=None):
                 )
             cells.append(f"{np.mean(scores):.3f} ± {np.std(scores):.3f}")
         print(f"| {name} | {' | '.join(cells)} |", flush=True)
+
+
+def seen_weights(sequence, joint_weights, radius=2, power=1):
+    """Every frame's weight: the share of its joints seen (NaN-free) over the ``2 radius + 1``
+    frames around it (the frames its moving pose reads), joints weighted by ``joint_weights``;
+    1 for a frame whose neighbourhood is complete, 0 when nothing in it was seen."""
+    seen = ~np.isnan(sequence).any(axis=2)
+    padded = np.pad(seen.astype(np.float64), ((radius, radius), (0, 0)), mode="edge")
+    window = np.mean([padded[k : k + len(seen)] for k in range(2 * radius + 1)], axis=0)
+    return (window @ (joint_weights / joint_weights.sum())) ** power
+
+
+def _weighted_predictions(label, activity_train, y_train, activity_test, w_train, w_test):
+    """The likelihood layer with frame weights in its class counts and its frames' mean."""
+    classes = np.searchsorted(label.classes_, y_train)
+    counts = np.zeros_like(label.unit_probabilities_)
+    for activity, weights, c in zip(activity_train, w_train, classes, strict=True):
+        activity = np.asarray(activity, dtype=np.float64)
+        totals = activity.sum(axis=1)
+        evidence = totals > 0
+        counts[c] += (weights[evidence, None] * activity[evidence]).T @ (1 / totals[evidence])
+    counts += label.alpha
+    probabilities = counts / counts.sum(axis=1, keepdims=True)
+    predicted = []
+    for activity, weights in zip(activity_test, w_test, strict=True):
+        activity = np.asarray(activity, dtype=np.float64)
+        totals = activity.sum(axis=1)
+        evidence = totals > 0
+        log_likelihood = np.log((activity[evidence] / totals[evidence, None]) @ probabilities.T)
+        frame_weights = weights[evidence]
+        mean = frame_weights @ log_likelihood / max(frame_weights.sum(), np.finfo(float).tiny)
+        predicted.append(label.classes_[np.argmax(mean)])
+    return np.array(predicted)
+
+
+# Frame weights from the missing joints (--part weights): (radius, power, joints).
+WEIGHTS = {
+    "none (the default)": None,
+    "share of the joints seen around the frame": (2, 1, "all"),
+    "its square": (2, 2, "all"),
+    "share of the joints seen, joints weighted by their motion": (2, 1, "moving"),
+    "share of the joints seen in the frame itself, squared": (0, 2, "all"),
+}
+MAP_SEEN = (0.9, 0.95)  # the first map trained on frames with at least this share seen
+
+
+def run_weights(seeds, fraction=0.1):
+    """3-D, ``fraction`` missing: frames whose joints were filled counting less, inside the
+    training subjects (leave-one-subject-out on 1, 3, 5, 7, 9)."""
+    data = load_msr_action3d()
+    train = np.isin(data.subject, TRAIN_SUBJECTS)
+    X = [s for s, t in zip(data.sequences, train, strict=True) if t]
+    y, groups = data.target[train], data.subject[train]
+    scores = {}
+    for seed in seeds:
+        damaged = remove_in_runs(X, fraction, np.random.default_rng([seed, round(100 * fraction)]))
+        for held in np.unique(groups):
+            fit, test = groups != held, groups == held
+            D_fit = [s for s, t in zip(damaged, fit, strict=True) if t]
+            D_test = [s for s, t in zip(damaged, test, strict=True) if t]
+            pipe = make_action_pipeline(layout=data.layout, random_state=seed).fit(D_fit, y[fit])
+            features, label = pipe[:-1], pipe.named_steps["label"]
+            activity_fit, activity_test = features.transform(D_fit), features.transform(D_test)
+            # The joints' motion: their mean speed in the filled training sequences.
+            filled = pipe.named_steps["clean"].transform(D_fit)
+            motion = np.mean([np.linalg.norm(np.diff(np.asarray(f), axis=0), axis=2).mean(axis=0)
+                              for f in filled], axis=0)  # fmt: skip
+            for name, weighting in WEIGHTS.items():
+                if weighting is None:
+                    predicted = pipe.predict(D_test)
+                else:
+                    radius, power, joints = weighting
+                    joint_weights = motion if joints == "moving" else np.ones_like(motion)
+                    w_fit, w_test = (
+                        [seen_weights(s, joint_weights, radius, power) for s in D]
+                        for D in (D_fit, D_test)
+                    )
+                    predicted = _weighted_predictions(
+                        label, activity_fit, y[fit], activity_test, w_fit, w_test
+                    )
+                scores.setdefault(name, []).append(np.mean(predicted == y[test]))
+            # The first map trained on the frames whose joints were (nearly) all seen.
+            before_map = pipe[:-2]
+            frames_fit = [np.asarray(f) for f in before_map.transform(D_fit)]
+            frames_test = before_map.transform(D_test)
+            for share in MAP_SEEN:
+                kept = [
+                    f[seen_weights(s, np.ones(s.shape[1]), 0) >= share]
+                    for f, s in zip(frames_fit, D_fit, strict=True)
+                ]
+                first = clone(pipe.named_steps["first"]).fit([k for k in kept if len(k) >= 2])
+                layer = clone(label).fit(first.transform(frames_fit), y[fit])
+                name = f"first map trained on frames with >= {share:.0%} of the joints seen"
+                scores.setdefault(name, []).append(
+                    layer.score(first.transform(frames_test), y[test])
+                )
+    print(f"\n3-D, {fraction:.0%} missing: frame weights, leave-one-subject-out on the training "
+          f"subjects 1, 3, 5, 7, 9, seeds {', '.join(map(str, seeds))}")  # fmt: skip
+    print("| frames with filled joints | inner accuracy (mean ± std over folds and seeds) |")
+    print("|---|---|")
+    for name, values in scores.items():
+        print(f"| {name} | {np.mean(values):.3f} ± {np.std(values):.3f} |", flush=True)
 
 
 def run_precog(seeds, fractions):
@@ -403,7 +518,16 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument(
         "--part",
-        choices=["msr", "precog", "all", "select", "filling", "stream_filling", "diagnose"],
+        choices=[
+            "msr",
+            "precog",
+            "all",
+            "select",
+            "filling",
+            "stream_filling",
+            "diagnose",
+            "weights",
+        ],
         default="all",
     )
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
@@ -417,6 +541,8 @@ def main():
         run_stream_filling(args.seeds, args.fractions)
     if args.part == "diagnose":
         run_diagnose(args.seeds)
+    if args.part == "weights":
+        run_weights(args.seeds)
     if args.part in ("msr", "all"):
         run_msr(args.seeds, args.fractions)
     if args.part in ("precog", "all"):

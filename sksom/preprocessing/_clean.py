@@ -107,7 +107,7 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
     _layout_required = False
 
     _parameter_constraints = {
-        "method": [StrOptions({"cubic", "quintic", "linear", "nearest", "hold"})],
+        "method": [StrOptions({"cubic", "linear", "nearest", "hold"})],
         "relative_to": [StrOptions({"parent"}), None],
         "layout": [*LAYOUT_CONSTRAINT, None],
     }
@@ -253,18 +253,16 @@ def _filled(frames, good, offsets, method):
     inside = np.flatnonzero(fill & (previous >= 0) & (following >= 0))
     if method == "linear":
         repaired[inside] = _interpolate(frames, previous[inside], following[inside], inside)
-    elif method in ("cubic", "quintic"):
+    elif method == "cubic":
         repaired[inside] = _hermite(frames, good, offsets, previous[inside], following[inside],
-                                    inside, method == "quintic")  # fmt: skip
+                                    inside)  # fmt: skip
     return repaired
 
 
-def _hermite(frames, good, offsets, before, after, at, quintic=False):
+def _hermite(frames, good, offsets, before, after, at):
     """Frames at ``at``, a cubic from ``before`` to ``after`` that leaves each end with the
     velocity it had there (its one-sided difference; without a good frame beyond that end,
-    the gap's own slope, so a gap with neither is filled linearly); ``quintic``: a quintic
-    that also keeps each end's acceleration (its one-sided second difference, 0 without
-    two good frames beyond that end)."""
+    the gap's own slope, so a gap with neither is filled linearly)."""
     sequence = np.searchsorted(offsets, at, side="right") - 1
     first, last = offsets[sequence], offsets[sequence + 1] - 1
     shape = (-1,) + (1,) * (frames.ndim - 1)
@@ -281,41 +279,12 @@ def _hermite(frames, good, offsets, before, after, at, quintic=False):
     start_velocity = end_velocity(before - 1, before, before - 1 >= first)
     stop_velocity = end_velocity(after, after + 1, after + 1 <= last)
     s = ((at - before) / (after - before)).astype(frames.dtype).reshape(shape)
-    if quintic:
-        # The second differences also take the velocities to second order, (3 x0 - 4 x1 +
-        # x2) / 2, so that the quintic is exact for quadratic motion.
-        span = (after - before).reshape(shape)
-        start_second = _end_acceleration(frames, good, before, -1, first, last)
-        stop_second = _end_acceleration(frames, good, after, 1, first, last)
-        start_velocity = start_velocity + start_second * span / 2
-        stop_velocity = stop_velocity - stop_second * span / 2
-        start_acceleration, stop_acceleration = start_second * span**2, stop_second * span**2
-        return (
-            (1 - 10 * s**3 + 15 * s**4 - 6 * s**5) * frames[before]
-            + (s - 6 * s**3 + 8 * s**4 - 3 * s**5) * start_velocity
-            + (s**2 - 3 * s**3 + 3 * s**4 - s**5) / 2 * start_acceleration
-            + (10 * s**3 - 15 * s**4 + 6 * s**5) * frames[after]
-            + (-4 * s**3 + 7 * s**4 - 3 * s**5) * stop_velocity
-            + (s**3 - 2 * s**4 + s**5) / 2 * stop_acceleration
-        )
     return (
         (2 * s**3 - 3 * s**2 + 1) * frames[before]
         + (s**3 - 2 * s**2 + s) * start_velocity
         + (3 * s**2 - 2 * s**3) * frames[after]
         + (s**3 - s**2) * stop_velocity
     )
-
-
-def _end_acceleration(frames, good, end, step, first, last):
-    """Second difference per frame at a gap's ``end`` from the two frames beyond it (``step``
-    -1: before it), 0 where they are not both good frames of its sequence."""
-    near, far = end + step, end + 2 * step
-    usable = (np.minimum(near, far) >= first) & (np.maximum(near, far) <= last)
-    near, far = np.where(usable, near, end), np.where(usable, far, end)
-    usable &= good[near] & good[far]
-    shape = (-1,) + (1,) * (frames.ndim - 1)
-    second = frames[end] - 2 * frames[near] + frames[far]
-    return np.where(usable.reshape(shape), second, 0.0)
 
 
 def _interpolate(frames, before, after, at):

@@ -56,27 +56,6 @@ def test_the_cubic_fill_leaves_a_gap_with_the_velocity_of_the_track():
     assert np.abs(cubic - track).max() < np.abs(linear - track).max()
 
 
-def test_the_quintic_fill_is_exact_for_quadratic_motion():
-    """Position, velocity and acceleration kept at both ends: no acceleration step there."""
-    track = (1 + np.arange(20.0) ** 2 / 10)[:, None]
-    damaged = track.copy()
-    damaged[8:13] = np.nan
-    quintic = LostTrackingInterpolator(method="quintic").fit_transform([damaged])[0]
-    cubic = LostTrackingInterpolator().fit_transform([damaged])[0]
-    # Rounding of a quintic in values of at most 40: a few ulps of them.
-    np.testing.assert_allclose(quintic, track, rtol=0, atol=64 * np.finfo(float).eps * 40)
-    assert np.abs(cubic - track).max() > 0.1  # the cubic's one-sided velocities are not exact
-
-
-def test_the_quintic_fill_without_frames_beyond_the_gap():
-    """Too near a sequence's end for a second difference, the quintic still meets both ends."""
-    seq = np.array([[1.0], [2.0], [np.nan], [np.nan], [5.0]])
-    filled = LostTrackingInterpolator(method="quintic").fit_transform([seq])[0].ravel()
-    np.testing.assert_allclose(filled[[0, 1, 4]], [1, 2, 5])
-    assert np.all(np.isfinite(filled))
-    assert np.all(np.diff(filled) > 0)  # no overshoot on a monotone track
-
-
 def test_the_cubic_fill_is_linear_without_frames_beyond_the_gap():
     """A gap next to a sequence's end has no velocity there: its own slope stands in."""
     seq = np.array([[1.0], [np.nan], [np.nan], [4.0]])
