@@ -10,60 +10,9 @@ from sklearn.utils.validation import check_is_fitted, column_or_1d
 from ..base import SequenceEstimatorMixin
 from ..utils import check_targets
 from ..utils._sklearn_compat import Interval, StrOptions, _fit_context
+from ._search import nearest_frames
 
-__all__ = ["FrameVoteClassifier", "nearest_frames"]
-
-# Rows of query frames per block of the distance matrix: about 10 MB of distances a block
-# for 10,000 reference frames, and few enough blocks that the loop costs nothing.
-_BLOCK_ROWS = 256
-
-
-def nearest_frames(queries, reference, n_neighbors, *, query_groups=None, reference_groups=None):
-    """Indices of the nearest reference frames of every query frame (Euclidean).
-
-    Exact, brute-force search in blocks of query rows, each block one matrix
-    product. With groups, a query frame never finds reference frames of its
-    own group (e.g. of its own sequence).
-
-    Parameters
-    ----------
-    queries : ndarray of shape (n_queries, n_features)
-    reference : ndarray of shape (n_reference, n_features)
-    n_neighbors : int
-        Neighbours to return; at most the number of reference frames a query
-        may see.
-    query_groups, reference_groups : ndarray of int, default=None
-        Group of every query and reference frame; both or neither.
-
-    Returns
-    -------
-    indices : ndarray of shape (n_queries, n_neighbors)
-        Nearest first.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> from sksom.neighbors import nearest_frames
-    >>> reference = np.array([[0.0], [1.0], [5.0]])
-    >>> nearest_frames(np.array([[0.9], [4.0]]), reference, 2).tolist()
-    [[1, 0], [2, 1]]
-    >>> nearest_frames(reference, reference, 1, query_groups=np.array([0, 0, 1]),
-    ...                reference_groups=np.array([0, 0, 1])).tolist()
-    [[2], [2], [1]]
-    """
-    reference_norms = np.einsum("ij,ij->i", reference, reference)
-    indices = np.empty((len(queries), n_neighbors), dtype=np.intp)
-    for start in range(0, len(queries), _BLOCK_ROWS):
-        block = queries[start : start + _BLOCK_ROWS]
-        # |q - r|^2 up to the constant |q|^2, which does not change the order.
-        distances = reference_norms[None, :] - 2.0 * (block @ reference.T)
-        if query_groups is not None:
-            same = query_groups[start : start + _BLOCK_ROWS, None] == reference_groups[None, :]
-            distances[same] = np.inf
-        nearest = np.argpartition(distances, n_neighbors - 1, axis=1)[:, :n_neighbors]
-        order = np.argsort(np.take_along_axis(distances, nearest, axis=1), axis=1)
-        indices[start : start + len(block)] = np.take_along_axis(nearest, order, axis=1)
-    return indices
+__all__ = ["FrameVoteClassifier"]
 
 
 class FrameVoteClassifier(SequenceEstimatorMixin, ClassifierMixin, BaseEstimator):

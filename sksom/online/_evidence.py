@@ -49,14 +49,13 @@ from sklearn.decomposition import PCA
 from sklearn.linear_model import LogisticRegression
 from sklearn.preprocessing import StandardScaler
 
+from ..neighbors import FrameIndex
 from ..utils._kernels import squared_distances_to
 
 __all__ = ["FrameNeighbours", "MapEvidence", "MapVotes", "WindowEvidence", "window_features"]
 
 # Votes added to every class: no class is ever impossible.
 _PSEUDO_VOTES = 0.5
-# Query frames searched at once: bounds the memory of the distance matrix.
-_QUERY_BLOCK = 256
 # Best units a training frame's count is shared among (the map-votes head), by their
 # activity: a frame near a border between units labels both.
 _TRAIN_BEST = 3
@@ -263,14 +262,9 @@ class FrameNeighbours(_FrameHead):
 
     The frames are projected on their first ``n_components`` principal
     components (fitted on the training frames) before the search, which
-    keeps the search within a frame's time budget.
-
-    The search is exact in float64 but reads the training frames in float32:
-    a query's distances to all of them in float32 (half the memory traffic of
-    float64, which bounds the speed of the search) screen the candidates, the
-    frames within a rounding-error bound of the ``n_neighbors``-th nearest,
-    and only those are ranked by their float64 distances (ties by training
-    frame). So the neighbours are those of a float64 search of all frames.
+    keeps the search within a frame's time budget. The search is
+    :class:`~sksom.neighbors.FrameIndex`'s: exact in float64, screened in
+    float32, ties by training frame.
 
     Parameters
     ----------
@@ -289,74 +283,29 @@ class FrameNeighbours(_FrameHead):
         features = np.asarray(features, dtype=np.float64)
         self.mean_, self.projection_ = _principal_projection(features, self.n_components)
         self.reference_ = (features - self.mean_) @ self.projection_
-        self.norms_ = np.einsum("ij,ij->i", self.reference_, self.reference_)
         self.codes_ = np.asarray(labels, dtype=np.int64)
         self.classes_ = np.unique(self.codes_)
-        self._prepare_screening()
+        self._index = FrameIndex(self.reference_)
         return self
 
-    def _prepare_screening(self):
-        """The float32 copies the screening reads, and their rounding-error scale."""
-        # Transposed once: a query's screening is one matrix-vector product.
-        self._screen_t = np.ascontiguousarray(self.reference_.T, dtype=np.float32)
-        self._screen_norms = self.norms_.astype(np.float32)
-        self._largest_norm = float(np.sqrt(self.norms_.max(initial=0.0)))
-        self._error_scale = (self.reference_.shape[1] + 4) * float(np.finfo(np.float32).eps)
-
     def __getstate__(self):
-        """The fitted attributes only: the float32 copies are rebuilt on load."""
+        """The fitted attributes only: the search's index is rebuilt on load."""
         return {name: value for name, value in self.__dict__.items() if not name.startswith("_")}
 
     def __setstate__(self, state):
         self.__dict__.update(state)
         if "reference_" in state:
-            self._prepare_screening()
+            self._index = FrameIndex(self.reference_)
 
     def log_proba(self, features):
         """Log of the smoothed vote fractions ``(m, n_classes)``."""
         queries = (np.asarray(features, dtype=np.float64) - self.mean_) @ self.projection_
-        nearest = np.concatenate(
-            [self._nearest(queries[start : start + _QUERY_BLOCK])
-             for start in range(0, len(queries), _QUERY_BLOCK)]
-        )  # fmt: skip
+        nearest = self._index.nearest(queries, min(self.n_neighbors, len(self.reference_)))
         n_classes, k = len(self.classes_), nearest.shape[1]
         cells = np.arange(len(queries))[:, None] * n_classes + self.codes_[nearest]
         votes = np.bincount(cells.ravel(), minlength=len(queries) * n_classes)
         votes = votes.reshape(len(queries), n_classes)
         return np.log((votes + _PSEUDO_VOTES) / (k + _PSEUDO_VOTES * n_classes))
-
-    def _nearest(self, queries):
-        """Training frames nearest to every query, ``(m, k)``: exact float64 ranking.
-
-        Distances are ``|r|^2 - 2 q.r``: ``|q - r|^2`` up to ``|q|^2``, which
-        does not change a query's order.
-        """
-        k = min(self.n_neighbors, len(self.norms_))
-        screened = self._screen_norms - 2 * (queries.astype(np.float32) @ self._screen_t)
-        kth = np.partition(screened, k - 1, axis=1)[:, k - 1]
-        # Both the k-th screened distance and a candidate's are off by at most the error
-        # bound, so every frame of the exact k nearest is within two bounds of the k-th.
-        limit = kth + 2 * self._screening_error(queries)
-        # Flat indices: np.nonzero of a 2D mask costs ten times as much for one query.
-        rows, candidates = np.divmod(np.flatnonzero(screened <= limit[:, None]), len(self.norms_))
-        exact = self.norms_[candidates] - 2 * np.einsum(
-            "ij,ij->i", queries[rows], self.reference_[candidates]
-        )
-        # By query, then distance, then training frame: the same ties whatever the block.
-        order = np.lexsort((candidates, exact, rows))
-        first = np.searchsorted(rows[order], np.arange(len(queries)))
-        return candidates[order[first[:, None] + np.arange(k)]]
-
-    def _screening_error(self, queries):
-        """A bound on the error of the float32 distances of every query (twice the analysis).
-
-        Rounding the operands to float32 and a dot product of ``d`` terms err
-        by at most ``(d + 2) u |q| |r|`` (``u`` the unit roundoff), the norms
-        and the subtraction by ``u`` of their magnitudes; float64 is exact
-        beside it. ``eps = 2 u``.
-        """
-        reach = np.sqrt(np.einsum("ij,ij->i", queries, queries)) * self._largest_norm
-        return self._error_scale * (self._largest_norm**2 + 2 * reach)
 
 
 def _principal_projection(features, n_components):

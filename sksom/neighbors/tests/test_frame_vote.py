@@ -1,10 +1,9 @@
-"""The frame-vote classifier and its exact neighbour search."""
+"""The frame-vote classifier."""
 
 import numpy as np
 import pytest
-from sklearn.neighbors import NearestNeighbors
 
-from sksom.neighbors import FrameVoteClassifier, nearest_frames
+from sksom.neighbors import FrameVoteClassifier
 from sksom.utils import pad_sequences
 
 
@@ -18,23 +17,6 @@ def _two_class_sequences(rng, n_per_class=4):
             sequences.append(np.hstack([ramp, t * 0]) + rng.normal(0, 0.02, (len(t), 2)))
             labels.append(label)
     return sequences, np.array(labels)
-
-
-def test_exact_neighbours_match_sklearns_brute_force_search():
-    rng = np.random.default_rng(0)
-    reference, queries = rng.normal(size=(700, 6)), rng.normal(size=(300, 6))
-    expected = NearestNeighbors(n_neighbors=7, algorithm="brute").fit(reference)
-    np.testing.assert_array_equal(
-        nearest_frames(queries, reference, 7), expected.kneighbors(queries, return_distance=False)
-    )
-
-
-def test_neighbours_never_come_from_the_query_group():
-    rng = np.random.default_rng(1)
-    frames = rng.normal(size=(400, 3))
-    groups = rng.integers(0, 9, size=400)
-    found = nearest_frames(frames, frames, 5, query_groups=groups, reference_groups=groups)
-    assert not np.any(groups[found] == groups[:, None])
 
 
 def test_discriminative_weights_are_measured_on_other_sequences_only():

@@ -1,5 +1,5 @@
-"""The neighbours head: its float32-screened search finds the float64 nearest frames; the
-map-votes head: its one-unit table gives what its pooled votes give."""
+"""The neighbours head: the votes of the float64 nearest frames; the map-votes head: its
+one-unit table gives what its pooled votes give."""
 
 import pickle
 
@@ -17,59 +17,27 @@ def _float64_nearest(head, queries, k):
     return np.argsort(distances, axis=1, kind="stable")[:, :k]
 
 
-def _votes(head, nearest):
-    n_classes = len(head.classes_)
-    return np.array([np.bincount(head.codes_[row], minlength=n_classes) for row in nearest])
+def _log_votes(head, nearest):
+    n_classes, k = len(head.classes_), nearest.shape[1]
+    votes = np.array([np.bincount(head.codes_[row], minlength=n_classes) for row in nearest])
+    return np.log((votes + 0.5) / (k + 0.5 * n_classes))
 
 
 @pytest.mark.parametrize("n_components", [None, 5])
-def test_the_screened_search_finds_the_float64_neighbours(n_components):
+def test_the_neighbours_votes_are_those_of_the_float64_nearest_frames(n_components):
+    """Alone or with other frames; ties (a frame repeated 8 times) by training frame."""
     rng = np.random.default_rng(0)
-    features = rng.normal(size=(3000, 12))
-    labels = rng.integers(0, 4, size=3000)
+    features = np.concatenate([rng.normal(size=(1000, 12)), np.repeat(np.eye(12), 8, axis=0)])
+    labels = rng.integers(0, 4, size=len(features))
     head = FrameNeighbours(7, n_components).fit(features, labels)
-    queries = rng.normal(size=(600, 12))  # more than a block of queries
-    expected = _float64_nearest(head, queries, 7)
-    projected = (queries - head.mean_) @ head.projection_
-    found = np.concatenate([head._nearest(projected[i : i + 1]) for i in range(len(queries))])
-    np.testing.assert_array_equal(np.sort(found, axis=1), np.sort(expected, axis=1))
-    n_classes = len(head.classes_)
-    log_votes = np.log((_votes(head, expected) + 0.5) / (7 + 0.5 * n_classes))
-    np.testing.assert_array_equal(head.log_proba(queries), log_votes)
-
-
-def test_frames_closer_than_float32_resolves_keep_their_float64_order():
-    """Neighbours whose distances float32 cannot tell apart are ranked in float64."""
-    rng = np.random.default_rng(1)
-    base = rng.normal(size=8)
-    # Training frames on a ray from the query, 1e-8 apart: their distances differ by about
-    # 6e-14, which float64 resolves and float32 (about 6e-7 here) does not.
-    steps = np.arange(40)[:, None] * 1e-8 * np.ones(8) / np.sqrt(8)
-    features = np.concatenate([base + 0.5 + steps, rng.normal(size=(200, 8))])
-    labels = np.r_[[0, 1, 2], np.full(37, 3), rng.integers(0, 4, 200)]
-    head = FrameNeighbours(3, None).fit(features, labels)
-    query = (base + 0.5 - 1e-6)[None]
-    projected = (query - head.mean_) @ head.projection_
-    np.testing.assert_array_equal(np.sort(head._nearest(projected)[0]), [0, 1, 2])
-    np.testing.assert_array_equal(
-        head.log_proba(query), np.log([[1.5, 1.5, 1.5, 0.5]] / np.float64(5))
-    )
-
-
-def test_equal_training_frames_are_chosen_by_index_in_any_block():
-    features = np.repeat(np.eye(3), 5, axis=0)  # each frame five times
-    labels = np.arange(15) % 4
-    head = FrameNeighbours(3, None).fit(features, labels)
-    queries = np.eye(3)[[0, 1, 2, 1]]
-    projected = (queries - head.mean_) @ head.projection_
-    np.testing.assert_array_equal(
-        head._nearest(projected), [[0, 1, 2], [5, 6, 7], [10, 11, 12], [5, 6, 7]]
-    )
+    queries = np.concatenate([rng.normal(size=(300, 12)), np.eye(12)])
+    expected = _log_votes(head, _float64_nearest(head, queries, 7))
+    np.testing.assert_array_equal(head.log_proba(queries), expected)
     one_by_one = np.concatenate([head.log_proba(q[None]) for q in queries])
-    np.testing.assert_array_equal(head.log_proba(queries), one_by_one)
+    np.testing.assert_array_equal(one_by_one, expected)
 
 
-def test_a_copied_head_rebuilds_its_float32_screening():
+def test_a_copied_head_rebuilds_its_search():
     rng = np.random.default_rng(2)
     head = FrameNeighbours(4, 3).fit(rng.normal(size=(100, 6)), rng.integers(0, 3, 100))
     state = head.__getstate__()
