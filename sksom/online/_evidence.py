@@ -137,12 +137,25 @@ def window_means(values, first_row, rows, scales):
 
 
 class _Head:
-    """What every head does with the front end's per-frame outputs before its windows."""
+    """What every head does with the front end's per-frame outputs before its windows, and
+    how it is copied: its fitted attributes only, the private ones derived from them
+    (fast copies for the search) rebuilt by :meth:`_prepare` on load."""
 
     @staticmethod
     def frame_values(outputs):
         """The per-frame values a stream keeps for the windows: the outputs themselves."""
         return outputs
+
+    def _prepare(self):
+        """Derive the private attributes from the fitted ones: none by default."""
+
+    def __getstate__(self):
+        return {name: value for name, value in self.__dict__.items() if not name.startswith("_")}
+
+    def __setstate__(self, state):
+        self.__dict__.update(state)
+        if "classes_" in state:
+            self._prepare()
 
 
 class _FrameHead(_Head):
@@ -159,7 +172,18 @@ class _LinearSoftmax(_Head):
     """A multinomial logistic regression on features of trailing windows of ``scales`` frames.
 
     The features are standardised; the scaling is folded into the linear map.
+
+    Parameters
+    ----------
+    scales : tuple of int
+        Window lengths in frames.
+    C : float
+        Inverse regularisation strength of the logistic regression.
     """
+
+    def __init__(self, scales, C):
+        self.scales = tuple(int(s) for s in scales)
+        self.C = float(C)
 
     @property
     def lookback(self):
@@ -189,18 +213,15 @@ class MapEvidence(_LinearSoftmax):
 
     Parameters
     ----------
-    scales : tuple of int
-        Window lengths in frames.
+    scales, C
+        As :class:`_LinearSoftmax`'s.
     alpha : float
         Pseudo-frames added to every unit of every class's distribution.
-    C : float
-        Inverse regularisation strength of the logistic regression.
     """
 
     def __init__(self, scales, alpha, C):
-        self.scales = tuple(int(s) for s in scales)
+        super().__init__(scales, C)
         self.alpha = float(alpha)
-        self.C = float(C)
 
     @staticmethod
     def unit_counts(activity, codes, n_classes):
@@ -240,18 +261,15 @@ class WindowEvidence(_LinearSoftmax):
 
     Parameters
     ----------
-    scales : tuple of int
-        Window lengths in frames.
+    scales, C
+        As :class:`_LinearSoftmax`'s.
     points : int
         Samples per window.
-    C : float
-        Inverse regularisation strength of the logistic regression.
     """
 
     def __init__(self, scales, points, C):
-        self.scales = tuple(int(s) for s in scales)
+        super().__init__(scales, C)
         self.points = int(points)
-        self.C = float(C)
 
     def features(self, outputs, first_row, rows):
         return window_features(outputs, first_row, rows, self.scales, self.points)
@@ -285,17 +303,12 @@ class FrameNeighbours(_FrameHead):
         self.reference_ = (features - self.mean_) @ self.projection_
         self.codes_ = np.asarray(labels, dtype=np.int64)
         self.classes_ = np.unique(self.codes_)
-        self._index = FrameIndex(self.reference_)
+        self._prepare()
         return self
 
-    def __getstate__(self):
-        """The fitted attributes only: the search's index is rebuilt on load."""
-        return {name: value for name, value in self.__dict__.items() if not name.startswith("_")}
-
-    def __setstate__(self, state):
-        self.__dict__.update(state)
-        if "reference_" in state:
-            self._index = FrameIndex(self.reference_)
+    def _prepare(self):
+        """The search's index of the training frames."""
+        self._index = FrameIndex(self.reference_)
 
     def log_proba(self, features):
         """Log of the smoothed vote fractions ``(m, n_classes)``."""
@@ -402,15 +415,6 @@ class MapVotes(_Head):
         self._weights_t = np.ascontiguousarray(self.map_.weights_.T)
         # With one best unit a frame's evidence is its unit's: a table, looked up per frame.
         self._unit_log_votes = self._log_votes(self.unit_counts_) if self.n_best == 1 else None
-
-    def __getstate__(self):
-        """The fitted attributes only: the transposed weights are rebuilt on load."""
-        return {name: value for name, value in self.__dict__.items() if not name.startswith("_")}
-
-    def __setstate__(self, state):
-        self.__dict__.update(state)
-        if "map_" in state:
-            self._prepare()
 
     def _best_units(self, projected, k):
         """The ``k`` best units of every row ``(m, k)``, and their shares of its activity."""
