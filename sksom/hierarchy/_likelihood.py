@@ -1,6 +1,6 @@
 """A labelling layer on every frame's map activity: each class a distribution over the units."""
 
-from numbers import Real
+from numbers import Integral, Real
 
 import numpy as np
 from sklearn.base import BaseEstimator, ClassifierMixin
@@ -9,7 +9,7 @@ from sklearn.utils.validation import check_is_fitted, column_or_1d
 
 from ..base import SequenceEstimatorMixin
 from ..utils import check_targets
-from ..utils._search_space import Float
+from ..utils._search_space import Float, Int
 from ..utils._sklearn_compat import Interval, _fit_context
 from ..utils._threads import blocks_in_threads
 from ._labelling import ClassScoresMixin, _labelled_part, _softmax
@@ -45,6 +45,15 @@ class MapLikelihoodClassifier(
     map's units stand in for the frames. Frames whose activity is zero
     everywhere carry no evidence.
 
+    **Order.** With ``n_parts > 1`` it also knows *when* a posture happens:
+    every class has a distribution ``p_k(u | c)`` for every one of
+    ``n_parts`` equal parts of its actions' frames (the first third, the
+    second, the last, ...), and a frame in part ``k`` of its sequence adds
+    its log-likelihood under ``p_k`` to that under the whole action's
+    ``p(u | c)`` — a temporal pyramid of two levels. A frame's part is its
+    position in its sequence, so the order-free level is all that
+    :meth:`frame_scores` (frames without a sequence around them) gives.
+
     **Scale.** It works on blocks of frames and never makes a frames × units
     temporary: a frame's division by its sum is applied to its class-sized
     results. Float32 activity is multiplied in float32 (scores equal to
@@ -64,6 +73,10 @@ class MapLikelihoodClassifier(
         Pseudo-frames added to every unit of every class (additive
         smoothing), so that a unit a class never visited does not rule the
         class out.
+    n_parts : int, default=1
+        Equal temporal parts of every sequence with distributions of their
+        own, scored beside the whole sequence's (see "Order"); 1 ignores
+        when a frame happens.
 
     Attributes
     ----------
@@ -71,6 +84,9 @@ class MapLikelihoodClassifier(
         Class labels seen in ``fit`` (without the unlabelled marker -1).
     unit_probabilities_ : ndarray of shape (n_classes, `n_features_in_`)
         ``p(u | c)``: every row a distribution over the units.
+    part_probabilities_ : ndarray of shape (n_parts, n_classes, `n_features_in_`)
+        ``p_k(u | c)`` of every temporal part ``k`` (with ``n_parts=1``, the
+        whole sequence's ``unit_probabilities_``).
     n_features_in_ : int
         Number of map units (values of a frame; frames of other shapes are
         flattened).
@@ -95,13 +111,15 @@ class MapLikelihoodClassifier(
 
     _parameter_constraints = {
         "alpha": [Interval(Real, 0, None, closed="neither")],
+        "n_parts": [Interval(Integral, 1, None, closed="left")],
     }
 
-    def __init__(self, alpha=1e-3):
+    def __init__(self, alpha=1e-3, n_parts=1):
         self.alpha = alpha
+        self.n_parts = n_parts
 
     def _search_space(self):
-        return {"alpha": Float(1e-4, 1.0, log=True)}
+        return {"alpha": Float(1e-4, 1.0, log=True), "n_parts": Int(1, 4)}
 
     @_fit_context(prefer_skip_nested_validation=True)
     def fit(self, X, y):
@@ -173,30 +191,50 @@ class MapLikelihoodClassifier(
         labelled = _labelled_part(y)
         sequence_classes = np.full(batch.n_sequences, -1)
         sequence_classes[labelled] = np.searchsorted(self.classes_, y[labelled])
-        frame_classes = sequence_classes[batch.sequence_index]
+        frame_groups = self._frame_groups(batch, sequence_classes[batch.sequence_index])
         n_units = batch.flat_frames.shape[1] if activity_of is None else activity_of.n_units_
-        counts = np.zeros((len(self.classes_), n_units))
+        counts = np.zeros((self._n_groups(), n_units))
 
         def class_sums(rows, activity):
-            return self._block_class_sums(activity, frame_classes[rows])
+            return self._block_group_sums(activity, frame_groups[rows])
 
         for _, block_counts in self._block_results(batch.flat_frames, class_sums, activity_of):
             counts += block_counts
         return (counts,)
 
-    def _block_class_sums(self, activity, frame_classes):
-        """Every class's summed assignments (activity / its sum) over a block of frames."""
+    def _n_groups(self):
+        """Rows of the statistics: the classes, then with parts every part's classes."""
+        n_classes = len(self.classes_)
+        return n_classes * (1 + self.n_parts) if self.n_parts > 1 else n_classes
+
+    def _frame_groups(self, batch, frame_classes):
+        """Every frame's rows of the statistics, shape (n_frames, levels); -1: unlabelled."""
+        if self.n_parts == 1:
+            return frame_classes[:, None]
+        n_classes = len(self.classes_)
+        part_rows = n_classes * (1 + _frame_parts(batch, self.n_parts)) + frame_classes
+        return np.column_stack([frame_classes, np.where(frame_classes < 0, -1, part_rows)])
+
+    def _block_group_sums(self, activity, frame_groups):
+        """Every group's summed assignments (activity / its sum) over a block of frames."""
         activity, totals = _faint_divided(activity, activity.sum(axis=1))
-        # One product over the block's frames, each weighted by its class and its inverse sum.
-        membership = frame_classes[:, None] == np.arange(len(self.classes_))
-        weights = np.divide(membership, totals[:, None], where=totals[:, None] > 0,
-                            out=np.zeros(membership.shape, dtype=activity.dtype))  # fmt: skip
+        # One product over the block's frames, each weighted by its groups and its inverse sum.
+        inverse = np.divide(1, totals, where=totals > 0,
+                            out=np.zeros(len(totals), dtype=activity.dtype))  # fmt: skip
+        weights = np.zeros((len(activity), self._n_groups()), dtype=activity.dtype)
+        for groups in frame_groups.T:
+            labelled = groups >= 0
+            weights[np.flatnonzero(labelled), groups[labelled]] = inverse[labelled]
         return weights.T @ activity
 
     def _fit_from_statistics(self, statistics):
-        """``unit_probabilities_`` from summed :meth:`_fit_statistics`."""
+        """``unit_probabilities_`` and ``part_probabilities_`` from summed :meth:`_fit_statistics`."""
         counts = statistics[0] + self.alpha
-        self.unit_probabilities_ = counts / counts.sum(axis=1, keepdims=True)
+        probabilities = counts / counts.sum(axis=1, keepdims=True)
+        n_classes = len(self.classes_)
+        self.unit_probabilities_ = probabilities[:n_classes]
+        parts = probabilities[n_classes:] if self.n_parts > 1 else self.unit_probabilities_
+        self.part_probabilities_ = parts.reshape(self.n_parts, n_classes, -1)
 
     @staticmethod
     def _block_results(frames, function, activity_of=None):
@@ -232,7 +270,8 @@ class MapLikelihoodClassifier(
                 f"X has frames of shape {shape}, but {type(self).__name__} was "
                 f"fitted on frames of shape {tuple(self.frame_shape_in_)}."
             )
-        frame_scores, evidence = self._frame_scores(batch.flat_frames, activity_of)
+        parts = _frame_parts(batch, self.n_parts) if self.n_parts > 1 else None
+        frame_scores, evidence = self._frame_scores(batch.flat_frames, activity_of, parts)
         # Sequences are consecutive runs of at least one frame: sums over each run.
         starts = batch.offsets[:-1]
         scores = np.add.reduceat(frame_scores, starts, axis=0)
@@ -252,6 +291,9 @@ class MapLikelihoodClassifier(
         :class:`~sksom.objects.ActorObjectStream` does) and turns their
         quotient into probabilities with :meth:`proba_from_scores`. The
         activity is not validated: this is for a caller that checked it once.
+        With ``n_parts > 1`` these are the whole action's level only: a frame
+        that arrives alone has no place in a sequence, so a stream's scores
+        are those of ``n_parts=1``'s distributions.
 
         Parameters
         ----------
@@ -269,28 +311,42 @@ class MapLikelihoodClassifier(
         check_is_fitted(self)
         return self._frame_scores(activity)
 
-    def _frame_scores(self, frames, activity_of=None):
-        """:meth:`frame_scores` of the activity, or of a map's input (:meth:`_block_results`)."""
-        scores = np.zeros((len(frames), len(self.classes_)))
+    def _frame_scores(self, frames, activity_of=None, parts=None):
+        """:meth:`frame_scores` of the activity, or of a map's input (:meth:`_block_results`).
+
+        With ``parts`` (every frame's temporal part, :func:`_frame_parts`) a
+        frame's scores add those under its part's distributions.
+        """
+        n_classes = len(self.classes_)
+        scores = np.zeros((len(frames), n_classes))
         evidence = np.zeros(len(frames), dtype=bool)
         likelihood_matrices = {}
 
         def score(rows, activity):
             if activity.dtype not in likelihood_matrices:  # the same for every thread
-                likelihood_matrices[activity.dtype] = self._likelihood_matrix(activity.dtype)
-            scores[rows], evidence[rows] = _block_log_likelihoods(
+                likelihood_matrices[activity.dtype] = self._likelihood_matrix(
+                    activity.dtype, parts is not None
+                )
+            block_scores, evidence[rows] = _block_log_likelihoods(
                 activity, likelihood_matrices[activity.dtype]
             )
+            scores[rows] = block_scores[:, :n_classes]
+            if parts is not None:
+                by_part = block_scores[:, n_classes:].reshape(len(activity), self.n_parts, -1)
+                scores[rows] += by_part[np.arange(len(activity)), parts[rows]]
 
         for _ in self._block_results(frames, score, activity_of):
             pass
         return scores, evidence
 
-    def _likelihood_matrix(self, dtype):
-        """``p(u | c)`` as columns, and a column of ones: a block's product with it gives
-        the frames' likelihoods times their sums, and the sums."""
+    def _likelihood_matrix(self, dtype, with_parts=False):
+        """``p(u | c)`` as columns (then every part's ``p_k(u | c)``), and a column of ones:
+        a block's product with it gives the frames' likelihoods times their sums, and the sums."""
         n_units = self.unit_probabilities_.shape[1]
-        columns = np.hstack([self.unit_probabilities_.T, np.ones((n_units, 1))])
+        levels = [self.unit_probabilities_]
+        if with_parts:
+            levels += list(self.part_probabilities_)
+        columns = np.hstack([*(level.T for level in levels), np.ones((n_units, 1))])
         return np.ascontiguousarray(columns, dtype=dtype)
 
     def proba_from_scores(self, scores):
@@ -316,6 +372,13 @@ class MapLikelihoodClassifier(
         tags.classifier_tags.multi_class = True
         tags.input_tags.positive_only = True
         return tags
+
+
+def _frame_parts(batch, n_parts):
+    """Every frame's temporal part of its sequence, 0 to ``n_parts - 1``: equal shares."""
+    lengths = batch.lengths
+    position = np.arange(batch.n_frames) - np.repeat(batch.offsets[:-1], lengths)
+    return (n_parts * position) // np.repeat(lengths, lengths)
 
 
 def _checked_activity(frames):
