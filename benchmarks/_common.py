@@ -49,10 +49,11 @@ def action_subsets(data, names=("AS1", "AS2", "AS3")):
                           subject=np.asarray(data.subject)[mask])  # fmt: skip
 
 
-def random_subject_splits(n_splits, seed=0):
-    """Training subjects of ``n_splits`` random 5/5 splits of subjects 1-10."""
+def random_subject_splits(n_splits, seed=0, subjects=tuple(range(1, 11))):
+    """Training subjects of ``n_splits`` random splits of ``subjects`` in halves (1-10: 5/5)."""
     rng = np.random.default_rng(seed)
-    return [tuple(sorted(rng.choice(np.arange(1, 11), 5, replace=False).tolist()))
+    subjects = np.asarray(subjects)
+    return [tuple(sorted(rng.choice(subjects, len(subjects) // 2, replace=False).tolist()))
             for _ in range(n_splits)]  # fmt: skip
 
 

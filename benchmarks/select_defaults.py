@@ -3,19 +3,28 @@
 The procedure behind every default of ``make_action_pipeline``, ``make_svm_baseline``
 and their preprocessing, as a script you can rerun on your own data:
 
-1. **Selection, inside the training subjects only.** Every option of a model is varied
-   one at a time around the factory's defaults; each candidate is scored by
-   leave-one-subject-out cross-validation *inside the training subjects* (1, 3, 5, 7, 9
-   of MSR-Action3D's cross-subject protocol by default). The best value of every option
-   is kept if it beats the default by more than one training sequence's worth
-   (1 / the number of training sequences; otherwise the default stays), and the
-   combination is scored the same way (if it scores below the best single change, that
-   change alone is kept). The test subjects play no part.
+1. **Selection, inside the training subjects only, across data sets.** Every option of
+   a model is varied one at a time around the factory's defaults; each candidate is
+   scored by leave-one-subject-out cross-validation *inside the training subjects* of
+   every data set of ``--data``: subjects 1, 3, 5, 7, 9 of MSR-Action3D's cross-subject
+   protocol and persons 1-6 of PRECOG (its actions cut out of the recordings) by
+   default. A candidate's score is the *worse* of its inner scores, so that a change
+   which wins one data set and loses the other is not rewarded; every data set's score
+   is printed beside it. The best value of every option is kept if it beats the
+   default by more than one training sequence's worth of the smallest data set (1 / its
+   training sequences; otherwise the default stays), and the combination is scored the
+   same way (if it scores below the best single change, that change alone is kept).
+   The data sets of ``--also`` are scored and printed but take no part in the rule: by
+   default ``generic8``, MSR-Action3D reduced to its 8 arm points (shoulders, elbows,
+   wrists, hands) under ``SkeletonLayout.generic(8)`` — no bones, no body roles — where
+   a default that needs a Kinect body is seen to fail. The test subjects play no part.
 2. **One test.** With ``--final``, the selected model is fitted on all training subjects
-   and scored once on the test subjects — on all readable sequences and on the
-   557-sequence list of the papers (``cvpr12=True``) — then over 5 random 5/5 subject
-   splits (mean ± sd), on the action subsets AS1–AS3, and one fit on all sequences is
-   timed.
+   of every data set and scored once on its test subjects — for MSR-Action3D on all
+   readable sequences and on the 557-sequence list of the papers (``cvpr12=True``) —
+   then over 5 random subject splits (half of the subjects each; mean ± sd), on MSR's
+   action subsets AS1–AS3, and one fit on all of MSR's sequences is timed. The
+   ``moving-pose`` model (the reproduced baseline, ``benchmarks/published_baselines.py``
+   chooses its settings) gives the baseline's rows under the same protocol.
 
 Usage::
 
@@ -23,6 +32,7 @@ Usage::
     SKSOM_DATA=/path/to/data python -m benchmarks.select_defaults --final          # + test
     python -m benchmarks.select_defaults --data generated --models svm-linear      # no data needed
     python -m benchmarks.select_defaults --final --no-selection                    # defaults only
+    python -m benchmarks.select_defaults --final --no-selection --models moving-pose   # the baseline
 
 Inner scores are cached in ``--cache`` (a JSON file), so that a rerun only scores what
 changed. The selection of the default models takes a few minutes on an idle 2-core machine.
@@ -35,10 +45,18 @@ from pathlib import Path
 
 import numpy as np
 from sklearn.base import clone
+from sklearn.utils import Bunch
 
-from sksom.datasets import load_msr_action3d, make_skeleton_actions
+from sksom.datasets import (
+    PRECOG_TRAIN_PERSONS,
+    cut_out_actions,
+    load_msr_action3d,
+    load_precog,
+    make_skeleton_actions,
+)
 from sksom.model_selection import CrossSubjectSplit
-from sksom.pipelines import make_action_pipeline, make_svm_baseline
+from sksom.pipelines import make_action_pipeline, make_moving_pose_baseline, make_svm_baseline
+from sksom.skeleton import SkeletonLayout
 
 from ._common import (
     action_subsets,
@@ -58,7 +76,10 @@ MODELS = {
         _FIRST: [60, 50, 70],
         "activation_contrast": [4.0, 8.0],
         "label__alpha": [1e-3, 1e-4, 1e-2],
+        "label__n_parts": [1, 2, 3],
         "ego": [None, "thesis"],
+        "link_scaling": [None, False],
+        "standardize": [False, True],
     }),
     # The default before its speed options (benchmarks/speed_options.py): the float64
     # map trained on all 180 features of every frame, for the scores beside the default's.
@@ -89,13 +110,18 @@ MODELS = {
         "dynamics": ["moving_pose", (0, 1), (0, 1, 2)],
         "ego": [None, "thesis"],
     }),
+    # The reproduced baseline with the settings published_baselines.py chose, for its rows
+    # beside the defaults' on every data set.
+    "moving-pose": (make_moving_pose_baseline, {}, {}),
 }  # fmt: skip
 DEFAULT_MODELS = ("hierarchy", "hierarchy-pyramid", "svm-rbf", "svm-linear")
 N_RANDOM_SPLITS = 5
+# MSR-Action3D's arm points (0-based): shoulders, elbows, wrists, hands.
+ARM_POINTS = (0, 1, 7, 8, 9, 10, 11, 12)
 
 
-def _with_seed(factory, fixed, params):
-    options, step_params = {}, {}
+def _with_seed(factory, fixed, params, data_options=None):
+    options, step_params = dict(data_options or {}), {}
     for option, value in {**fixed, **params}.items():
         if "__" in option:
             step_params[option] = value
@@ -109,17 +135,18 @@ def _with_seed(factory, fixed, params):
 class InnerScores:
     """Leave-one-training-subject-out scores, cached in a JSON file by model parameters."""
 
-    def __init__(self, data, train_subjects, path):
-        train = np.isin(data.subject, train_subjects)
+    def __init__(self, data, path):
+        train = np.isin(data.subject, data.train_subjects)
         self.X, self.y = subset(data, train)
         self.groups = np.asarray(data.subject)[train]
+        self.options = data.options
         self.path = path
         self.cache = json.loads(path.read_text()) if path and path.exists() else {}
-        self.key_prefix = f"{data.name}|{tuple(train_subjects)}|"
+        self.key_prefix = f"{data.name}|{tuple(data.train_subjects)}|"
 
     def __call__(self, name, params):
         factory, fixed, _ = MODELS[name]
-        model = _with_seed(factory, fixed, params)
+        model = _with_seed(factory, fixed, params, self.options)
         # Keyed by every parameter of the model, so that a changed default is rescored.
         leaves = sorted(
             (k, v) for k, v in model.get_params().items() if not hasattr(v, "get_params")
@@ -132,36 +159,55 @@ class InnerScores:
         return self.cache[key]
 
 
+class WorseOf:
+    """The worse of the inner scores of the rule's data sets; those of ``also`` beside them."""
+
+    def __init__(self, rule, also=()):
+        self.rule, self.also = list(rule), list(also)
+        # A smaller gain than one training sequence of the smallest data set keeps the default.
+        self.margin = 1 / min(len(inner.y) for inner in self.rule)
+
+    def __call__(self, name, params):
+        """``(the worse of the rule's scores, every data set's score)``."""
+        scores = [inner(name, params) for inner in self.rule + self.also]
+        return min(scores[: len(self.rule)]), scores
+
+
 def select(name, inner, echo=print):
     """One option at a time around the defaults; keep the best value of every option.
 
+    ``inner`` is a :class:`WorseOf`: a candidate's score is the worse of its data sets'.
     The options that beat the defaults are then tried together; if together they score
     below the best of them alone (options that interact), that one alone is kept.
     """
     _, _, grid = MODELS[name]
-    margin = 1 / len(inner.y)  # a smaller gain is one sequence, and keeps the default
-    default_score = inner(name, {})
-    echo(f"{name}: inner CV {default_score:.3f} with the defaults")
-    chosen, alone, rows = {}, [], [(name, "defaults", "", default_score)]
+
+    def scored(option, value, params):
+        score, scores = inner(name, params)
+        rows.append((name, option, value, *scores, score))
+        echo(f"  {option} {value}: " + " / ".join(f"{s:.3f}" for s in scores)
+             + f" -> {score:.3f}")  # fmt: skip
+        return score
+
+    rows = []
+    default_score = scored("defaults", "", {})
+    chosen, alone = {}, []
     for option, values in grid.items():
         best_value, best_score = values[0], default_score
         for value in values[1:]:
-            score = inner(name, {option: value})
-            rows.append((name, option, repr(value), score))
-            echo(f"  {option}={value!r}: {score:.3f}")
-            if score > best_score + margin:
+            score = scored(option, repr(value), {option: value})
+            if score > best_score + inner.margin:
                 best_value, best_score = value, score
         if best_value != values[0]:
             chosen[option] = best_value
             alone.append((best_score, {option: best_value}))
     if len(chosen) > 1:
-        together = inner(name, chosen)
-        rows.append((name, "together: " + _options_text(chosen), "", together))
+        together = scored("together: " + _options_text(chosen), "", chosen)
         best_alone, option_alone = max(alone, key=lambda pair: pair[0])
         if together < best_alone:
             chosen = option_alone
     if chosen:
-        rows.append((name, "selected: " + _options_text(chosen), "", inner(name, chosen)))
+        scored("selected: " + _options_text(chosen), "", chosen)
     return chosen, rows
 
 
@@ -169,72 +215,129 @@ def _options_text(options):
     return ", ".join(f"{k}={v!r}" for k, v in options.items())
 
 
-def final_scores(model, data, data557, train_subjects):
-    """Test subjects scored once; random subject splits; AS1-AS3; one timed full fit."""
+def final_scores(model, data):
+    """Test subjects scored once; random subject splits; MSR's AS1-AS3 and a timed full fit."""
+    train_subjects = data.train_subjects
     row = {"cross-subject": held_out_score(model, data, train_subjects)}
+    data557 = data.get("data557")
     if data557 is not None:
         row["cross-subject, 557"] = held_out_score(model, data557, train_subjects)
+    subjects = np.unique(data.subject)
     random = [
-        held_out_score(model, data557 or data, subjects)
-        for subjects in random_subject_splits(N_RANDOM_SPLITS)
+        held_out_score(model, data557 or data, split)
+        for split in random_subject_splits(N_RANDOM_SPLITS, subjects=subjects)
     ]
-    row["5 random 5/5 splits (557)" if data557 else "5 random 5/5 splits"] = (
+    row["5 random splits" + (" (557)" if data557 else "")] = (
         f"{np.mean(random):.3f} ± {np.std(random):.3f}"
     )
-    subsets = [
-        held_out_score(model, part, train_subjects) for _, part in action_subsets(data557 or data)
-    ]
-    row["AS1 / AS2 / AS3"] = " / ".join(f"{s:.3f}" for s in subsets)
-    row["AS average"] = float(np.mean(subsets))
-    start = time.perf_counter()
-    clone(model).fit(data.sequences, data.target)
-    row["full fit s"] = f"{time.perf_counter() - start:.1f}"
+    if data.name == "msr_action3d":
+        subsets = [
+            held_out_score(model, part, train_subjects)
+            for _, part in action_subsets(data557 or data)
+        ]
+        row["AS1 / AS2 / AS3"] = " / ".join(f"{s:.3f}" for s in subsets)
+        row["AS average"] = float(np.mean(subsets))
+        start = time.perf_counter()
+        clone(model).fit(data.sequences, data.target)
+        row["full fit s"] = f"{time.perf_counter() - start:.1f}"
     return row
 
 
-def _load(name):
+DATA_SETS = ("msr_action3d", "precog", "generic8", "generated")
+
+
+def _load(name, train_subjects=None):
+    """The data set ``name`` with its ``train_subjects`` and its factories' ``options``."""
     if name == "generated":
         data = make_skeleton_actions(random_state=0)
-        data.name = "generated"
-        return data, None
-    data, data557 = load_msr_action3d(), load_msr_action3d(cvpr12=True)
-    data.name = "msr_action3d"
-    return data, data557
+        data.data557 = None
+    elif name == "precog":
+        data = cut_out_actions(load_precog())
+        data.data557 = None
+    else:
+        data, data557 = load_msr_action3d(), load_msr_action3d(cvpr12=True)
+        if name == "generic8":
+            data, data557 = _arm_points(data), _arm_points(data557)
+        data.data557 = data557
+    data.name = name
+    data.train_subjects = list(train_subjects or _train_subjects(name))
+    data.options = {"layout": data.layout} if name in ("precog", "generic8") else {}
+    return data
+
+
+def _train_subjects(name):
+    return PRECOG_TRAIN_PERSONS if name == "precog" else CrossSubjectSplit().train_subjects
+
+
+def _arm_points(data):
+    """MSR-Action3D reduced to its 8 arm points, as tracked points without a body model."""
+    return Bunch(sequences=[s[:, ARM_POINTS] for s in data.sequences], target=data.target,
+                 subject=data.subject, layout=SkeletonLayout.generic(len(ARM_POINTS)))  # fmt: skip
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--data", default="msr_action3d", choices=("msr_action3d", "generated"))
+    parser.add_argument(
+        "--data",
+        nargs="+",
+        default=["msr_action3d", "precog"],
+        choices=DATA_SETS,
+        help="data sets of the worse-of rule",
+    )
+    parser.add_argument(
+        "--also",
+        nargs="*",
+        default=["generic8"],
+        choices=DATA_SETS,
+        help="data sets scored beside, outside the rule",
+    )
     parser.add_argument("--models", nargs="*", default=list(DEFAULT_MODELS), choices=list(MODELS))
-    parser.add_argument("--train-subjects", nargs="*", type=int,
-                        default=list(CrossSubjectSplit().train_subjects))  # fmt: skip
+    parser.add_argument(
+        "--train-subjects",
+        nargs="*",
+        type=int,
+        default=None,
+        help="training subjects of a single --data set (default: its protocol's)",
+    )
     parser.add_argument("--final", action="store_true", help="score the test subjects once")
     parser.add_argument("--no-selection", action="store_true", help="keep the factory defaults")
     parser.add_argument("--cache", type=Path, default=None, help="JSON file of inner scores")
     args = parser.parse_args(argv)
-    data, data557 = _load(args.data)
-    inner = InnerScores(data, args.train_subjects, args.cache)
-    print(f"{args.data}: {len(data.sequences)} sequences; selection inside training subjects "
-          f"{args.train_subjects}")  # fmt: skip
+    if args.train_subjects and len(args.data) + len(args.also) > 1:
+        parser.error("--train-subjects applies to a single data set (--data X --also).")
+    also = [name for name in args.also if name not in args.data]
+    sets = [_load(name, args.train_subjects) for name in args.data + also]
+    inners = [InnerScores(data, args.cache) for data in sets]
+    inner = WorseOf(inners[: len(args.data)], inners[len(args.data) :])
+    for data in sets:
+        print(f"{data.name}: {len(data.sequences)} sequences; selection inside training "
+              f"subjects {data.train_subjects}" + ("" if data.name in args.data else
+                                                   " (beside the rule)"))  # fmt: skip
     selection_rows, final_rows = [], []
     for name in args.models:
         chosen, rows = ({}, []) if args.no_selection else select(name, inner)
         selection_rows += rows
         if args.final:
             factory, fixed, _ = MODELS[name]
-            model = _with_seed(factory, fixed, chosen)
             print(f"{name}: scoring {chosen or 'the defaults'} on the test subjects")
-            final_rows.append({"model": name, "options": repr(chosen or "defaults"),
-                               **final_scores(model, data, data557, args.train_subjects)})  # fmt: skip
+            for data in sets:
+                model = _with_seed(factory, fixed, chosen, data.options)
+                final_rows.append({"data": data.name, "model": name,
+                                   "options": repr(chosen or "defaults"),
+                                   **final_scores(model, data)})  # fmt: skip
     if selection_rows:
-        print("\nInner CV (leave one training subject out), one option changed at a time:\n")
-        print(markdown(("model", "option", "value", "inner CV accuracy"), selection_rows))
+        print("\nInner CV (leave one training subject out), one option changed at a time; "
+              "the rule's score is the worse of " + " and ".join(args.data) + ":\n")  # fmt: skip
+        header = ("model", "option", "value", *(d.name for d in sets), "worse of the rule's")
+        print(markdown(header, selection_rows))
     if final_rows:
         print("\nTest subjects, scored once with the selected options:\n")
-        header = list(final_rows[0])
+        header = list(dict.fromkeys(h for row in final_rows for h in row))
         print(markdown(header, [[row.get(h, "") for h in header] for row in final_rows]))
-        print("\nRandom splits (training subjects): "
-              + ", ".join(map(str, random_subject_splits(N_RANDOM_SPLITS))))  # fmt: skip
+        for data in sets:
+            splits = random_subject_splits(N_RANDOM_SPLITS, subjects=np.unique(data.subject))
+            print(f"\nRandom splits of {data.name} (training subjects): "
+                  + ", ".join(map(str, splits)))  # fmt: skip
 
 
 if __name__ == "__main__":
