@@ -127,3 +127,91 @@ def test_faint_activity_is_as_good_as_any(dtype):
         rtol=1e-4,
     )
     np.testing.assert_allclose(clf.decision_function(faint_X), clf.decision_function(X), rtol=1e-4)
+
+
+# -- order: distributions per temporal part (n_parts) -----------------------------------
+
+
+def _up_and_down(n_per_class=4, n_units=4, seed=0):
+    """Two classes over the same units in opposite orders: "up" visits 0 then 3, "down" 3 then 0."""
+    rng = np.random.default_rng(seed)
+    X, y = [], []
+    for label, (first, last) in (("up", (0, 3)), ("down", (3, 0))):
+        for _ in range(n_per_class):
+            half = rng.integers(3, 7)
+            activity = rng.uniform(0.0, 0.1, size=(2 * half, n_units))
+            activity[:half, first] = activity[half:, last] = 1.0
+            X.append(activity)
+            y.append(label)
+    return X, np.array(y)
+
+
+def test_one_part_is_the_order_free_classifier():
+    X, y = _visits()
+    clf = MapLikelihoodClassifier(n_parts=1).fit(X, y)
+    np.testing.assert_array_equal(clf.part_probabilities_, clf.unit_probabilities_[None])
+    assert MapLikelihoodClassifier().n_parts == 1
+    reversed_X = [sequence[::-1] for sequence in X]
+    # Sums over the same frames in another order: equal to float64 rounding.
+    np.testing.assert_allclose(clf.decision_function(reversed_X), clf.decision_function(X),
+                               rtol=1e-12)  # fmt: skip
+
+
+def test_parts_tell_actions_apart_by_when_their_postures_happen():
+    X, y = _up_and_down()
+    X_test, y_test = _up_and_down(seed=1)
+    order_free = MapLikelihoodClassifier().fit(X, y)
+    ordered = MapLikelihoodClassifier(n_parts=2).fit(X, y)
+    assert ordered.score(X_test, y_test) == 1.0
+    # Without parts the two classes visit the same units: a reversed action scores alike.
+    reversed_X = [sequence[::-1] for sequence in X_test]
+    np.testing.assert_allclose(order_free.decision_function(reversed_X),
+                               order_free.decision_function(X_test), rtol=1e-12)  # fmt: skip
+    assert ordered.score(reversed_X, y_test) == 0.0
+    assert ordered.part_probabilities_.shape == (2, 2, 4)
+    np.testing.assert_allclose(ordered.part_probabilities_.sum(axis=-1), 1.0)
+
+
+def test_a_frame_scores_under_the_whole_action_and_under_its_part():
+    X, y = _visits()
+    clf = MapLikelihoodClassifier(n_parts=3).fit(X, y)
+    for sequence, scores in zip(X, clf.decision_function(X)):
+        assignments = sequence / sequence.sum(axis=1, keepdims=True)
+        parts = (3 * np.arange(len(sequence))) // len(sequence)
+        by_part = np.einsum("tu,tcu->tc", assignments, clf.part_probabilities_[parts])
+        whole = assignments @ clf.unit_probabilities_.T
+        np.testing.assert_allclose(scores, (np.log(whole) + np.log(by_part)).mean(axis=0),
+                                   rtol=1e-12)  # fmt: skip
+    # One frame alone (a stream's) has no place in a sequence: the whole action's level.
+    frame_scores, _ = clf.frame_scores(X[0])
+    np.testing.assert_allclose(frame_scores, np.log(X[0] / X[0].sum(axis=1, keepdims=True)
+                                                    @ clf.unit_probabilities_.T))  # fmt: skip
+
+
+def test_parts_are_those_of_the_sequences_not_of_a_padded_array():
+    from sksom.utils import pad_sequences
+
+    X, y = _visits()
+    clf = MapLikelihoodClassifier(n_parts=3)
+    padded = pad_sequences(X)
+    np.testing.assert_allclose(clf.fit(padded, y).decision_function(padded),
+                               clf.fit(X, y).decision_function(X), rtol=1e-12)  # fmt: skip
+
+
+def test_parts_of_sequences_split_over_blocks_change_nothing(monkeypatch):
+    X, y = _visits()
+    whole = MapLikelihoodClassifier(n_parts=3).fit(X, y)
+    monkeypatch.setattr(_likelihood, "_BLOCK", 3)
+    split = MapLikelihoodClassifier(n_parts=3).fit(X, y)
+    np.testing.assert_allclose(split.part_probabilities_, whole.part_probabilities_, rtol=1e-12)
+    np.testing.assert_allclose(split.decision_function(X), whole.decision_function(X), rtol=1e-12)
+
+
+def test_unlabelled_sequences_add_to_no_part():
+    X, y = _visits()
+    y_partly = y.copy()
+    y_partly[::4] = -1
+    labelled = np.flatnonzero(y_partly != -1)
+    semi = MapLikelihoodClassifier(n_parts=2).fit(X, y_partly)
+    only = MapLikelihoodClassifier(n_parts=2).fit([X[i] for i in labelled], y[labelled])
+    np.testing.assert_allclose(semi.part_probabilities_, only.part_probabilities_)

@@ -59,10 +59,13 @@ def test_chunked_fit_and_predict_equal_the_plain_pipeline(data, variant, chunk_f
     _assert_same_labels(chunked.predict(X), plain.predict(X), plain.predict_proba(X))
 
 
+@pytest.mark.parametrize("n_parts", [1, 3])  # 3: every frame's part from its chunk's sequences
 @pytest.mark.parametrize("chunk_frames", [1, 97, 10**6])  # 1 frame: a sequence a chunk
-def test_streamed_likelihood_labelling_equals_the_plain_pipeline(data, chunk_frames):
+def test_streamed_likelihood_labelling_equals_the_plain_pipeline(data, chunk_frames, n_parts):
     X, y = data.sequences, data.target
     chunked, plain = _pair("likelihood", chunk_frames)
+    chunked.set_params(label__n_parts=n_parts)
+    plain.set_params(label__n_parts=n_parts)
     chunked.fit(X, y)
     plain.fit(X, y)
     assert_allclose(
