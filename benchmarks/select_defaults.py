@@ -135,13 +135,13 @@ def _with_seed(factory, fixed, params, data_options=None):
 class InnerScores:
     """Leave-one-training-subject-out scores, cached in a JSON file by model parameters."""
 
-    def __init__(self, data, path):
+    def __init__(self, data, path, cache):
         train = np.isin(data.subject, data.train_subjects)
         self.X, self.y = subset(data, train)
         self.groups = np.asarray(data.subject)[train]
         self.options = data.options
         self.path = path
-        self.cache = json.loads(path.read_text()) if path and path.exists() else {}
+        self.cache = cache  # shared by the data sets' InnerScores, which write it in turn
         self.key_prefix = f"{data.name}|{tuple(data.train_subjects)}|"
 
     def __call__(self, name, params):
@@ -243,6 +243,10 @@ def final_scores(model, data):
     return row
 
 
+def _echo(text):
+    print(text, flush=True)  # progress of a long selection, also into a file
+
+
 DATA_SETS = ("msr_action3d", "precog", "generic8", "generated")
 
 
@@ -307,7 +311,8 @@ def main(argv=None):
         parser.error("--train-subjects applies to a single data set (--data X --also).")
     also = [name for name in args.also if name not in args.data]
     sets = [_load(name, args.train_subjects) for name in args.data + also]
-    inners = [InnerScores(data, args.cache) for data in sets]
+    cache = json.loads(args.cache.read_text()) if args.cache and args.cache.exists() else {}
+    inners = [InnerScores(data, args.cache, cache) for data in sets]
     inner = WorseOf(inners[: len(args.data)], inners[len(args.data) :])
     for data in sets:
         print(f"{data.name}: {len(data.sequences)} sequences; selection inside training "
@@ -315,7 +320,7 @@ def main(argv=None):
                                                    " (beside the rule)"))  # fmt: skip
     selection_rows, final_rows = [], []
     for name in args.models:
-        chosen, rows = ({}, []) if args.no_selection else select(name, inner)
+        chosen, rows = ({}, []) if args.no_selection else select(name, inner, _echo)
         selection_rows += rows
         if args.final:
             factory, fixed, _ = MODELS[name]
