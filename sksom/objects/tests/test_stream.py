@@ -17,7 +17,10 @@ LEFT_HAND, RIGHT_HAND = LAYOUT.index("left_hand"), LAYOUT.index("right_hand")
 @pytest.fixture(scope="module")
 def fitted(split):
     X_train, Y_train, _, _ = split
+    # Order-free scores (n_parts=1): a frame's temporal part depends on where its action
+    # ends, which a stream does not know, so only these are predict on every prefix.
     actor = make_action_pipeline(first_n_rows=8, first_n_columns=8, random_state=0)
+    actor.set_params(label__n_parts=1)
     clf = ActorObjectClassifier(actor, object_n_rows=5, object_n_columns=5, random_state=0)
     return clf.fit(X_train, Y_train)
 
