@@ -229,9 +229,7 @@ def final_scores(model, data):
         held_out_score(model, data557 or data, split)
         for split in random_subject_splits(N_RANDOM_SPLITS, subjects=subjects)
     ]
-    row["5 random splits" + (" (557)" if data557 else "")] = (
-        f"{np.mean(random):.3f} ± {np.std(random):.3f}"
-    )
+    row["5 random splits (MSR: 557)"] = f"{np.mean(random):.3f} ± {np.std(random):.3f}"
     if data.name == "msr_action3d":
         subsets = [
             held_out_score(model, part, train_subjects)
