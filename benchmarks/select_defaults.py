@@ -76,7 +76,7 @@ MODELS = {
         _FIRST: [60, 50, 70],
         "activation_contrast": [4.0, 8.0],
         "label__alpha": [1e-3, 1e-4, 1e-2],
-        "label__n_parts": [3, 1, 2],
+        "label__n_parts": [1, 2, 3],
         "ego": [None, "thesis"],
         "link_scaling": [None, False],
         "standardize": [False, True],

@@ -57,8 +57,6 @@ def _two_d_with_bones(layout):
 # (benchmarks/pose_estimators.py --part select): the depth of the bones from their
 # foreshortening and no ego frame, 0.854 against 0.840 with the image-plane frame and
 # without the depth; a first map of 70 x 70, 0.867.
-# Temporal parts of the likelihood layer (MapLikelihoodClassifier's n_parts).
-_LIKELIHOOD_PARTS = 3
 _TWO_D_LIKELIHOOD = {"ego": None, "foreshortening": True}
 _TWO_D_LIKELIHOOD_MAP = 70
 
@@ -170,9 +168,7 @@ def make_action_pipeline(
       sharpened around the winner (``activation_contrast``), labelled frame
       by frame: every class is a distribution over the map's units, and a
       sequence gets the class under which its frames' activity is most likely
-      (:class:`~sksom.hierarchy.MapLikelihoodClassifier`) — under the whole
-      action's distribution and under that of its third of the action
-      (``label__n_parts=3``: when a posture happens counts too). Frames are Moving
+      (:class:`~sksom.hierarchy.MapLikelihoodClassifier`). Frames are Moving
       Pose descriptors (``dynamics="moving_pose"``) without an ego frame,
       projected on their first 40 principal components (``n_components``);
       the SOM computes in float32 and trains on every 2nd frame of each
@@ -340,11 +336,7 @@ def make_action_pipeline(
             ("first", _make_map(first, first_size, "activation", first_n_epochs, random_state, **map_options))
         )  # fmt: skip
     if variant == "likelihood":
-        # Distributions per third of the action beside the whole's: chosen by the worse of
-        # the inner scores on MSR-Action3D and PRECOG (0.892 / 0.850 against 0.892 / 0.828
-        # order-free; benchmarks/select_defaults.py).
-        label = MapLikelihoodClassifier(n_parts=_LIKELIHOOD_PARTS)
-        return SequencePipeline([*steps, ("label", label)])
+        return SequencePipeline([*steps, ("label", MapLikelihoodClassifier())])
     labeller = MapLabelClassifier(
         options["labelling"], learning_rate=0.02, max_iter=300, C=options["C"],
         random_state=random_state,
