@@ -86,8 +86,9 @@ MODELS = {
     "hierarchy-float64": (make_action_pipeline, {
         "n_components": "all", "first__dtype": "float64", "first__frame_stride": 1,
     }, {}),
-    # The default before its temporal parts: one distribution per class, order-free.
-    "hierarchy-order-free": (make_action_pipeline, {"label__n_parts": 1}, {}),
+    # The likelihood layer with distributions per third of the action beside the whole's
+    # (MapLikelihoodClassifier's n_parts), the rule's choice inside, for rows beside the default.
+    "hierarchy-parts": (make_action_pipeline, {"label__n_parts": 3}, {}),
     "hierarchy-pyramid": (make_action_pipeline, {"variant": "pyramid"}, {
         _FIRST: [30, 20, 40],
         "activation_contrast": [4.0, 2.0, 8.0],
