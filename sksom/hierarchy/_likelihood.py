@@ -9,8 +9,8 @@ from sklearn.utils.validation import check_is_fitted, column_or_1d
 
 from ..base import SequenceEstimatorMixin
 from ..utils import check_targets
-from ..utils._search_space import Float, Int
-from ..utils._sklearn_compat import Interval, _fit_context
+from ..utils._search_space import Categorical, Float, Int
+from ..utils._sklearn_compat import Interval, StrOptions, _fit_context
 from ..utils._threads import blocks_in_threads
 from ._labelling import ClassScoresMixin, _labelled_part, _softmax
 
@@ -54,6 +54,15 @@ class MapLikelihoodClassifier(
     position in its sequence, so the order-free level is all that
     :meth:`frame_scores` (frames without a sequence around them) gives.
 
+    **Certain frames.** With ``weighting="certainty"`` the mean over the
+    frames is weighted: a frame counts by how much its own evidence tells
+    the classes apart, ``1 - H(c | frame) / log(n_classes)`` (the entropy
+    of its class posterior, classes equally likely), so that postures every
+    class passes through — standing still before and after the action —
+    count for little, as the discriminative frame weights of Moving Pose
+    do. The weight is a function of the frame's own scores: nothing is
+    learned for it.
+
     **Scale.** It works on blocks of frames and never makes a frames × units
     temporary: a frame's division by its sum is applied to its class-sized
     results. Float32 activity is multiplied in float32 (scores equal to
@@ -77,6 +86,9 @@ class MapLikelihoodClassifier(
         Equal temporal parts of every sequence with distributions of their
         own, scored beside the whole sequence's (see "Order"); 1 ignores
         when a frame happens.
+    weighting : {"uniform", "certainty"}, default="uniform"
+        Weights of the frames in a sequence's mean: equal, or by how certain
+        each frame's class posterior is (see "Certain frames").
 
     Attributes
     ----------
@@ -112,14 +124,20 @@ class MapLikelihoodClassifier(
     _parameter_constraints = {
         "alpha": [Interval(Real, 0, None, closed="neither")],
         "n_parts": [Interval(Integral, 1, None, closed="left")],
+        "weighting": [StrOptions({"uniform", "certainty"})],
     }
 
-    def __init__(self, alpha=1e-3, n_parts=1):
+    def __init__(self, alpha=1e-3, n_parts=1, weighting="uniform"):
         self.alpha = alpha
         self.n_parts = n_parts
+        self.weighting = weighting
 
     def _search_space(self):
-        return {"alpha": Float(1e-4, 1.0, log=True), "n_parts": Int(1, 4)}
+        return {
+            "alpha": Float(1e-4, 1.0, log=True),
+            "n_parts": Int(1, 4),
+            "weighting": Categorical(("uniform", "certainty")),
+        }
 
     @_fit_context(prefer_skip_nested_validation=True)
     def fit(self, X, y):
@@ -274,6 +292,11 @@ class MapLikelihoodClassifier(
         frame_scores, evidence = self._frame_scores(batch.flat_frames, activity_of, parts)
         # Sequences are consecutive runs of at least one frame: sums over each run.
         starts = batch.offsets[:-1]
+        if self.weighting == "certainty":
+            weights = _certainty(frame_scores, evidence)
+            totals = np.add.reduceat(weights, starts)
+            scores = np.add.reduceat(frame_scores * weights[:, None], starts, axis=0)
+            return scores / np.where(totals > 0, totals, 1.0)[:, None]
         scores = np.add.reduceat(frame_scores, starts, axis=0)
         # The mean, not the sum: neighbouring frames repeat much of each other's evidence,
         # so that a product over all frames would be far too sure of itself.
@@ -293,7 +316,8 @@ class MapLikelihoodClassifier(
         activity is not validated: this is for a caller that checked it once.
         With ``n_parts > 1`` these are the whole action's level only: a frame
         that arrives alone has no place in a sequence, so a stream's scores
-        are those of ``n_parts=1``'s distributions.
+        are those of ``n_parts=1``'s distributions; and they are the
+        frames' own, to be averaged with equal weights, whatever ``weighting``.
 
         Parameters
         ----------
@@ -372,6 +396,19 @@ class MapLikelihoodClassifier(
         tags.classifier_tags.multi_class = True
         tags.input_tags.positive_only = True
         return tags
+
+
+def _certainty(frame_scores, evidence):
+    """Every frame's weight: 1 - the entropy of its class posterior / log(n_classes).
+
+    0 for frames without evidence; 1 for all frames with evidence when there is one class.
+    """
+    n_classes = frame_scores.shape[1]
+    if n_classes == 1:
+        return evidence.astype(np.float64)
+    posterior = _softmax(frame_scores, 1.0)
+    entropy = -np.sum(posterior * np.log(np.maximum(posterior, np.finfo(np.float64).tiny)), axis=1)
+    return np.where(evidence, np.clip(1.0 - entropy / np.log(n_classes), 0.0, 1.0), 0.0)
 
 
 def _frame_parts(batch, n_parts):

@@ -215,3 +215,42 @@ def test_unlabelled_sequences_add_to_no_part():
     semi = MapLikelihoodClassifier(n_parts=2).fit(X, y_partly)
     only = MapLikelihoodClassifier(n_parts=2).fit([X[i] for i in labelled], y[labelled])
     np.testing.assert_allclose(semi.part_probabilities_, only.part_probabilities_)
+
+
+# -- certain frames: weighting="certainty" ----------------------------------------------
+
+
+def test_frames_every_class_explains_alike_count_for_nothing_under_certainty():
+    X, y = _visits()
+    n_units = X[0].shape[1]
+    # Activity spread evenly over all units: equally likely under every class.
+    with_ambiguous = [np.vstack([seq, np.ones((3, n_units))]) for seq in X]
+    certain = MapLikelihoodClassifier(weighting="certainty").fit(X, y)
+    np.testing.assert_allclose(certain.decision_function(with_ambiguous),
+                               certain.decision_function(X), rtol=1e-12)  # fmt: skip
+    uniform = MapLikelihoodClassifier().fit(X, y)
+    assert not np.allclose(uniform.decision_function(with_ambiguous), uniform.decision_function(X))
+
+
+def test_certainty_weights_the_mean_by_one_minus_the_posterior_entropy():
+    X, y = _visits()
+    clf = MapLikelihoodClassifier(weighting="certainty", n_parts=2).fit(X, y)
+    reference = MapLikelihoodClassifier(n_parts=2).fit(X, y)
+    for sequence, scores in zip(X, clf.decision_function(X)):
+        assignments = sequence / sequence.sum(axis=1, keepdims=True)
+        parts = (2 * np.arange(len(sequence))) // len(sequence)
+        frames = np.log(assignments @ reference.unit_probabilities_.T) + np.log(
+            np.einsum("tu,tcu->tc", assignments, reference.part_probabilities_[parts])
+        )
+        posterior = np.exp(frames - frames.max(axis=1, keepdims=True))
+        posterior /= posterior.sum(axis=1, keepdims=True)
+        weights = 1 + (posterior * np.log(posterior)).sum(axis=1) / np.log(3)
+        np.testing.assert_allclose(scores, weights @ frames / weights.sum(), rtol=1e-10)
+    np.testing.assert_array_equal(clf.unit_probabilities_, reference.unit_probabilities_)
+
+
+def test_one_class_weights_every_frame_with_evidence_alike():
+    X = [np.array([[1.0, 0.0], [0.0, 0.0], [0.2, 0.8]])]
+    certain = MapLikelihoodClassifier(weighting="certainty").fit(X, ["only"])
+    np.testing.assert_allclose(certain.decision_function(X),
+                               MapLikelihoodClassifier().fit(X, ["only"]).decision_function(X))  # fmt: skip
