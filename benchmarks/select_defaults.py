@@ -77,6 +77,7 @@ MODELS = {
         "activation_contrast": [4.0, 8.0],
         "label__alpha": [1e-3, 1e-4, 1e-2],
         "label__n_parts": [1, 2, 3],
+        "label__weighting": ["uniform", "certainty"],
         "ego": [None, "thesis"],
         "link_scaling": [None, False],
         "standardize": [False, True],
@@ -89,6 +90,10 @@ MODELS = {
     # The likelihood layer with distributions per third of the action beside the whole's
     # (MapLikelihoodClassifier's n_parts), the rule's choice inside, for rows beside the default.
     "hierarchy-parts": (make_action_pipeline, {"label__n_parts": 3}, {}),
+    # ... and its frames weighted by the certainty of their class posteriors.
+    "hierarchy-parts-certainty": (make_action_pipeline, {
+        "label__n_parts": 3, "label__weighting": "certainty",
+    }, {}),
     "hierarchy-pyramid": (make_action_pipeline, {"variant": "pyramid"}, {
         _FIRST: [30, 20, 40],
         "activation_contrast": [4.0, 2.0, 8.0],
