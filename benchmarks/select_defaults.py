@@ -35,7 +35,9 @@ Usage::
     python -m benchmarks.select_defaults --final --no-selection --models moving-pose   # the baseline
 
 Inner scores are cached in ``--cache`` (a JSON file), so that a rerun only scores what
-changed. The selection of the default models takes a few minutes on an idle 2-core machine.
+changed. The hierarchy's selection on the three data sets (``--models hierarchy
+hierarchy-parts hierarchy-parts-certainty``) took 12 minutes on the shared 2-core machine
+at a load of about 6.
 """
 
 import argparse
