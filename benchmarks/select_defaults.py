@@ -299,9 +299,9 @@ def main(argv=None):
     parser.add_argument(
         "--also",
         nargs="*",
-        default=["generic8"],
+        default=None,
         choices=DATA_SETS,
-        help="data sets scored beside, outside the rule",
+        help="data sets scored beside, outside the rule (default: generic8 with msr_action3d)",
     )
     parser.add_argument("--models", nargs="*", default=list(DEFAULT_MODELS), choices=list(MODELS))
     parser.add_argument(
@@ -317,6 +317,8 @@ def main(argv=None):
     args = parser.parse_args(argv)
     if args.train_subjects and len(args.data) + len(args.also) > 1:
         parser.error("--train-subjects applies to a single data set (--data X --also).")
+    if args.also is None:
+        args.also = ["generic8"] if "msr_action3d" in args.data else []
     also = [name for name in args.also if name not in args.data]
     sets = [_load(name, args.train_subjects) for name in args.data + also]
     cache = json.loads(args.cache.read_text()) if args.cache and args.cache.exists() else {}
