@@ -40,7 +40,7 @@ def scores(name, scales=SCALES):
         params = {"dynamics__sigma": sigma, "dynamics__radius": radius}
         model = _with_seed(make_action_pipeline, {}, params, data.options)
         accuracy = inner_score(model, [x[::step] for x in X], y, groups)
-        rows.append((name, step, sigma, radius, accuracy))
+        rows.append((name, step, f"{sigma:g}", radius, accuracy))
         print(f"  {name}: every {step} frame(s), sigma {sigma}, radius {radius}: {accuracy:.3f}",
               flush=True)  # fmt: skip
     return rows
