@@ -23,10 +23,11 @@ def _float64_model(variant="pyramid"):
     ).set_params(first__dtype="float64")
 
 
-def _fitted_pair(variant, chunk_frames, X, y):
-    """The chunked and the plain pipeline fitted on ``X``; their first maps equal to rounding."""
-    chunked = _float64_model(variant=variant).set_params(chunk_frames=chunk_frames)
-    plain = Pipeline(_float64_model(variant=variant).steps)
+def _fitted_pair(variant, chunk_frames, X, y, **params):
+    """The chunked and the plain pipeline (with ``params``) fitted on ``X``; their first maps
+    equal to rounding."""
+    chunked = _float64_model(variant=variant).set_params(chunk_frames=chunk_frames, **params)
+    plain = Pipeline(_float64_model(variant=variant).set_params(**params).steps)
     assert isinstance(chunked, SequencePipeline) and isinstance(chunked, Pipeline)
     chunked.fit(X, y)
     plain.fit(X, y)
@@ -60,10 +61,11 @@ def test_chunked_fit_and_predict_equal_the_plain_pipeline(data, variant, chunk_f
     _assert_same_labels(chunked.predict(X), plain.predict(X), plain.predict_proba(X))
 
 
+@pytest.mark.parametrize("n_parts", [1, 3])  # 3: every frame's part from its chunk's sequences
 @pytest.mark.parametrize("chunk_frames", [1, 97, 10**6])  # 1 frame: a sequence a chunk
-def test_streamed_likelihood_labelling_equals_the_plain_pipeline(data, chunk_frames):
+def test_streamed_likelihood_labelling_equals_the_plain_pipeline(data, chunk_frames, n_parts):
     X, y = data.sequences, data.target
-    chunked, plain = _fitted_pair("likelihood", chunk_frames, X, y)
+    chunked, plain = _fitted_pair("likelihood", chunk_frames, X, y, label__n_parts=n_parts)
     assert_allclose(
         chunked.named_steps["label"].unit_probabilities_,
         plain.named_steps["label"].unit_probabilities_,
