@@ -230,6 +230,8 @@ CHOICES_MISSING = {
     "bones, cubic (the default)": {},
     "bones, linear": {"clean__method": "linear"},
     "positions, linear": {"clean__relative_to": None, "clean__method": "linear"},
+    "bones, cubic, the pose model's conditional mean": {"clean__pose_model": "conditional"},
+    "bones, cubic, blended with the pose model": {"clean__pose_model": "blend"},
 }
 
 
@@ -258,8 +260,9 @@ def run_select(seeds):
         print(f"| {name} | {np.mean(scores):.3f} ± {np.std(scores):.3f} |", flush=True)
 
 
-def run_filling(seeds, fractions):
-    """The filling of missing joints by leave-one-subject-out on the training subjects only."""
+def run_filling(seeds, fractions, fillings=None):
+    """The filling of missing joints by leave-one-subject-out on the training subjects only
+    (the rows of ``CHOICES_MISSING`` whose name holds one of ``fillings``; all by default)."""
     data = load_msr_action3d()
     train = np.isin(data.subject, TRAIN_SUBJECTS)
     conditions = [
@@ -271,6 +274,8 @@ def run_filling(seeds, fractions):
     print(f"| filling | {' | '.join(name for name, *_ in conditions)} |")
     print("|---|" + "---|" * len(conditions))
     for name, step_params in CHOICES_MISSING.items():
+        if fillings and not any(part in name for part in fillings):
+            continue
         cells = []
         for _, sequences, layout, fraction in conditions:
             X = [s for s, t in zip(sequences, train, strict=True) if t]
@@ -532,11 +537,14 @@ def main():
     )
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     parser.add_argument("--fractions", type=float, nargs="+", default=[0.1, 0.3])
+    parser.add_argument(
+        "--fillings", nargs="+", help="--part filling: only the fillings whose name holds one"
+    )
     args = parser.parse_args()
     if args.part == "select":
         run_select(args.seeds)
     if args.part == "filling":
-        run_filling(args.seeds, args.fractions)
+        run_filling(args.seeds, args.fractions, args.fillings)
     if args.part == "stream_filling":
         run_stream_filling(args.seeds, args.fractions)
     if args.part == "diagnose":

@@ -110,12 +110,33 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
         "method": [StrOptions({"cubic", "linear", "nearest", "hold"})],
         "relative_to": [StrOptions({"parent"}), None],
         "layout": [*LAYOUT_CONSTRAINT, None],
+        "pose_model": [StrOptions({"conditional", "blend"}), None],
     }
 
-    def __init__(self, *, method="cubic", relative_to="parent", layout="msr_action3d"):
+    def __init__(
+        self, *, method="cubic", relative_to="parent", layout="msr_action3d", pose_model=None
+    ):
         self.method = method
         self.relative_to = relative_to
         self.layout = layout
+        self.pose_model = pose_model
+
+    def _fit(self, batch, y):
+        frames = batch.frames
+        if self.pose_model is None or frames.ndim != 3:
+            return
+        lost, missing = lost_skeleton_frame_mask(frames)
+        kept = ~lost
+        filled = self._repaired_joints(batch)[kept]
+        self.pose_mean_, self.pose_covariance_ = _pose_gaussian(filled, missing[kept])
+        bones = frames.copy()
+        if self.relative_to == "parent" and batch.layout is not None:
+            # The track fills bones: their drift, not the body's travel.
+            parents = np.asarray(batch.layout.parents)
+            child = np.flatnonzero(parents >= 0)
+            bones[:, child] -= frames[:, parents[child]]
+        unseen = ~np.isfinite(bones).all(axis=2) | lost[:, None]  # a bone needs its parent too
+        self.track_drift_ = _track_drift(bones, unseen, batch.offsets)
 
     def look_back(self):
         """One frame, for streams whose lost frames were held before (the online front end).
@@ -151,13 +172,19 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
         tail : SequenceBatch
         """
         tail = last_frames(batch, n_frames)
-        alone = self._transform(tail.with_frames(tail.frames, np.arange(tail.n_frames + 1)))
+        # The causal path keeps its own fill: the pose model is an offline step.
+        alone = self._transform(
+            tail.with_frames(tail.frames, np.arange(tail.n_frames + 1)), pose=False
+        )
         return tail.with_frames(alone.frames)
 
-    def _transform(self, batch):
+    def _transform(self, batch, pose=True):
         frames = batch.frames
         if frames.ndim == 3:
-            return batch.with_frames(self._repaired_joints(batch))
+            repaired = self._repaired_joints(batch)
+            if pose and self.pose_model is not None:
+                self._fill_from_pose(repaired, frames, batch.offsets)
+            return batch.with_frames(repaired)
         lost = lost_frame_mask(frames)
         if not lost.any():
             return batch.with_frames(frames.copy())
@@ -187,6 +214,34 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
         if self.relative_to == "parent" and batch.layout is not None:
             self._fill_bones(repaired, frames, ~absent, never, batch)
         return repaired
+
+    def _fill_from_pose(self, repaired, frames, offsets):
+        """Missing joints, in place, from the seen joints of their frame (the pose model).
+
+        ``"conditional"`` puts them at the fitted Gaussian's conditional mean;
+        ``"blend"`` weighs that against the track's fill by their variances:
+        the pose model's conditional one, and the track's, which grows with
+        the distance to the joint's nearest frame seen (``track_drift_`` per
+        frame), so a short gap trusts the track and a long one the pose.
+        """
+        lost, missing = lost_skeleton_frame_mask(frames)
+        missing &= ~lost[:, None]  # a lost frame has no seen joint to condition on
+        if not missing.any():
+            return
+        distance = _distance_to_seen(missing | lost[:, None], offsets)
+        n_dims = frames.shape[2]
+        flat = repaired.reshape(len(repaired), -1)
+        for rows, coords, mean, covariance in _conditionals(
+            flat, missing, self.pose_mean_, self.pose_covariance_, n_dims
+        ):
+            if self.pose_model == "blend":
+                joints = coords[::n_dims] // n_dims
+                spread = np.repeat(distance[rows][:, joints] * self.track_drift_[joints], n_dims, 1)
+                spread = np.minimum(spread, _NO_TRACK * np.sqrt(np.trace(covariance)))
+                gain = covariance + np.einsum("ni,ij->nij", spread**2, np.eye(len(coords)))
+                residual = np.linalg.solve(gain, (flat[np.ix_(rows, coords)] - mean)[..., None])
+                mean = mean + (covariance @ residual)[..., 0]
+            flat[np.ix_(rows, coords)] = mean
 
     def _fill_bones(self, repaired, frames, good, never, batch):
         """Missing joints, in place, at their parent plus their bone filled from its own track.
@@ -235,6 +290,113 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
         tags = super().__sklearn_tags__()
         tags.input_tags.allow_nan = True
         return tags
+
+
+# Pose model: the Gaussian's covariance is shrunk by this share of its mean variance, so
+# that a joint whose coordinates are nearly collinear with others still conditions stably.
+_POSE_RIDGE = 1e-3
+_POSE_EM_STEPS = 3
+_NO_TRACK = 1e6  # a track's spread where it has none: the pose's, times this  # refits of the Gaussian with its own fill of the missing joints
+
+
+def _pose_gaussian(filled, missing):
+    """Mean and covariance of the frame-centred poses, missing joints estimated by EM.
+
+    The Gaussian of the flattened pose ``(J C,)`` minus its mean joint is
+    first fitted to the track-filled frames, then refitted ``_POSE_EM_STEPS``
+    times on the frames with their missing joints at the conditional mean
+    given the seen ones plus the conditional covariance (expectation
+    maximisation), so that training frames with missing joints count without
+    the track's guesses. Complete frames need no step.
+    """
+    n_frames, n_joints, n_dims = filled.shape
+    flat = filled.reshape(n_frames, -1).copy()
+    centring = np.eye(n_joints * n_dims) - np.kron(np.full((n_joints, n_joints), 1 / n_joints),
+                                                   np.eye(n_dims))  # fmt: skip
+    uncertainty = np.zeros((n_joints * n_dims,) * 2)
+    for step in range(_POSE_EM_STEPS + 1):
+        poses = flat @ centring.T
+        mean = poses.mean(axis=0)
+        covariance = np.cov(poses, rowvar=False, bias=True)
+        covariance += centring @ uncertainty @ centring.T / n_frames
+        covariance += _POSE_RIDGE * np.trace(covariance) / len(covariance) * np.eye(len(mean))
+        if step == _POSE_EM_STEPS or not missing.any():
+            return mean, covariance
+        uncertainty[:] = 0
+        for rows, coords, conditional, spread in _conditionals(
+            flat, missing, mean, covariance, n_dims
+        ):
+            flat[np.ix_(rows, coords)] = conditional
+            uncertainty[np.ix_(coords, coords)] += len(rows) * spread
+    return mean, covariance
+
+
+def _conditionals(flat, missing, mean, covariance, n_dims):
+    """For every pattern of missing joints: its frames, their missing coordinates, the
+    Gaussian's conditional mean there given the frame's seen joints, and its covariance.
+
+    The Gaussian is of frame-centred poses, blind to where the body is; so the seen joints
+    are read relative to the first of them (``reference``), the missing ones predicted
+    relative to it and placed back at it. Frames with no joint missing or none seen are
+    left out.
+    """
+    n_joints = missing.shape[1]
+    index = np.arange(n_joints * n_dims)
+    patterns, inverse = np.unique(missing, axis=0, return_inverse=True)
+    for pattern, rows in zip(patterns, _groups(inverse.ravel(), len(patterns)), strict=True):
+        if not pattern.any() or pattern.all():
+            continue
+        reference = np.argmin(pattern)  # the first seen joint
+        at_reference = reference * n_dims + index % n_dims
+        # Offsets from the reference joint: x - x_r, its mean and covariance.
+        mean_r = mean - mean[at_reference]
+        cov_r = (
+            covariance - covariance[at_reference] - covariance[:, at_reference]
+            + covariance[np.ix_(at_reference, at_reference)]
+        )  # fmt: skip
+        frames = flat[rows]
+        seen = ~np.repeat(pattern, n_dims)
+        seen[at_reference[:n_dims]] = False  # the reference's own offset is zero
+        coords, given = np.flatnonzero(np.repeat(pattern, n_dims)), np.flatnonzero(seen)
+        if given.size:
+            gain = np.linalg.solve(cov_r[np.ix_(given, given)], cov_r[np.ix_(given, coords)]).T
+            offsets = frames[:, given] - frames[:, at_reference[given]]
+            predicted = mean_r[coords] + (offsets - mean_r[given]) @ gain.T
+            spread = cov_r[np.ix_(coords, coords)] - gain @ cov_r[np.ix_(given, coords)]
+        else:
+            predicted = np.broadcast_to(mean_r[coords], (len(rows), len(coords)))
+            spread = cov_r[np.ix_(coords, coords)]
+        yield rows, coords, predicted + frames[:, at_reference[coords]], spread
+
+
+def _groups(labels, n_groups):
+    """Indices of every label's members, label after label."""
+    order = np.argsort(labels, kind="stable")
+    return np.split(order, np.cumsum(np.bincount(labels, minlength=n_groups))[:-1])
+
+
+def _distance_to_seen(absent, offsets):
+    """Frames from every joint's frame to its nearest seen one in the sequence (inf if none)."""
+    distance = np.zeros(absent.shape)
+    index = np.arange(len(absent))
+    for joint in range(absent.shape[1]):
+        nearest = nearest_good_frame(~absent[:, joint], offsets)[2]
+        distance[:, joint] = np.where(nearest >= 0, np.abs(index - nearest), np.inf)
+    return distance
+
+
+def _track_drift(frames, absent, offsets):
+    """Every joint's RMS change per frame and coordinate between consecutive frames seen.
+
+    The scale of a track fill's error one frame from the joint's last sight; without two
+    consecutive frames seen, inf (the pose model alone then)."""
+    step = np.diff(frames, axis=0)
+    both = ~absent[1:] & ~absent[:-1]
+    both[offsets[1:-1] - 1] = False  # no step across two sequences
+    squares = np.where(both[..., None], step, 0.0) ** 2
+    count = both.sum(axis=0) * frames.shape[2]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(count > 0, np.sqrt(squares.sum(axis=(0, 2)) / count), np.inf)
 
 
 def _filled(frames, good, offsets, method):
