@@ -25,6 +25,7 @@ from ._bodies import waving_sequences
 
 TRANSFORMERS = [
     LostTrackingInterpolator(),
+    LostTrackingInterpolator(pose_model="blend"),
     EgoCentricTransformer(),
     EgoCentricTransformer(method="thesis", per_sequence=True),
     LinkScaler(),
