@@ -66,6 +66,21 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
         first step of a pipeline it gives every later step its layout.
         Feature frames ``(T, F)`` ignore it.
 
+    pose_model : {"conditional", "blend"} or None, default=None
+        Also fill a missing joint from the joints seen in its own frame, by a
+        Gaussian of the pose (the frame's joints less their mean joint)
+        learned in ``fit`` from the training frames, their own missing joints
+        estimated by expectation maximisation: ``"conditional"`` puts the
+        frame's missing joints at its conditional mean given the seen ones;
+        ``"blend"`` weighs that against the track's fill by their variances,
+        the pose model's conditional one and the track's, which grows with the
+        distance to the joint's nearest frame seen times the joint's change
+        per frame in the training sequences (its bone's with
+        ``relative_to="parent"``), so a short gap trusts the track and a long
+        one the pose. ``None`` fills from the tracks only. Skeleton frames
+        only; :meth:`transform_last` (the online path) always fills from the
+        tracks, causally.
+
     Attributes
     ----------
     n_features_in_ : int
@@ -75,6 +90,14 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
     layout_in_ : SkeletonLayout or None
         Layout of the frames seen in ``fit``: the one they carried, else
         ``layout``; the output frames carry it on.
+    pose_mean_ : ndarray of shape (n_joints * n_dims,)
+        Mean of the training frames' poses, flattened joint after joint
+        (with ``pose_model`` only).
+    pose_covariance_ : ndarray of shape (n_joints * n_dims, n_joints * n_dims)
+        Their covariance, shrunk by a thousandth of its mean variance.
+    track_drift_ : ndarray of shape (n_joints,)
+        Every joint's root mean square change per frame and coordinate
+        between consecutive training frames that see it (what ``"blend"`` reads).
 
     Raises
     ------
