@@ -66,7 +66,7 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
         first step of a pipeline it gives every later step its layout.
         Feature frames ``(T, F)`` ignore it.
 
-    pose_model : {"conditional", "blend"} or None, default=None
+    pose_model : {"conditional", "blend"} or None, default="blend"
         Also fill a missing joint from the joints seen in its own frame, by a
         Gaussian of the pose (the frame's joints less their mean joint)
         learned in ``fit`` from the training frames, their own missing joints
@@ -79,7 +79,12 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
         ``relative_to="parent"``), so a short gap trusts the track and a long
         one the pose. ``None`` fills from the tracks only. Skeleton frames
         only; :meth:`transform_last` (the online path) always fills from the
-        tracks, causally.
+        tracks, causally. By leave-one-subject-out on MSR-Action3D's training
+        subjects with 3-D / 2-D joints, 10 % / 30 % of them missing in runs
+        (seeds 0, 1, 2), the default hierarchy scores 0.877 / 0.862 / 0.855 /
+        0.845 with the blend, 0.873 / 0.846 / 0.857 / 0.826 with the
+        conditional mean and 0.881 / 0.841 / 0.840 / 0.806 with the tracks
+        only (``benchmarks/pose_estimators.py --part filling``).
 
     Attributes
     ----------
@@ -137,7 +142,7 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
     }
 
     def __init__(
-        self, *, method="cubic", relative_to="parent", layout="msr_action3d", pose_model=None
+        self, *, method="cubic", relative_to="parent", layout="msr_action3d", pose_model="blend"
     ):
         self.method = method
         self.relative_to = relative_to

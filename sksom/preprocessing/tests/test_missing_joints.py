@@ -23,7 +23,7 @@ def test_a_missing_joint_comes_from_its_own_track_and_the_rest_stays(method):
     line = _ramp()
     damaged = line.copy()
     damaged[2:4, 1] = np.nan  # the elbow lost for two frames
-    cleaner = LostTrackingInterpolator(layout=ARM, method=method, relative_to=None)
+    cleaner = LostTrackingInterpolator(pose_model=None, layout=ARM, method=method, relative_to=None)
     out = cleaner.fit_transform([damaged])[0]
     np.testing.assert_array_equal(out[:, [0, 2]], line[:, [0, 2]])
     expected = {
@@ -38,7 +38,7 @@ def test_a_missing_joint_comes_from_its_own_track_and_the_rest_stays(method):
 def test_hold_is_causal_and_the_start_takes_the_first_value_seen():
     damaged = _ramp()
     damaged[0, 2] = damaged[4:, 2] = np.nan
-    cleaner = LostTrackingInterpolator(layout=ARM, method="hold", relative_to=None)
+    cleaner = LostTrackingInterpolator(pose_model=None, layout=ARM, method="hold", relative_to=None)
     out = cleaner.fit_transform([damaged])[0]
     np.testing.assert_array_equal(out[4:, 2], np.repeat(damaged[3:4, 2], 2, axis=0))
     np.testing.assert_array_equal(out[0, 2], damaged[1, 2])
@@ -54,9 +54,13 @@ def test_a_missing_joint_is_carried_by_its_parent_with_its_bone_filled(method):
     damaged[2:5, 1] = np.nan  # the elbow hidden, then the hand too
     damaged[3:7, 2] = np.nan
     damaged[7, 2] = np.nan  # the hand hidden at the end: only one side
-    out = LostTrackingInterpolator(layout=ARM, method=method).fit_transform([damaged])[0]
+    out = LostTrackingInterpolator(pose_model=None, layout=ARM, method=method).fit_transform(
+        [damaged]
+    )[0]
     np.testing.assert_allclose(out, arm, rtol=1e-13, atol=1e-13)
-    positions = LostTrackingInterpolator(layout=ARM, method=method, relative_to=None)
+    positions = LostTrackingInterpolator(
+        pose_model=None, layout=ARM, method=method, relative_to=None
+    )
     assert not np.allclose(positions.fit_transform([damaged])[0], arm)
 
 
@@ -64,7 +68,9 @@ def test_bones_are_filled_from_the_repaired_parent_and_unseen_joints_stay_on_it(
     damaged = _ramp(6, 3, 2)
     damaged[:, 2] = np.nan  # the hand never seen
     damaged[1:3, 1] = np.nan
-    out = LostTrackingInterpolator(layout=ARM, method="hold").fit_transform([damaged])[0]
+    out = LostTrackingInterpolator(pose_model=None, layout=ARM, method="hold").fit_transform(
+        [damaged]
+    )[0]
     bone = damaged[0, 1] - damaged[0, 0]
     np.testing.assert_allclose(out[1:3, 1], damaged[1:3, 0] + bone, rtol=1e-15)
     np.testing.assert_array_equal(out[:, 2], out[:, 1])
@@ -75,26 +81,26 @@ def test_a_frame_without_any_joint_is_lost_tracking_and_interpolated_whole():
     damaged = line.copy()
     damaged[2] = np.nan
     damaged[3] = 0.0
-    out = LostTrackingInterpolator(layout=ARM).fit_transform([damaged])[0]
+    out = LostTrackingInterpolator(pose_model=None, layout=ARM).fit_transform([damaged])[0]
     np.testing.assert_allclose(out, line, rtol=1e-15)
 
 
 def test_a_joint_never_seen_in_its_sequence_sits_on_its_parent_a_root_on_the_centroid():
     seq = _ramp()
     seq[:, 2] = np.nan  # the hand never seen: on the elbow
-    out = LostTrackingInterpolator(layout=ARM).fit_transform([seq, _ramp()])
+    out = LostTrackingInterpolator(pose_model=None, layout=ARM).fit_transform([seq, _ramp()])
     np.testing.assert_array_equal(out[0][:, 2], seq[:, 1])
     np.testing.assert_array_equal(out[1], _ramp())  # the other sequence's hand is its own
     rootless = _ramp()
     rootless[:, 0] = np.nan
-    out = LostTrackingInterpolator(layout=ARM).fit_transform([rootless])[0]
+    out = LostTrackingInterpolator(pose_model=None, layout=ARM).fit_transform([rootless])[0]
     np.testing.assert_allclose(out[:, 0], rootless[:, 1:].mean(axis=1))
 
 
 def test_a_sequence_whose_every_frame_is_empty_is_named():
     empty = np.full((4, 3, 2), np.nan)
     with pytest.raises(ValueError, match=r"sequence\(s\) 1 have no good frame"):
-        LostTrackingInterpolator(layout=ARM).fit_transform([_ramp(), empty])
+        LostTrackingInterpolator(pose_model=None, layout=ARM).fit_transform([_ramp(), empty])
 
 
 @pytest.mark.parametrize("seed", range(5))
@@ -110,7 +116,7 @@ def test_random_missing_joints_leave_no_nan_and_good_joints_untouched(seed, meth
     damaged[0][0] = np.nan  # a lost frame at the start, if the sequence has others
     if len(damaged[0]) == 1:
         damaged[0] = sequences[0].copy()
-    out = LostTrackingInterpolator(method=method).fit_transform(damaged)
+    out = LostTrackingInterpolator(pose_model=None, method=method).fit_transform(damaged)
     for before, after in zip(damaged, out, strict=True):
         assert np.isfinite(after).all()
         good = np.isfinite(before).all(axis=2)
@@ -127,7 +133,7 @@ def test_confidences_beside_the_coordinates_or_as_their_last_channel():
     )
     channel = np.concatenate([seq, confidence[..., None]], axis=2)
     np.testing.assert_array_equal(mark_missing_joints([channel], "last_channel")[0], beside)
-    out = LostTrackingInterpolator(layout=COCO_17).fit_transform([beside])[0]
+    out = LostTrackingInterpolator(pose_model=None, layout=COCO_17).fit_transform([beside])[0]
     np.testing.assert_allclose(out, seq, rtol=1e-15)
     assert np.isfinite(channel).all(), "the input must not be modified"
 
@@ -154,5 +160,5 @@ def test_msr_layout_keeps_its_lost_frames_rule():
     seq = waving_sequences(1)[0]
     damaged = seq.copy()
     damaged[1] = 0.0
-    out = LostTrackingInterpolator(layout=MSR).fit_transform([damaged])[0]
+    out = LostTrackingInterpolator(pose_model=None, layout=MSR).fit_transform([damaged])[0]
     assert np.isfinite(out).all() and not np.any(np.all(out == 0, axis=(1, 2)))

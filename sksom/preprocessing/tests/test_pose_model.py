@@ -49,7 +49,8 @@ def test_a_joint_predictable_from_the_others_is_recovered_better_than_by_its_tra
     test = _bodies(1, 60, seed=5)[0]
     damaged = test.copy()
     damaged[10:40, 3] = np.nan  # the middle joint hidden for a long time
-    track = LostTrackingInterpolator(layout=QUAD).fit(train).transform([damaged])[0]
+    track = LostTrackingInterpolator(layout=QUAD, pose_model=None).fit(train)
+    track = track.transform([damaged])[0]
     pose = LostTrackingInterpolator(layout=QUAD, pose_model=pose_model).fit(train)
     out = pose.transform([damaged])[0]
     np.testing.assert_array_equal(out[:, :3], test[:, :3])  # seen joints untouched
@@ -114,8 +115,8 @@ def test_a_list_and_its_padded_array_are_filled_alike(pose_model):
 def test_the_online_path_keeps_the_tracks_causal_fill():
     train = _damaged(_bodies(6, 40, seed=13), seed=14)
     stream = _damaged(_bodies(1, 30, seed=15), seed=16)
-    track = LostTrackingInterpolator(layout=QUAD).fit(train)
-    pose = LostTrackingInterpolator(layout=QUAD, pose_model="blend").fit(train)
+    track = LostTrackingInterpolator(layout=QUAD, pose_model=None).fit(train)
+    pose = LostTrackingInterpolator(layout=QUAD).fit(train)  # the default: the blend
     batch = pose._validate_sequences(stream, reset=False)
     np.testing.assert_array_equal(
         pose.transform_last(batch, 5).frames, track.transform_last(batch, 5).frames
