@@ -105,7 +105,8 @@ def test_a_sequence_whose_every_frame_is_empty_is_named():
 
 @pytest.mark.parametrize("seed", range(5))
 @pytest.mark.parametrize("method", ["linear", "nearest", "hold"])
-def test_random_missing_joints_leave_no_nan_and_good_joints_untouched(seed, method):
+@pytest.mark.parametrize("pose_model", [None, "blend"])
+def test_random_missing_joints_leave_no_nan_and_good_joints_untouched(seed, method, pose_model):
     rng = np.random.default_rng(seed)
     sequences = waving_sequences(4, seed=seed, min_frames=1)
     damaged = []
@@ -116,7 +117,7 @@ def test_random_missing_joints_leave_no_nan_and_good_joints_untouched(seed, meth
     damaged[0][0] = np.nan  # a lost frame at the start, if the sequence has others
     if len(damaged[0]) == 1:
         damaged[0] = sequences[0].copy()
-    out = LostTrackingInterpolator(pose_model=None, method=method).fit_transform(damaged)
+    out = LostTrackingInterpolator(pose_model=pose_model, method=method).fit_transform(damaged)
     for before, after in zip(damaged, out, strict=True):
         assert np.isfinite(after).all()
         good = np.isfinite(before).all(axis=2)
