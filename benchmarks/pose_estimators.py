@@ -227,12 +227,14 @@ CHOICES_2D = {
 
 # How missing joints are filled (LostTrackingInterpolator), inside the training subjects.
 CHOICES_MISSING = {
-    "bones, cubic (the default)": {},
-    "bones, linear": {"clean__method": "linear"},
-    "positions, linear": {"clean__relative_to": None, "clean__method": "linear"},
+    "bones, cubic, blended with the pose model (the default)": {},
     "bones, cubic, the pose model's conditional mean": {"clean__pose_model": "conditional"},
-    "bones, cubic, blended with the pose model": {"clean__pose_model": "blend"},
-}
+    "bones, cubic, tracks only": {"clean__pose_model": None},
+    "bones, linear, tracks only": {"clean__method": "linear", "clean__pose_model": None},
+    "positions, linear, tracks only": {
+        "clean__relative_to": None, "clean__method": "linear", "clean__pose_model": None,
+    },
+}  # fmt: skip
 
 
 def _inner_scores(X, data, train, seeds, options, step_params):
