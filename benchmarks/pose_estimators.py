@@ -10,6 +10,7 @@ Usage::
     SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --part stream_filling --seeds 0 1
     SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --part diagnose --seeds 0 1 2
     SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --part weights --seeds 0 1 2
+    SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --part joint_error --seeds 0
 
 MSR-Action3D, cross-subject (train on subjects 1, 3, 5, 7, 9, test once on the
 others; every setting is a default, none chosen on the test subjects):
@@ -53,6 +54,9 @@ complete data (true and predicted actions), how often their most moving joints
 are missing against the sequences kept, and the accuracy with joints missing
 in the training or the test sequences only. It reads the test subjects, to
 explain a result, not to choose anything.
+
+``--part joint_error`` measures the fillings on the joints themselves: fitted on the
+training subjects but subject 1, the hidden joints of subject 1 against their true positions.
 
 ``--part weights`` asks, inside the training subjects (leave-one-subject-out,
 3-D, 10 % missing), whether frames whose joints were filled should count
@@ -291,6 +295,39 @@ def run_filling(seeds, fractions, fillings=None):
                 )
             cells.append(f"{np.mean(scores):.3f} ± {np.std(scores):.3f}")
         print(f"| {name} | {' | '.join(cells)} |", flush=True)
+
+
+def run_joint_error(seeds, fractions, held=1):
+    """How far the filled joints are from the truth: fitted on the training subjects but
+    ``held``, its sequences' hidden joints against their true positions (root mean square
+    and median distance, in the data's units), per filling of ``CHOICES_MISSING`` that the
+    cleaning step alone decides."""
+    data = load_msr_action3d()
+    train = np.isin(data.subject, TRAIN_SUBJECTS)
+    fit = data.subject[train] != held
+    print(f"\nFilled joints against the truth, fitted on the training subjects but {held}")
+    print("| data | filling | root mean square error | median error |")
+    print("|---|---|---|---|")
+    for dims, sequences, layout in _msr_data(data):
+        X = [s for s, t in zip(sequences, train, strict=True) if t]
+        truth = [s for s, f in zip(X, fit, strict=True) if not f]
+        for fraction in fractions:
+            for name, step_params in CHOICES_MISSING.items():
+                errors = []
+                for seed in seeds:
+                    rng = np.random.default_rng([seed, round(100 * fraction)])
+                    damaged = remove_in_runs(X, fraction, rng)
+                    cleaner = make_action_pipeline(layout=layout).set_params(**step_params)[0]
+                    cleaner.fit([s for s, f in zip(damaged, fit, strict=True) if f])
+                    hidden = [s for s, f in zip(damaged, fit, strict=True) if not f]
+                    for out, true, seq in zip(
+                        cleaner.transform(hidden), truth, hidden, strict=True
+                    ):
+                        gone = np.isnan(seq).any(axis=2)
+                        errors.append(np.linalg.norm(out[gone] - true[gone], axis=1))
+                errors = np.concatenate(errors)
+                print(f"| {dims} {fraction:.0%} missing | {name} | {np.sqrt(np.mean(errors**2)):.4f} "
+                      f"| {np.median(errors):.4f} |", flush=True)  # fmt: skip
 
 
 def seen_weights(sequence, joint_weights, radius=2, power=1):
@@ -534,6 +571,7 @@ def main():
             "stream_filling",
             "diagnose",
             "weights",
+            "joint_error",
         ],
         default="all",
     )
@@ -551,6 +589,8 @@ def main():
         run_stream_filling(args.seeds, args.fractions)
     if args.part == "diagnose":
         run_diagnose(args.seeds)
+    if args.part == "joint_error":
+        run_joint_error(args.seeds, args.fractions)
     if args.part == "weights":
         run_weights(args.seeds)
     if args.part in ("msr", "all"):
