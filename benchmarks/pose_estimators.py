@@ -137,15 +137,17 @@ def msr_conditions(data, fractions, seed):
             yield f"{dims} {fraction:.0%} missing", remove_in_runs(sequences, fraction, rng), layout
 
 
-def msr_models(layout, seed):
-    return {
+def msr_models(layout, seed, pose_model=None):
+    """The models, their missing joints filled with ``pose_model`` (the cleaning step's)."""
+    models = {
         "hierarchy": make_action_pipeline(layout=layout, random_state=seed),
         "SVM": make_svm_baseline(layout=layout, random_state=seed),
         "Moving Pose": make_moving_pose_baseline(layout=layout),
     }
+    return {name: model.set_params(clean__pose_model=pose_model) for name, model in models.items()}
 
 
-def run_msr(seeds, fractions):
+def run_msr(seeds, fractions, pose_model=None):
     data = load_msr_action3d()
     train = np.isin(data.subject, TRAIN_SUBJECTS)
     scores, reached = {}, {}
@@ -154,7 +156,7 @@ def run_msr(seeds, fractions):
             X_train = [s for s, t in zip(sequences, train, strict=True) if t]
             X_test = [s for s, t in zip(sequences, train, strict=True) if not t]
             reached.setdefault(name, []).append(missing_fraction(sequences))
-            for model_name, model in msr_models(layout, seed).items():
+            for model_name, model in msr_models(layout, seed, pose_model).items():
                 start = time.perf_counter()
                 model.fit(X_train, data.target[train])
                 score = model.score(X_test, data.target[~train])
@@ -231,9 +233,9 @@ CHOICES_2D = {
 
 # How missing joints are filled (LostTrackingInterpolator), inside the training subjects.
 CHOICES_MISSING = {
-    "bones, cubic, blended with the pose model (the default)": {},
+    "bones, cubic, blended with the pose model": {"clean__pose_model": "blend"},
     "bones, cubic, the pose model's conditional mean": {"clean__pose_model": "conditional"},
-    "bones, cubic, tracks only": {"clean__pose_model": None},
+    "bones, cubic, tracks only (the default)": {"clean__pose_model": None},
     "bones, linear, tracks only": {"clean__method": "linear", "clean__pose_model": None},
     "positions, linear, tracks only": {
         "clean__relative_to": None, "clean__method": "linear", "clean__pose_model": None,
@@ -578,6 +580,11 @@ def main():
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     parser.add_argument("--fractions", type=float, nargs="+", default=[0.1, 0.3])
     parser.add_argument(
+        "--pose-model",
+        choices=["conditional", "blend"],
+        help="--part msr: LostTrackingInterpolator's pose_model (default: none, the tracks only)",
+    )
+    parser.add_argument(
         "--fillings", nargs="+", help="--part filling: only the fillings whose name holds one"
     )
     args = parser.parse_args()
@@ -594,7 +601,7 @@ def main():
     if args.part == "weights":
         run_weights(args.seeds)
     if args.part in ("msr", "all"):
-        run_msr(args.seeds, args.fractions)
+        run_msr(args.seeds, args.fractions, args.pose_model)
     if args.part in ("precog", "all"):
         run_precog(args.seeds, args.fractions)
 

@@ -126,7 +126,6 @@ class CausalFrontEnd:
             method=getattr(entry, "method", "linear"),
             relative_to="parent" if bones else None,
             layout=self.layout,
-            pose_model=None,  # causal: a frame's fill from the stream's own tracks only
         )
 
     def _split(self, steps, context):

@@ -131,7 +131,7 @@ def make_stream_front_end(
         # The Moving Pose baseline's steps without its vote, its lost joints filled as the
         # stream re-fills them.
         front_end = make_moving_pose_baseline(layout=layout)[:-1]
-        return front_end.set_params(clean__method=STREAM_FILL_METHOD, clean__pose_model=None)
+        return front_end.set_params(clean__method=STREAM_FILL_METHOD)
     if kind != "map":
         raise ValueError(f"kind must be 'map' or 'moving_pose', got {kind!r}.")
     steps = make_preprocessing(
@@ -625,9 +625,7 @@ class StreamRecognizer(BaseEstimator):
         if not any(np.isnan(s).any() for s in X):
             return X
         layout = self.layout if self.pipeline is None else None
-        filling = LostTrackingInterpolator(
-            method=STREAM_FILL_METHOD, layout=layout, pose_model=None
-        )  # as the stream fills them, from the tracks only
+        filling = LostTrackingInterpolator(method=STREAM_FILL_METHOD, layout=layout)
         return list(filling.fit_transform(X))
 
     # -- consuming frames --------------------------------------------------------

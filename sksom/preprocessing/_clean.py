@@ -66,7 +66,7 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
         first step of a pipeline it gives every later step its layout.
         Feature frames ``(T, F)`` ignore it.
 
-    pose_model : {"conditional", "blend"} or None, default="blend"
+    pose_model : {"conditional", "blend"} or None, default=None
         Also fill a missing joint from the joints seen in its own frame, by a
         Gaussian of the pose (the frame's joints less their mean joint)
         learned in ``fit`` from the training frames, their own missing joints
@@ -84,7 +84,10 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
         (seeds 0, 1, 2), the default hierarchy scores 0.877 / 0.862 / 0.855 /
         0.845 with the blend, 0.873 / 0.846 / 0.857 / 0.826 with the
         conditional mean and 0.881 / 0.841 / 0.840 / 0.806 with the tracks
-        only (``benchmarks/pose_estimators.py --part filling``).
+        only (``benchmarks/pose_estimators.py --part filling``). Not the
+        default yet: its expectation maximisation needs several passes over
+        all training frames, which
+        :func:`~sksom.pipelines.fit_pipeline_distributed` cannot make.
 
     Attributes
     ----------
@@ -142,12 +145,18 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
     }
 
     def __init__(
-        self, *, method="cubic", relative_to="parent", layout="msr_action3d", pose_model="blend"
+        self, *, method="cubic", relative_to="parent", layout="msr_action3d", pose_model=None
     ):
         self.method = method
         self.relative_to = relative_to
         self.layout = layout
         self.pose_model = pose_model
+
+    @property
+    def _fit_reads_frames(self):
+        """Only the pose model learns from the frames; the tracks' fill from their shape
+        alone (so chunked and distributed fits fit it on a first chunk)."""
+        return self.pose_model is not None
 
     def _fit(self, batch, y):
         frames = batch.frames

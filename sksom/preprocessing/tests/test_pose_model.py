@@ -116,7 +116,7 @@ def test_the_online_path_keeps_the_tracks_causal_fill():
     train = _damaged(_bodies(6, 40, seed=13), seed=14)
     stream = _damaged(_bodies(1, 30, seed=15), seed=16)
     track = LostTrackingInterpolator(layout=QUAD, pose_model=None).fit(train)
-    pose = LostTrackingInterpolator(layout=QUAD).fit(train)  # the default: the blend
+    pose = LostTrackingInterpolator(layout=QUAD, pose_model="blend").fit(train)
     batch = pose._validate_sequences(stream, reset=False)
     np.testing.assert_array_equal(
         pose.transform_last(batch, 5).frames, track.transform_last(batch, 5).frames
