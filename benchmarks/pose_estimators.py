@@ -10,6 +10,7 @@ Usage::
     SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --part stream_filling --seeds 0 1
     SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --part diagnose --seeds 0 1 2
     SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --part weights --seeds 0 1 2
+    SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --part joint_error --seeds 0
 
 MSR-Action3D, cross-subject (train on subjects 1, 3, 5, 7, 9, test once on the
 others; every setting is a default, none chosen on the test subjects):
@@ -53,6 +54,9 @@ complete data (true and predicted actions), how often their most moving joints
 are missing against the sequences kept, and the accuracy with joints missing
 in the training or the test sequences only. It reads the test subjects, to
 explain a result, not to choose anything.
+
+``--part joint_error`` measures the fillings on the joints themselves: fitted on the
+training subjects but subject 1, the hidden joints of subject 1 against their true positions.
 
 ``--part weights`` asks, inside the training subjects (leave-one-subject-out,
 3-D, 10 % missing), whether frames whose joints were filled should count
@@ -133,15 +137,17 @@ def msr_conditions(data, fractions, seed):
             yield f"{dims} {fraction:.0%} missing", remove_in_runs(sequences, fraction, rng), layout
 
 
-def msr_models(layout, seed):
-    return {
+def msr_models(layout, seed, pose_model=None):
+    """The models, their missing joints filled with ``pose_model`` (the cleaning step's)."""
+    models = {
         "hierarchy": make_action_pipeline(layout=layout, random_state=seed),
         "SVM": make_svm_baseline(layout=layout, random_state=seed),
         "Moving Pose": make_moving_pose_baseline(layout=layout),
     }
+    return {name: model.set_params(clean__pose_model=pose_model) for name, model in models.items()}
 
 
-def run_msr(seeds, fractions):
+def run_msr(seeds, fractions, pose_model=None):
     data = load_msr_action3d()
     train = np.isin(data.subject, TRAIN_SUBJECTS)
     scores, reached = {}, {}
@@ -150,7 +156,7 @@ def run_msr(seeds, fractions):
             X_train = [s for s, t in zip(sequences, train, strict=True) if t]
             X_test = [s for s, t in zip(sequences, train, strict=True) if not t]
             reached.setdefault(name, []).append(missing_fraction(sequences))
-            for model_name, model in msr_models(layout, seed).items():
+            for model_name, model in msr_models(layout, seed, pose_model).items():
                 start = time.perf_counter()
                 model.fit(X_train, data.target[train])
                 score = model.score(X_test, data.target[~train])
@@ -227,10 +233,14 @@ CHOICES_2D = {
 
 # How missing joints are filled (LostTrackingInterpolator), inside the training subjects.
 CHOICES_MISSING = {
-    "bones, cubic (the default)": {},
-    "bones, linear": {"clean__method": "linear"},
-    "positions, linear": {"clean__relative_to": None, "clean__method": "linear"},
-}
+    "bones, cubic, blended with the pose model": {"clean__pose_model": "blend"},
+    "bones, cubic, the pose model's conditional mean": {"clean__pose_model": "conditional"},
+    "bones, cubic, tracks only (the default)": {"clean__pose_model": None},
+    "bones, linear, tracks only": {"clean__method": "linear", "clean__pose_model": None},
+    "positions, linear, tracks only": {
+        "clean__relative_to": None, "clean__method": "linear", "clean__pose_model": None,
+    },
+}  # fmt: skip
 
 
 def _inner_scores(X, data, train, seeds, options, step_params):
@@ -258,8 +268,9 @@ def run_select(seeds):
         print(f"| {name} | {np.mean(scores):.3f} ± {np.std(scores):.3f} |", flush=True)
 
 
-def run_filling(seeds, fractions):
-    """The filling of missing joints by leave-one-subject-out on the training subjects only."""
+def run_filling(seeds, fractions, fillings=None):
+    """The filling of missing joints by leave-one-subject-out on the training subjects only
+    (the rows of ``CHOICES_MISSING`` whose name holds one of ``fillings``; all by default)."""
     data = load_msr_action3d()
     train = np.isin(data.subject, TRAIN_SUBJECTS)
     conditions = [
@@ -271,6 +282,8 @@ def run_filling(seeds, fractions):
     print(f"| filling | {' | '.join(name for name, *_ in conditions)} |")
     print("|---|" + "---|" * len(conditions))
     for name, step_params in CHOICES_MISSING.items():
+        if fillings and not any(part in name for part in fillings):
+            continue
         cells = []
         for _, sequences, layout, fraction in conditions:
             X = [s for s, t in zip(sequences, train, strict=True) if t]
@@ -284,6 +297,39 @@ def run_filling(seeds, fractions):
                 )
             cells.append(f"{np.mean(scores):.3f} ± {np.std(scores):.3f}")
         print(f"| {name} | {' | '.join(cells)} |", flush=True)
+
+
+def run_joint_error(seeds, fractions, held=1):
+    """How far the filled joints are from the truth: fitted on the training subjects but
+    ``held``, its sequences' hidden joints against their true positions (root mean square
+    and median distance, in the data's units), per filling of ``CHOICES_MISSING`` that the
+    cleaning step alone decides."""
+    data = load_msr_action3d()
+    train = np.isin(data.subject, TRAIN_SUBJECTS)
+    fit = data.subject[train] != held
+    print(f"\nFilled joints against the truth, fitted on the training subjects but {held}")
+    print("| data | filling | root mean square error | median error |")
+    print("|---|---|---|---|")
+    for dims, sequences, layout in _msr_data(data):
+        X = [s for s, t in zip(sequences, train, strict=True) if t]
+        truth = [s for s, f in zip(X, fit, strict=True) if not f]
+        for fraction in fractions:
+            for name, step_params in CHOICES_MISSING.items():
+                errors = []
+                for seed in seeds:
+                    rng = np.random.default_rng([seed, round(100 * fraction)])
+                    damaged = remove_in_runs(X, fraction, rng)
+                    cleaner = make_action_pipeline(layout=layout).set_params(**step_params)[0]
+                    cleaner.fit([s for s, f in zip(damaged, fit, strict=True) if f])
+                    hidden = [s for s, f in zip(damaged, fit, strict=True) if not f]
+                    for out, true, seq in zip(
+                        cleaner.transform(hidden), truth, hidden, strict=True
+                    ):
+                        gone = np.isnan(seq).any(axis=2)
+                        errors.append(np.linalg.norm(out[gone] - true[gone], axis=1))
+                errors = np.concatenate(errors)
+                print(f"| {dims} {fraction:.0%} missing | {name} | {np.sqrt(np.mean(errors**2)):.4f} "
+                      f"| {np.median(errors):.4f} |", flush=True)  # fmt: skip
 
 
 def seen_weights(sequence, joint_weights, radius=2, power=1):
@@ -527,24 +573,35 @@ def main():
             "stream_filling",
             "diagnose",
             "weights",
+            "joint_error",
         ],
         default="all",
     )
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     parser.add_argument("--fractions", type=float, nargs="+", default=[0.1, 0.3])
+    parser.add_argument(
+        "--pose-model",
+        choices=["conditional", "blend"],
+        help="--part msr: LostTrackingInterpolator's pose_model (default: none, the tracks only)",
+    )
+    parser.add_argument(
+        "--fillings", nargs="+", help="--part filling: only the fillings whose name holds one"
+    )
     args = parser.parse_args()
     if args.part == "select":
         run_select(args.seeds)
     if args.part == "filling":
-        run_filling(args.seeds, args.fractions)
+        run_filling(args.seeds, args.fractions, args.fillings)
     if args.part == "stream_filling":
         run_stream_filling(args.seeds, args.fractions)
     if args.part == "diagnose":
         run_diagnose(args.seeds)
+    if args.part == "joint_error":
+        run_joint_error(args.seeds, args.fractions)
     if args.part == "weights":
         run_weights(args.seeds)
     if args.part in ("msr", "all"):
-        run_msr(args.seeds, args.fractions)
+        run_msr(args.seeds, args.fractions, args.pose_model)
     if args.part in ("precog", "all"):
         run_precog(args.seeds, args.fractions)
 
