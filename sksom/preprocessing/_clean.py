@@ -332,8 +332,8 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
 # Pose model: the Gaussian's covariance is shrunk by this share of its mean variance, so
 # that a joint whose coordinates are nearly collinear with others still conditions stably.
 _POSE_RIDGE = 1e-3
-_POSE_EM_STEPS = 3
-_NO_TRACK = 1e6  # a track's spread where it has none: the pose's, times this  # refits of the Gaussian with its own fill of the missing joints
+_POSE_EM_STEPS = 3  # refits of the Gaussian with its own fill of the missing joints
+_NO_TRACK = 1e6  # a track's spread where it has none: the pose's, times this
 
 
 def _pose_gaussian(filled, missing):
