@@ -285,16 +285,18 @@ def run_filling(seeds, fractions, fillings=None):
         if fillings and not any(part in name for part in fillings):
             continue
         cells = []
-        for _, sequences, layout, fraction in conditions:
+        for condition, sequences, layout, fraction in conditions:
             X = [s for s, t in zip(sequences, train, strict=True) if t]
             scores = []
             for seed in seeds:
                 damaged = remove_in_runs(
                     X, fraction, np.random.default_rng([seed, round(100 * fraction)])
                 )
-                scores += _inner_scores(
-                    damaged, data, train, [seed], {"layout": layout}, step_params
-                )
+                folds = _inner_scores(damaged, data, train, [seed], {"layout": layout}, step_params)
+                # Every fold's score, so that two fillings can be compared fold by fold.
+                print(f"  folds | {name} | {condition} | seed {seed} | "
+                      + " ".join(f"{score:.4f}" for score in folds[0]), flush=True)  # fmt: skip
+                scores += folds
             cells.append(f"{np.mean(scores):.3f} ± {np.std(scores):.3f}")
         print(f"| {name} | {' | '.join(cells)} |", flush=True)
 

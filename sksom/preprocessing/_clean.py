@@ -1,6 +1,7 @@
 """Repair of frames where the sensor lost track of the body, and of single missing joints."""
 
 import numpy as np
+from sklearn.utils.metaestimators import available_if
 
 from ..base import BaseSequenceTransformer, SkeletonMixin
 from ..utils import lost_frame_mask, lost_skeleton_frame_mask, offsets_from_lengths
@@ -9,6 +10,10 @@ from ..utils._sklearn_compat import StrOptions
 from ._common import LAYOUT_CONSTRAINT, SameFeatureNamesMixin, nearest_good_frame
 
 __all__ = ["LostTrackingInterpolator"]
+
+
+def _has_pose_model(cleaner):
+    return cleaner.pose_model is not None
 
 
 class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenceTransformer):
@@ -159,21 +164,60 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
         return self.pose_model is not None
 
     def _fit(self, batch, y):
+        if self.pose_model is not None:
+            self._fit_from_statistics(self._fit_statistics(batch, y))
+
+    # The pose model is fitted in one pass from sums over the training frames, which add
+    # up over parts of them: chunk by chunk (SequencePipeline) or partition by partition
+    # on a cluster (fit_pipeline_distributed), as the link scaler's bone lengths are.
+
+    @available_if(_has_pose_model)
+    def _fit_statistics(self, batch, y=None):
+        """The pose model's sums over ``batch``'s frames; sums over parts add up.
+
+        The poses' count, sums and products ``PᵀP`` (a pose: the track-filled
+        frame's joints less their mean joint, flattened; lost frames left
+        out), and every joint's summed squared change between consecutive
+        frames that see it, with their count. Feature frames ``(T, F)`` have
+        none.
+        """
         frames = batch.frames
-        if self.pose_model is None or frames.ndim != 3:
+        if frames.ndim != 3:
+            return ()
+        lost = lost_skeleton_frame_mask(frames)[0]
+        filled = self._repaired_joints(batch)[~lost].astype(np.float64, copy=False)
+        poses = (filled - filled.mean(axis=1, keepdims=True)).reshape(len(filled), -1)
+        drift_squares, drift_counts = _track_drift_sums(self._bones(batch), lost, batch.offsets)
+        return (
+            np.array(float(len(poses))), poses.sum(axis=0), poses.T @ poses,
+            drift_squares, drift_counts,
+        )  # fmt: skip
+
+    @available_if(_has_pose_model)
+    def _fit_from_statistics(self, statistics):
+        """``pose_mean_``, ``pose_covariance_`` and ``track_drift_`` from summed
+        :meth:`_fit_statistics` (after validation)."""
+        if not statistics:  # feature frames: nothing to model
             return
-        lost, missing = lost_skeleton_frame_mask(frames)
-        kept = ~lost
-        filled = self._repaired_joints(batch)[kept]
-        self.pose_mean_, self.pose_covariance_ = _pose_gaussian(filled, missing[kept])
+        count, sums, products, drift_squares, drift_counts = statistics
+        self.pose_mean_, self.pose_covariance_ = _pose_gaussian(count, sums, products)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            self.track_drift_ = np.where(
+                drift_counts > 0, np.sqrt(drift_squares / drift_counts), np.inf
+            )
+
+    def _bones(self, batch):
+        """The frames as the track fills them: with ``relative_to="parent"`` every joint
+        with a parent as its offset from it (its bone), else the positions."""
+        frames = batch.frames
+        if self.relative_to != "parent" or batch.layout is None:
+            return frames
+        # The track fills bones: their drift, not the body's travel.
         bones = frames.copy()
-        if self.relative_to == "parent" and batch.layout is not None:
-            # The track fills bones: their drift, not the body's travel.
-            parents = np.asarray(batch.layout.parents)
-            child = np.flatnonzero(parents >= 0)
-            bones[:, child] -= frames[:, parents[child]]
-        unseen = ~np.isfinite(bones).all(axis=2) | lost[:, None]  # a bone needs its parent too
-        self.track_drift_ = _track_drift(bones, unseen, batch.offsets)
+        parents = np.asarray(batch.layout.parents)
+        child = np.flatnonzero(parents >= 0)
+        bones[:, child] -= frames[:, parents[child]]
+        return bones
 
     def look_back(self):
         """One frame, for streams whose lost frames were held before (the online front end).
@@ -332,39 +376,25 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
 # Pose model: the Gaussian's covariance is shrunk by this share of its mean variance, so
 # that a joint whose coordinates are nearly collinear with others still conditions stably.
 _POSE_RIDGE = 1e-3
-_POSE_EM_STEPS = 3  # refits of the Gaussian with its own fill of the missing joints
 _NO_TRACK = 1e6  # a track's spread where it has none: the pose's, times this
 
 
-def _pose_gaussian(filled, missing):
-    """Mean and covariance of the frame-centred poses, missing joints estimated by EM.
+def _pose_gaussian(count, sums, products):
+    """Mean and covariance of the frame-centred poses from their count, sums and ``PᵀP``.
 
-    The Gaussian of the flattened pose ``(J C,)`` minus its mean joint is
-    first fitted to the track-filled frames, then refitted ``_POSE_EM_STEPS``
-    times on the frames with their missing joints at the conditional mean
-    given the seen ones plus the conditional covariance (expectation
-    maximisation), so that training frames with missing joints count without
-    the track's guesses. Complete frames need no step.
+    The poses are the track-filled training frames': one Gaussian fitted in
+    one pass, so that it sums over parts of the frames. Estimated instead
+    from every pair of coordinates over the frames that see both (the
+    track's guesses left out), the matrix is not one sample's: clipped to
+    be positive semi-definite, it claims dozens of exact linear relations
+    between the joints that the data do not have, and filled joints twice
+    as far from the truth on MSR-Action3D (``--part joint_error``). Refits
+    with the missing joints at their conditional mean (expectation
+    maximisation, several passes) did not place them nearer either.
     """
-    n_frames, n_joints, n_dims = filled.shape
-    flat = filled.reshape(n_frames, -1).copy()
-    centring = np.eye(n_joints * n_dims) - np.kron(np.full((n_joints, n_joints), 1 / n_joints),
-                                                   np.eye(n_dims))  # fmt: skip
-    uncertainty = np.zeros((n_joints * n_dims,) * 2)
-    for step in range(_POSE_EM_STEPS + 1):
-        poses = flat @ centring.T
-        mean = poses.mean(axis=0)
-        covariance = np.cov(poses, rowvar=False, bias=True)
-        covariance += centring @ uncertainty @ centring.T / n_frames
-        covariance += _POSE_RIDGE * np.trace(covariance) / len(covariance) * np.eye(len(mean))
-        if step == _POSE_EM_STEPS or not missing.any():
-            return mean, covariance
-        uncertainty[:] = 0
-        for rows, coords, conditional, spread in _conditionals(
-            flat, missing, mean, covariance, n_dims
-        ):
-            flat[np.ix_(rows, coords)] = conditional
-            uncertainty[np.ix_(coords, coords)] += len(rows) * spread
+    mean = sums / count
+    covariance = products / count - np.outer(mean, mean)
+    covariance += _POSE_RIDGE * np.trace(covariance) / len(covariance) * np.eye(len(mean))
     return mean, covariance
 
 
@@ -422,18 +452,16 @@ def _distance_to_seen(absent, offsets):
     return distance
 
 
-def _track_drift(frames, absent, offsets):
-    """Every joint's RMS change per frame and coordinate between consecutive frames seen.
-
-    The scale of a track fill's error one frame from the joint's last sight; without two
-    consecutive frames seen, inf (the pose model alone then)."""
-    step = np.diff(frames, axis=0)
+def _track_drift_sums(bones, lost, offsets):
+    """Every joint's summed squared change per coordinate between consecutive frames that
+    see it (a bone needs its parent seen too), and the count of those changes times the
+    coordinates: the scale of a track fill's error one frame from the joint's last sight."""
+    absent = ~np.isfinite(bones).all(axis=2) | lost[:, None]
+    step = np.diff(bones, axis=0)
     both = ~absent[1:] & ~absent[:-1]
     both[offsets[1:-1] - 1] = False  # no step across two sequences
     squares = np.where(both[..., None], step, 0.0) ** 2
-    count = both.sum(axis=0) * frames.shape[2]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(count > 0, np.sqrt(squares.sum(axis=(0, 2)) / count), np.inf)
+    return squares.sum(axis=(0, 2)), both.sum(axis=0) * bones.shape[2]
 
 
 def _filled(frames, good, offsets, method):

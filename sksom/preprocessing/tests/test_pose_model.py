@@ -6,6 +6,7 @@ import pytest
 from sksom.preprocessing import LostTrackingInterpolator
 from sksom.skeleton import SkeletonLayout
 from sksom.utils import pad_sequences
+from sksom.utils._testing import gamma
 
 # Three joints that move on their own and a fourth at the middle of the first two.
 QUAD = SkeletonLayout("quad", ["a", "b", "c", "middle"], [None, 0, 0, 0], n_dims=2)
@@ -92,7 +93,12 @@ def test_the_model_is_learned_from_the_fit_data_only(pose_model):
     # Transforming learns nothing, and a sequence is filled the same beside others.
     np.testing.assert_array_equal(cleaner.pose_mean_, learned[0])
     np.testing.assert_array_equal(cleaner.pose_covariance_, learned[1])
-    np.testing.assert_array_equal(together, alone)
+    # Frames with the same missing joints are solved together, so beside others a
+    # sequence's fill may round otherwise (BLAS blocks by rows): within the rounding of
+    # sums over the frame's coordinates, twice (the gain's solve, its product).
+    n_coords = alone.shape[1] * alone.shape[2]
+    bound = n_coords * gamma(n_coords**2, np.float64) * np.abs(alone).max()
+    np.testing.assert_allclose(together, alone, rtol=0, atol=bound)
     refitted = LostTrackingInterpolator(layout=QUAD, pose_model=pose_model).fit(test)
     assert not np.allclose(refitted.transform(test[:1])[0], alone)
 
