@@ -6,8 +6,9 @@ the pipeline's order; only fitted steps and per-part statistics travel:
 - a step that learns nothing from the frames but their shape (cleaning, the
   Moving Pose descriptor, flattening) is fitted on the first chunk of the
   first partition, as :class:`SequencePipeline` fits it locally;
-- a step whose fit is a sum over the frames (``_fit_statistics``: the link
-  scaler's bone lengths, the likelihood layer's class-by-unit counts) is a
+- a step whose fit is a sum over the frames (``_fit_statistics``: the
+  cleaning step's pose model, the link scaler's bone lengths, the likelihood
+  layer's class-by-unit counts) is a
   map-reduce: every worker sums its partitions chunk by chunk, the client
   adds the sums;
 - a projection on principal components (``FrameWise(PCA(k,
@@ -148,7 +149,8 @@ def fit_pipeline_distributed(pipeline, partitions, y=None, *, client=None, scrat
             raise TypeError(
                 f"Step {name!r} ({type(step).__name__}) learns from all frames and has no "
                 "distributed fit: fit_pipeline_distributed fits shape-only steps, steps with "
-                "additive statistics (LinkScaler, MapLikelihoodClassifier), FrameWise(PCA("
+                "additive statistics (LostTrackingInterpolator, LinkScaler, "
+                "MapLikelihoodClassifier), FrameWise(PCA("
                 "n_components=int, svd_solver='covariance_eigh')) and batch SOMs."
             )
         pipeline.steps[index] = (name, step)

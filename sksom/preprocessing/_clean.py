@@ -74,8 +74,9 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
     pose_model : {"conditional", "blend"} or None, default=None
         Also fill a missing joint from the joints seen in its own frame, by a
         Gaussian of the pose (the frame's joints less their mean joint)
-        learned in ``fit`` from the training frames, their own missing joints
-        estimated by expectation maximisation: ``"conditional"`` puts the
+        learned in ``fit`` from the training frames filled from their tracks,
+        in one pass of summed statistics (so that chunked and distributed
+        fits fit it as a whole one does): ``"conditional"`` puts the
         frame's missing joints at its conditional mean given the seen ones;
         ``"blend"`` weighs that against the track's fill by their variances,
         the pose model's conditional one and the track's, which grows with the

@@ -75,6 +75,24 @@ def test_default_hierarchy_on_the_cluster_equals_the_local_fit(client, data, dty
         )  # fmt: skip
 
 
+def test_the_pose_model_on_the_cluster_equals_the_local_fit(client):
+    # Joints missing in runs: the cleaning step's pose model is a sum over the partitions.
+    from sksom.preprocessing.tests.test_pose_model import (
+        _skeleton_actions_with_missing_joints,
+        assert_same_pose_model,
+    )
+
+    X, y = _skeleton_actions_with_missing_joints()
+    parts, targets = _split(X, ends=(5, 9)), _split(y, ends=(5, 9))
+    params = {"clean__pose_model": "blend", "first__frame_stride": 2}
+    on_cluster = fit_pipeline_distributed(_default(**params), parts, targets, client=client)
+    local = _default(**params).fit(X, y)
+    assert_same_pose_model(
+        on_cluster.named_steps["clean"], local.named_steps["clean"], sum(map(len, X))
+    )
+    _assert_same_fit(on_cluster, local, rtol=1e-10)
+
+
 def _read_sequences(path):
     return load_sequences(path).sequences
 

@@ -3,6 +3,8 @@
 import numpy as np
 import pytest
 
+from sksom.datasets import make_skeleton_actions
+from sksom.pipelines import make_action_pipeline
 from sksom.preprocessing import LostTrackingInterpolator
 from sksom.skeleton import SkeletonLayout
 from sksom.utils import pad_sequences
@@ -60,7 +62,7 @@ def test_a_joint_predictable_from_the_others_is_recovered_better_than_by_its_tra
         return np.abs(filled[10:40, 3] - test[10:40, 3]).max()
 
     # The middle is a linear function of the seen joints: only the covariance's
-    # shrinkage and the EM's estimate keep the pose model from exact.
+    # shrinkage and the track's guesses in the training frames keep the pose model from exact.
     assert error(out) < 0.1 * error(track)
     assert not np.isnan(out).any()
 
@@ -127,3 +129,78 @@ def test_the_online_path_keeps_the_tracks_causal_fill():
     np.testing.assert_array_equal(
         pose.transform_last(batch, 5).frames, track.transform_last(batch, 5).frames
     )
+
+
+def _skeleton_actions_with_missing_joints(seed=0):
+    """Generated actions with single joints missing in runs (a tenth of the joint-frames)."""
+    data = make_skeleton_actions(n_subjects=2, n_repetitions=1, random_state=seed)
+    rng = np.random.default_rng(seed)
+    damaged = []
+    for seq in data.sequences:
+        seq = seq.copy()
+        for joint in range(seq.shape[1]):
+            for start in rng.integers(0, len(seq), size=max(1, len(seq) // 50)):
+                seq[start : start + rng.integers(3, 9), joint] = np.nan
+        damaged.append(seq)
+    return damaged, data.target
+
+
+def assert_same_pose_model(actual, desired, n_frames):
+    """Pose models equal to the rounding of sums over ``n_frames`` frames in another order.
+
+    Every sum of ``p_i p_j`` over the frames rounds within ``γ_n Σ |p_i p_j|``, at most
+    ``γ_n sqrt(Σ p_i² Σ p_j²)`` (Cauchy-Schwarz); the mean, the mean's product and the ridge
+    add rounding of the same size, hence the factor 4.
+    """
+    g = gamma(n_frames, np.float64)
+    squares = np.diag(desired.pose_covariance_) + desired.pose_mean_**2  # Σ p_i² / n, about
+    _assert_within(actual.pose_mean_, desired.pose_mean_, 4 * g * np.sqrt(squares))
+    _assert_within(
+        actual.pose_covariance_,
+        desired.pose_covariance_,
+        4 * g * np.sqrt(np.outer(squares, squares)),
+    )
+    # A square root of a sum of squares: half the sum's relative rounding, and one more.
+    _assert_within(actual.track_drift_, desired.track_drift_, 2 * g * desired.track_drift_)
+
+
+def _assert_within(actual, desired, bound):
+    excess = np.abs(actual - desired) - bound
+    assert excess.max() <= 0, f"beyond the rounding bound by up to {excess.max():.3g}"
+
+
+def test_the_pose_model_summed_chunk_by_chunk_equals_the_whole_fit(monkeypatch):
+    X, y = _skeleton_actions_with_missing_joints()
+    chunks = []
+    statistics = LostTrackingInterpolator._fit_statistics
+
+    def recording(self, batch, y=None):
+        chunks.append(batch.n_sequences)
+        return statistics(self, batch, y)
+
+    monkeypatch.setattr(LostTrackingInterpolator, "_fit_statistics", recording)
+    chunked = make_action_pipeline(first_n_rows=5, first_n_columns=5, random_state=0)
+    chunked.set_params(clean__pose_model="blend", chunk_frames=100).fit(X, y)
+    assert len(chunks) > 1 and sum(chunks) == len(X)  # summed over chunks, not all at once
+    monkeypatch.undo()
+    whole = LostTrackingInterpolator(pose_model="blend").fit(X)
+    assert_same_pose_model(chunked.named_steps["clean"], whole, sum(map(len, X)))
+    # Summed by hand over three parts, as a cluster reduces partitions.
+    parts = [X[:5], X[5:6], X[6:]]
+    summed = LostTrackingInterpolator(pose_model="blend")
+    summed._validate_sequences(parts[0], reset=True)
+    statistics = [summed._fit_statistics(summed._validate_sequences(p, reset=False)) for p in parts]
+    summed._fit_from_statistics(tuple(map(sum, zip(*statistics, strict=True))))
+    assert_same_pose_model(summed, whole, sum(map(len, X)))
+
+
+def test_without_a_pose_model_the_cleaning_learns_only_shapes():
+    # Then chunked and distributed fits fit it on a first chunk, not from sums.
+    assert not hasattr(LostTrackingInterpolator(pose_model=None), "_fit_statistics")
+    assert hasattr(LostTrackingInterpolator(pose_model="blend"), "_fit_statistics")
+    assert not LostTrackingInterpolator(pose_model=None)._fit_reads_frames
+
+
+def test_feature_frames_fit_no_pose_model():
+    cleaner = LostTrackingInterpolator(pose_model="blend").fit([np.ones((5, 3))])
+    assert not hasattr(cleaner, "pose_covariance_")
