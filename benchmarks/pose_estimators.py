@@ -138,12 +138,16 @@ def msr_conditions(data, fractions, seed):
 
 
 def msr_models(layout, seed, pose_model=None):
-    """The models, their missing joints filled with ``pose_model`` (the cleaning step's)."""
+    """The models, their missing joints filled with ``pose_model`` (the cleaning step's;
+    ``"none"``: from the tracks only; ``None``: the cleaning step's default)."""
     models = {
         "hierarchy": make_action_pipeline(layout=layout, random_state=seed),
         "SVM": make_svm_baseline(layout=layout, random_state=seed),
         "Moving Pose": make_moving_pose_baseline(layout=layout),
     }
+    if pose_model is None:
+        return models
+    pose_model = None if pose_model == "none" else pose_model
     return {name: model.set_params(clean__pose_model=pose_model) for name, model in models.items()}
 
 
@@ -233,9 +237,9 @@ CHOICES_2D = {
 
 # How missing joints are filled (LostTrackingInterpolator), inside the training subjects.
 CHOICES_MISSING = {
-    "bones, cubic, blended with the pose model": {"clean__pose_model": "blend"},
+    "bones, cubic, blended with the pose model (the default)": {"clean__pose_model": "blend"},
     "bones, cubic, the pose model's conditional mean": {"clean__pose_model": "conditional"},
-    "bones, cubic, tracks only (the default)": {"clean__pose_model": None},
+    "bones, cubic, tracks only": {"clean__pose_model": None},
     "bones, linear, tracks only": {"clean__method": "linear", "clean__pose_model": None},
     "positions, linear, tracks only": {
         "clean__relative_to": None, "clean__method": "linear", "clean__pose_model": None,
@@ -299,6 +303,31 @@ def run_filling(seeds, fractions, fillings=None):
                 scores += folds
             cells.append(f"{np.mean(scores):.3f} ± {np.std(scores):.3f}")
         print(f"| {name} | {' | '.join(cells)} |", flush=True)
+
+
+def compare_fold_logs(log, baseline):
+    """Two ``--part filling`` runs fold by fold: for every filling and condition that both
+    printed, the paired differences ``log - baseline`` over the (fold, seed) scores, mean ±
+    std (the spread, against which a difference is noise)."""
+
+    def folds(path):
+        scores = {}
+        with open(path) as lines:
+            for line in lines:
+                if line.lstrip().startswith("folds |"):
+                    _, name, condition, seed, values = (part.strip() for part in line.split("|"))
+                    scores[name, condition, seed] = np.array(values.split(), dtype=float)
+        return scores
+
+    ours, theirs = folds(log), folds(baseline)
+    print(f"\nFold by fold, {log} less {baseline} (mean ± std over folds and seeds)")
+    print("| filling | condition | pairs | difference |")
+    print("|---|---|---|---|")
+    for name, condition in dict.fromkeys((name, condition) for name, condition, _ in ours):
+        keys = [k for k in ours if k[:2] == (name, condition) and k in theirs]
+        if keys:
+            diff = np.concatenate([ours[k] - theirs[k] for k in keys])
+            print(f"| {name} | {condition} | {len(diff)} | {diff.mean():+.4f} ± {diff.std():.4f} |")
 
 
 def run_joint_error(seeds, fractions, held=1):
@@ -583,13 +612,21 @@ def main():
     parser.add_argument("--fractions", type=float, nargs="+", default=[0.1, 0.3])
     parser.add_argument(
         "--pose-model",
-        choices=["conditional", "blend"],
-        help="--part msr: LostTrackingInterpolator's pose_model (default: none, the tracks only)",
+        choices=["none", "conditional", "blend"],
+        help="--part msr: LostTrackingInterpolator's pose_model, 'none' the tracks only "
+        "(default: the library's, 'blend')",
     )
     parser.add_argument(
         "--fillings", nargs="+", help="--part filling: only the fillings whose name holds one"
     )
+    parser.add_argument(
+        "--compare-folds", nargs=2, metavar=("LOG", "BASELINE"),
+        help="compare two saved --part filling outputs fold by fold (runs nothing else)",
+    )  # fmt: skip
     args = parser.parse_args()
+    if args.compare_folds:
+        compare_fold_logs(*args.compare_folds)
+        return
     if args.part == "select":
         run_select(args.seeds)
     if args.part == "filling":

@@ -126,6 +126,7 @@ class CausalFrontEnd:
             method=getattr(entry, "method", "linear"),
             relative_to="parent" if bones else None,
             layout=self.layout,
+            pose_model=None,  # causal: a stream has no pose model's fit, and keeps its own fill
         )
 
     def _split(self, steps, context):

@@ -625,7 +625,10 @@ class StreamRecognizer(BaseEstimator):
         if not any(np.isnan(s).any() for s in X):
             return X
         layout = self.layout if self.pipeline is None else None
-        filling = LostTrackingInterpolator(method=STREAM_FILL_METHOD, layout=layout)
+        # As the stream re-fills them: from the tracks only, as chosen for the stream.
+        filling = LostTrackingInterpolator(
+            method=STREAM_FILL_METHOD, layout=layout, pose_model=None
+        )
         return list(filling.fit_transform(X))
 
     # -- consuming frames --------------------------------------------------------

@@ -71,7 +71,7 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
         first step of a pipeline it gives every later step its layout.
         Feature frames ``(T, F)`` ignore it.
 
-    pose_model : {"conditional", "blend"} or None, default=None
+    pose_model : {"conditional", "blend"} or None, default="blend"
         Also fill a missing joint from the joints seen in its own frame, by a
         Gaussian of the pose (the frame's joints less their mean joint)
         learned in ``fit`` from the training frames filled from their tracks,
@@ -87,13 +87,10 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
         only; :meth:`transform_last` (the online path) always fills from the
         tracks, causally. By leave-one-subject-out on MSR-Action3D's training
         subjects with 3-D / 2-D joints, 10 % / 30 % of them missing in runs
-        (seeds 0, 1, 2), the default hierarchy scores 0.877 / 0.862 / 0.855 /
-        0.845 with the blend, 0.873 / 0.846 / 0.857 / 0.826 with the
-        conditional mean and 0.881 / 0.841 / 0.840 / 0.806 with the tracks
-        only (``benchmarks/pose_estimators.py --part filling``). Not the
-        default yet: its expectation maximisation needs several passes over
-        all training frames, which
-        :func:`~sksom.pipelines.fit_pipeline_distributed` cannot make.
+        (seeds 0, 1, 2), the default hierarchy scores 0.877 / 0.855 / 0.849 /
+        0.842 with the blend and 0.881 / 0.841 / 0.840 / 0.806 with the tracks
+        only (``benchmarks/pose_estimators.py --part filling``); complete
+        frames come out as they went in.
 
     Attributes
     ----------
@@ -151,7 +148,7 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
     }
 
     def __init__(
-        self, *, method="cubic", relative_to="parent", layout="msr_action3d", pose_model=None
+        self, *, method="cubic", relative_to="parent", layout="msr_action3d", pose_model="blend"
     ):
         self.method = method
         self.relative_to = relative_to
@@ -395,7 +392,9 @@ def _pose_gaussian(count, sums, products):
     """
     mean = sums / count
     covariance = products / count - np.outer(mean, mean)
-    covariance += _POSE_RIDGE * np.trace(covariance) / len(covariance) * np.eye(len(mean))
+    # A pose that never varies (all joints on one point) has no scale: any will do.
+    scale = np.trace(covariance) / len(covariance)
+    covariance += _POSE_RIDGE * (scale if scale > 0 else 1.0) * np.eye(len(mean))
     return mean, covariance
 
 

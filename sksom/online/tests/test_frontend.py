@@ -95,7 +95,7 @@ def test_a_closed_gap_is_refilled_in_the_window_as_the_cleaning_step_fills_it(da
     that has closed by the window's last frame given back as NaN, then the public transform."""
     X, _ = data
     pipeline = Pipeline([
-        ("clean", LostTrackingInterpolator()),
+        ("clean", LostTrackingInterpolator(pose_model=None)),  # a stream fills from the tracks
         ("moving_pose", MovingPoseDescriptor()),
         ("flatten", FrameFlattener()),
     ]).fit(X)  # fmt: skip

@@ -64,7 +64,9 @@ def test_the_stream_holds_a_missing_joint_as_the_causal_cleaning_does(relative_t
     seq[0] = frames.sequences[0][0]  # every joint seen in the first frame
     layout = MSR_ACTION3D if relative_to else None
     held, observed = forward_fill_lost(seq, np.zeros(len(seq), dtype=np.int64), layout=layout)
-    causal = LostTrackingInterpolator(method="hold", relative_to=relative_to).fit_transform([seq])
+    # The causal cleaning: the tracks' hold, without the (offline) pose model.
+    causal = LostTrackingInterpolator(method="hold", relative_to=relative_to, pose_model=None)
+    causal = causal.fit_transform([seq])
     assert observed.all()
     # The same sums in another order: equal up to a rounding of the coordinates.
     scale = np.abs(held).max()
