@@ -120,7 +120,8 @@ def candidate_relations(skeletons, objects, layout, hands):
     object frames are interpolated within their own track first.
     """
     layout = get_layout(layout)
-    skeletons = LostTrackingInterpolator(layout=layout).fit_transform(skeletons)
+    # Fitted on the scenes it cleans, also at predict: from the tracks only, learning nothing.
+    skeletons = LostTrackingInterpolator(layout=layout, pose_model=None).fit_transform(skeletons)
     tracks, scene, index = _candidate_tracks(objects)
     n_features = len(RELATION_FEATURES)
     if not tracks:

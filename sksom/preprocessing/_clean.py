@@ -384,11 +384,11 @@ def _pose_gaussian(count, sums, products):
     one pass, so that it sums over parts of the frames. Estimated instead
     from every pair of coordinates over the frames that see both (the
     track's guesses left out), the matrix is not one sample's: clipped to
-    be positive semi-definite, it claims dozens of exact linear relations
-    between the joints that the data do not have, and filled joints twice
-    as far from the truth on MSR-Action3D (``--part joint_error``). Refits
-    with the missing joints at their conditional mean (expectation
-    maximisation, several passes) did not place them nearer either.
+    be positive semi-definite, it claims exact linear relations between the
+    joints that the data do not have, and fills joints farther from the
+    truth. Refits with the missing joints at their conditional mean
+    (expectation maximisation, several passes) scored within the folds'
+    spread of this (``docs/pose_estimators.md``).
     """
     mean = sums / count
     covariance = products / count - np.outer(mean, mean)
