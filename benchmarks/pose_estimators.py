@@ -78,6 +78,7 @@ from sklearn.model_selection import LeaveOneGroupOut, cross_val_score
 from sksom.datasets import PRECOG_TRAIN_PERSONS, cut_out_actions, load_msr_action3d, load_precog
 from sksom.online import StreamRecognizer, _stream_recognizer, frame_accuracy, segment, segment_f1
 from sksom.pipelines import make_action_pipeline, make_moving_pose_baseline, make_svm_baseline
+from sksom.preprocessing import ForeshorteningDepth
 
 TRAIN_SUBJECTS = (1, 3, 5, 7, 9)
 RUN_LENGTHS = (4, 12)  # frames of a run of a missing joint: uniform in this range
@@ -270,6 +271,52 @@ def run_select(seeds):
     for name, (options, step_params) in CHOICES_2D.items():
         scores = _inner_scores(X, data, train, seeds, {"layout": layout, **options}, step_params)
         print(f"| {name} | {np.mean(scores):.3f} ± {np.std(scores):.3f} |", flush=True)
+
+
+class BoneDirections(ForeshorteningDepth):
+    """Every joint with a parent as its bone's direction in space as the image shows it: the
+    bone's image offset and its foreshortening depth (:class:`ForeshorteningDepth`'s) over
+    the bone's true length, ``(dx, dy, depth) / L``, a unit vector up to the depth's sign;
+    a root at zero. Unlike positions it ignores the person's size and distance and the
+    image's translation (``--part directions``; a trial, not a library step)."""
+
+    def _transform(self, batch):
+        frames = super()._transform(batch).frames  # x, y and the bone's depth
+        bones = self.layout_in_.bones
+        bone = frames[:, bones[:, 1]] - frames[:, bones[:, 0]]
+        bone[..., 2] = frames[:, bones[:, 1], 2]
+        true = np.sqrt((bone**2).sum(axis=-1, keepdims=True))  # the reference where l < L
+        directions = np.zeros_like(frames)
+        directions[:, bones[:, 1]] = np.divide(bone, true, out=np.zeros_like(bone), where=true > 0)
+        return batch.with_frames(directions)
+
+
+def run_directions():
+    """The 2-D default against bone directions in place of its positions, by
+    leave-one-subject-out on the training subjects only, fold by fold (one seed: the
+    hierarchy is deterministic given its data)."""
+    data = load_msr_action3d()
+    train = np.isin(data.subject, TRAIN_SUBJECTS)
+    X = [s for s, t in zip(pinhole(data.sequences), train, strict=True) if t]
+    layout = dataclasses.replace(data.layout, name="msr_action3d_2d", n_dims=2)
+    default = make_action_pipeline(layout=layout)
+    depth = default.named_steps["depth"]
+    variants = {
+        "the 2-D default (positions and bone depth)": {},
+        "bone directions (dx, dy, depth) / L": {"depth": BoneDirections(**depth.get_params())},
+    }
+    scores = {
+        name: _inner_scores(X, data, train, [0], {"layout": layout}, params)[0]
+        for name, params in variants.items()
+    }
+    print("\n2-D bone directions, leave-one-subject-out on the training subjects 1, 3, 5, 7, 9")
+    print("| preprocessing | inner accuracy (mean ± std over folds) | folds | less the default |")
+    print("|---|---|---|---|")
+    base = scores[next(iter(variants))]
+    for name, values in scores.items():
+        diff = values - base
+        print(f"| {name} | {values.mean():.3f} ± {values.std():.3f} | "
+              f"{' '.join(f'{v:.3f}' for v in values)} | {diff.mean():+.4f} ± {diff.std():.4f} |")  # fmt: skip
 
 
 def run_filling(seeds, fractions, fillings=None):
@@ -605,6 +652,7 @@ def main():
             "diagnose",
             "weights",
             "joint_error",
+            "directions",
         ],
         default="all",
     )
@@ -637,6 +685,8 @@ def main():
         run_diagnose(args.seeds)
     if args.part == "joint_error":
         run_joint_error(args.seeds, args.fractions)
+    if args.part == "directions":
+        run_directions()
     if args.part == "weights":
         run_weights(args.seeds)
     if args.part in ("msr", "all"):
