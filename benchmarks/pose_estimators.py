@@ -274,11 +274,16 @@ def run_select(seeds):
 
 
 class BoneDirections(ForeshorteningDepth):
-    """Every joint with a parent as its bone's direction in space as the image shows it: the
-    bone's image offset and its foreshortening depth (:class:`ForeshorteningDepth`'s) over
-    the bone's true length, ``(dx, dy, depth) / L``, a unit vector up to the depth's sign;
-    a root at zero. Unlike positions it ignores the person's size and distance and the
+    """Every joint with a parent as its bone's direction as the image shows it, a root at
+    zero: the bone's image offset and its foreshortening depth (:class:`ForeshorteningDepth`'s)
+    over the bone's true length, ``(dx, dy, depth) / L``, a unit vector in space up to the
+    depth's sign; or, ``in_plane``, the unit vector in the image ``(dx, dy) / l`` beside
+    ``depth / L``. Unlike positions it ignores the person's size and distance and the
     image's translation (``--part directions``; a trial, not a library step)."""
+
+    def __init__(self, *, quantile=1.0, causal=False, layout=None, in_plane=False):
+        super().__init__(quantile=quantile, causal=causal, layout=layout)
+        self.in_plane = in_plane
 
     def _transform(self, batch):
         frames = super()._transform(batch).frames  # x, y and the bone's depth
@@ -286,9 +291,15 @@ class BoneDirections(ForeshorteningDepth):
         bone = frames[:, bones[:, 1]] - frames[:, bones[:, 0]]
         bone[..., 2] = frames[:, bones[:, 1], 2]
         true = np.sqrt((bone**2).sum(axis=-1, keepdims=True))  # the reference where l < L
-        directions = np.zeros_like(frames)
-        directions[:, bones[:, 1]] = np.divide(bone, true, out=np.zeros_like(bone), where=true > 0)
-        return batch.with_frames(directions)
+        directions = np.divide(bone, true, out=np.zeros_like(bone), where=true > 0)
+        if self.in_plane:
+            seen = np.sqrt((bone[..., :2] ** 2).sum(axis=-1, keepdims=True))
+            directions[..., :2] = np.divide(
+                bone[..., :2], seen, out=np.zeros_like(seen.repeat(2, -1)), where=seen > 0
+            )
+        out = np.zeros_like(frames)
+        out[:, bones[:, 1]] = directions
+        return batch.with_frames(out)
 
 
 def run_directions():
@@ -304,6 +315,9 @@ def run_directions():
     variants = {
         "the 2-D default (positions and bone depth)": {},
         "bone directions (dx, dy, depth) / L": {"depth": BoneDirections(**depth.get_params())},
+        "bone directions in the image (dx, dy) / l, depth / L": {
+            "depth": BoneDirections(**depth.get_params(), in_plane=True)
+        },
     }
     scores = {
         name: _inner_scores(X, data, train, [0], {"layout": layout}, params)[0]
