@@ -11,6 +11,8 @@ Usage::
     SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --part diagnose --seeds 0 1 2
     SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --part weights --seeds 0 1 2
     SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --part joint_error --seeds 0
+    SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --part directions
+    python -m benchmarks.pose_estimators --compare-folds ONE.log OTHER.log  # two filling runs
 
 MSR-Action3D, cross-subject (train on subjects 1, 3, 5, 7, 9, test once on the
 others; every setting is a default, none chosen on the test subjects):
@@ -23,7 +25,8 @@ others; every setting is a default, none chosen on the test subjects):
   test sequences, in runs of 4-12 frames (as occlusions are) placed at random
   in every joint's track until about that fraction of the joint-frames is
   gone (the fraction reached is printed); the cleaning step fills them from
-  the joint's own track.
+  the joint's own track blended with its pose model (``--pose-model`` sets
+  another filling, ``none`` the tracks only).
 
 Models: the default hierarchy (``make_action_pipeline``), the SVM baseline and
 the Moving Pose baseline, each with the layout of the data. Every row is the
@@ -57,6 +60,11 @@ explain a result, not to choose anything.
 
 ``--part joint_error`` measures the fillings on the joints themselves: fitted on the
 training subjects but subject 1, the hidden joints of subject 1 against their true positions.
+
+``--part directions`` asks inside the training subjects, fold by fold against
+the 2-D default, whether bones' directions in place of the joints' positions
+help 2-D keypoints. ``--compare-folds`` reads two saved ``--part filling``
+outputs (their ``folds`` lines) and prints their differences fold by fold.
 
 ``--part weights`` asks, inside the training subjects (leave-one-subject-out,
 3-D, 10 % missing), whether frames whose joints were filled should count
