@@ -26,15 +26,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 from sklearn.preprocessing import StandardScaler
 
-from sksom.preprocessing import (
-    DynamicsAugmenter,
-    EgoCentricTransformer,
-    FrameFlattener,
-    FrameWise,
-    JointSelector,
-    LinkScaler,
-    LostTrackingInterpolator,
-)
+from sksom import preprocessing as pre
 from sksom.preprocessing._ego import ego_axes
 from sksom.skeleton import get_layout
 from sksom.utils import as_sequence_batch
@@ -60,13 +52,13 @@ def load_sequences():
 
 def chain_steps():
     return [
-        ("LostTrackingInterpolator", LostTrackingInterpolator()),
-        ("EgoCentricTransformer", EgoCentricTransformer()),
-        ("LinkScaler", LinkScaler()),
-        ("JointSelector(n_joints=10)", JointSelector(n_joints=10)),
-        ("DynamicsAugmenter(0, 1, 2)", DynamicsAugmenter()),
-        ("FrameFlattener", FrameFlattener()),
-        ("FrameWise(StandardScaler)", FrameWise(StandardScaler())),
+        ("LostTrackingInterpolator", pre.LostTrackingInterpolator()),
+        ("EgoCentricTransformer", pre.EgoCentricTransformer()),
+        ("LinkScaler", pre.LinkScaler()),
+        ("JointSelector(n_joints=10)", pre.JointSelector(n_joints=10)),
+        ("DynamicsAugmenter(0, 1, 2)", pre.DynamicsAugmenter()),
+        ("FrameFlattener", pre.FrameFlattener()),
+        ("FrameWise(StandardScaler)", pre.FrameWise(StandardScaler())),
     ]
 
 
@@ -177,7 +169,7 @@ def invariance_error(ego, sequences):
 
 
 def print_ego_table(sequences):
-    sequences = LostTrackingInterpolator().fit_transform(sequences)
+    sequences = pre.LostTrackingInterpolator().fit_transform(sequences)
     batch = as_sequence_batch(sequences)
     origin, left, right = (
         batch.frames[:, MSR.index(j)] for j in ("origin", "left_hip", "right_hip")
@@ -200,7 +192,7 @@ def print_ego_table(sequences):
         axes, _ = ego_axes(origin, left, right, batch.frames[:, MSR.index(up)], method=method)
         jitter, z_jitter = axis_jitter(axes, batch), z_axis_jitter(axes, batch)
         vertical = np.degrees(np.arccos(np.clip(np.abs(axes[:, 1, 2]), 0, 1)))
-        ego = EgoCentricTransformer(method=method, up=up).fit(sequences)
+        ego = pre.EgoCentricTransformer(method=method, up=up).fit(sequences)
         spread = shoulder_spread(as_sequence_batch(ego.transform(sequences)))
         name = "thesis" if method == "thesis" else f"robust, up={up}"
         print(

@@ -53,12 +53,7 @@ fig.suptitle("Generated actions: snapshots from light to dark; left hand red, ri
 fig.tight_layout()
 
 parser = argparse.ArgumentParser(description="Skeletons of the built-in generated actions")
-parser.add_argument(
-    "--out",
-    type=Path,
-    default=Path("sksom-output/examples"),
-    help="folder for the figure (default: sksom-output/examples)",
-)
+parser.add_argument("--out", type=Path, default=Path("sksom-output/examples"))
 out = parser.parse_known_args()[0].out  # known args: sphinx-gallery runs it with its own
 out.mkdir(parents=True, exist_ok=True)
 fig.savefig(out / "generated_actions.png", dpi=90)

@@ -106,12 +106,7 @@ def high_arm_waves():
 
 def main():
     parser = argparse.ArgumentParser(description="Figures of the ego-centred frame and dynamics")
-    parser.add_argument(
-        "--out",
-        type=Path,
-        default=Path("sksom-output/examples"),
-        help="folder for the figures (default: sksom-output/examples)",
-    )
+    parser.add_argument("--out", type=Path, default=Path("sksom-output/examples"))
     out = parser.parse_known_args()[0].out  # known args: sphinx-gallery runs it with its own
     data = high_arm_waves()
     out.mkdir(parents=True, exist_ok=True)

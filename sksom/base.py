@@ -18,6 +18,7 @@ from .utils import (
     check_targets,
     sequence_kind,
 )
+from .utils._docstrings import fill_doc
 from .utils._sequences import check_items_are_sequences, last_frames
 from .utils._sklearn_compat import _check_feature_names_in, _fit_context
 
@@ -190,6 +191,7 @@ class SkeletonMixin:
         return layout
 
 
+@fill_doc
 class _BaseSequenceFitTransform(SequenceEstimatorMixin, TransformerMixin, BaseEstimator):
     """Validation, parameter checks and fitted checks shared by sequence transformers."""
 
@@ -197,12 +199,7 @@ class _BaseSequenceFitTransform(SequenceEstimatorMixin, TransformerMixin, BaseEs
     def fit(self, X, y=None):
         """Fit the transformer on a collection of sequences.
 
-        Parameters
-        ----------
-        X : list of array-like of shape (T_i, ...), or ndarray
-            Training sequences (any form of the sequence contract).
-        y : None
-            Ignored.
+        %(fit_parameters)s
 
         Returns
         -------
@@ -216,12 +213,7 @@ class _BaseSequenceFitTransform(SequenceEstimatorMixin, TransformerMixin, BaseEs
     def fit_transform(self, X, y=None):
         """Fit on a collection of sequences and transform it, validating it once.
 
-        Parameters
-        ----------
-        X : list of array-like of shape (T_i, ...), or ndarray
-            Training sequences (any form of the sequence contract).
-        y : None
-            Ignored.
+        %(fit_parameters)s
 
         Returns
         -------
@@ -233,10 +225,7 @@ class _BaseSequenceFitTransform(SequenceEstimatorMixin, TransformerMixin, BaseEs
     def transform(self, X):
         """Transform a collection of sequences.
 
-        Parameters
-        ----------
-        X : list of array-like of shape (T_i, ...), or ndarray
-            Sequences (any form of the sequence contract).
+        %(X_parameters)s
 
         Returns
         -------

@@ -18,6 +18,7 @@ from sklearn.preprocessing import FunctionTransformer, StandardScaler
 from sklearn.svm import SVC
 
 import sksom
+from sksom import preprocessing as pre
 from sksom._persistence import _STATE_CLASSES, _registered_types
 from sksom.datasets import make_object_actions, make_skeleton_actions
 from sksom.features import TemporalPyramid, TemporalResampler
@@ -27,15 +28,6 @@ from sksom.model_selection import Int
 from sksom.objects import ActorObjectClassifier
 from sksom.pipelines import make_svm_baseline
 from sksom.pipelines._testing import small_action_pipeline
-from sksom.preprocessing import (
-    DynamicsAugmenter,
-    EgoCentricTransformer,
-    FrameFlattener,
-    FrameWise,
-    JointSelector,
-    LinkScaler,
-    LostTrackingInterpolator,
-)
 from sksom.utils.discovery import all_estimators
 
 
@@ -60,12 +52,12 @@ def _small_hierarchy(**params):
 
 # (estimator, data it is fitted on, the methods whose results must survive the round trip)
 SKELETON_CASES = {
-    "LostTrackingInterpolator": (LostTrackingInterpolator(), ["transform"]),
-    "EgoCentricTransformer": (EgoCentricTransformer(), ["transform"]),
-    "LinkScaler": (LinkScaler(), ["transform"]),
-    "JointSelector": (JointSelector(n_joints=5), ["transform"]),
-    "DynamicsAugmenter": (DynamicsAugmenter(), ["transform"]),
-    "FrameFlattener": (FrameFlattener(), ["transform"]),
+    "LostTrackingInterpolator": (pre.LostTrackingInterpolator(), ["transform"]),
+    "EgoCentricTransformer": (pre.EgoCentricTransformer(), ["transform"]),
+    "LinkScaler": (pre.LinkScaler(), ["transform"]),
+    "JointSelector": (pre.JointSelector(n_joints=5), ["transform"]),
+    "DynamicsAugmenter": (pre.DynamicsAugmenter(), ["transform"]),
+    "FrameFlattener": (pre.FrameFlattener(), ["transform"]),
     "hierarchy": (_small_hierarchy(), ["predict", "predict_proba"]),
     "hierarchy-coordinates": (_small_hierarchy(encoding="coordinates"), ["predict"]),
     "hierarchy-growing-grid": (_small_hierarchy(first="growing_grid"), ["predict"]),
@@ -74,7 +66,7 @@ SKELETON_CASES = {
 FEATURE_CASES = {
     "SOMTransformer": (SOMTransformer(3, 3, n_epochs=2, random_state=0), ["transform"]),
     "GrowingGridTransformer": (GrowingGridTransformer(max_units=6, random_state=0), ["transform"]),
-    "FrameWise": (FrameWise(StandardScaler()), ["transform"]),
+    "FrameWise": (pre.FrameWise(StandardScaler()), ["transform"]),
     "TemporalResampler": (TemporalResampler(n_frames=5), ["transform"]),
     "TemporalPyramid": (TemporalPyramid(levels=2), ["transform"]),
     "OrderedVectorEncoder": (

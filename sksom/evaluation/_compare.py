@@ -84,15 +84,20 @@ def compare_models(
     results : list of ModelResult
         One per model, in the order of ``models``.
 
+    See Also
+    --------
+    format_results : The results as a table of means and spreads.
+    plot_per_class_accuracy : The results' accuracy per class, as bars.
+
     Examples
     --------
     >>> from sklearn.dummy import DummyClassifier
     >>> from sklearn.neighbors import KNeighborsClassifier
+    >>> from sklearn.pipeline import make_pipeline
     >>> from sksom.datasets import make_skeleton_actions
-    >>> from sksom.evaluation import compare_models, format_results
+    >>> from sksom.evaluation import compare_models
     >>> from sksom.features import TemporalResampler
     >>> from sksom.model_selection import CrossSubjectSplit
-    >>> from sklearn.pipeline import make_pipeline
     >>> data = make_skeleton_actions(n_subjects=4, n_repetitions=1, random_state=0)
     >>> models = {"chance": make_pipeline(TemporalResampler(), DummyClassifier()),
     ...           "1-NN": make_pipeline(TemporalResampler(), KNeighborsClassifier(1))}

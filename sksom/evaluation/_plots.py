@@ -43,6 +43,11 @@ def plot_per_class_accuracy(results, *, action_names=None, ax=None):
     -------
     ax : matplotlib Axes
 
+    See Also
+    --------
+    compare_models : The cross-validated results this draws.
+    plot_confusion_matrix : One result's confusions, class against class.
+
     Examples
     --------
     >>> import numpy as np
@@ -146,6 +151,11 @@ def plot_stream_segments(rows, *, frame_rate=15.0, action_names=None, background
     Returns
     -------
     ax : matplotlib Axes
+
+    See Also
+    --------
+    sksom.online.segment : The labels of a recognizer over a recorded stream.
+    sksom.online.segment_f1 : The score of its segments against the true ones.
 
     Examples
     --------

@@ -5,12 +5,14 @@ from numbers import Integral
 import numpy as np
 
 from ..base import BaseSequenceEncoder
+from ..utils._docstrings import fill_doc
 from ..utils._search_space import Categorical, Int
 from ..utils._sklearn_compat import Interval
 
 __all__ = ["CovarianceDescriptor"]
 
 
+@fill_doc
 class CovarianceDescriptor(BaseSequenceEncoder):
     """Covariances of the frame features over a temporal hierarchy of windows.
 
@@ -34,12 +36,7 @@ class CovarianceDescriptor(BaseSequenceEncoder):
         Add the windows shifted by half a window at every level below the
         first.
 
-    Attributes
-    ----------
-    n_features_in_ : int
-        Number of features of one (flattened) input frame.
-    frame_shape_in_ : tuple of int
-        Shape of one input frame.
+    %(frame_attributes)s
 
     Notes
     -----

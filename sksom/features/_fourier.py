@@ -5,6 +5,7 @@ from numbers import Integral
 import numpy as np
 
 from ..base import BaseSequenceEncoder
+from ..utils._docstrings import fill_doc
 from ..utils._search_space import Int
 from ..utils._sklearn_compat import Interval
 from ._resample import resample_sequences
@@ -12,6 +13,7 @@ from ._resample import resample_sequences
 __all__ = ["FourierTemporalPyramid"]
 
 
+@fill_doc
 class FourierTemporalPyramid(BaseSequenceEncoder):
     """Magnitudes of the low-frequency Fourier coefficients over a temporal pyramid.
 
@@ -32,12 +34,7 @@ class FourierTemporalPyramid(BaseSequenceEncoder):
     n_coefficients : int, default=4
         Lowest-frequency coefficients kept per segment and feature.
 
-    Attributes
-    ----------
-    n_features_in_ : int
-        Number of features of one (flattened) input frame.
-    frame_shape_in_ : tuple of int
-        Shape of one input frame.
+    %(frame_attributes)s
 
     Examples
     --------

@@ -6,6 +6,7 @@ import numpy as np
 from scipy.sparse import csr_matrix
 
 from ..base import BaseSequenceEncoder
+from ..utils._docstrings import fill_doc
 from ..utils._search_space import Int
 from ..utils._sklearn_compat import Interval
 
@@ -17,6 +18,7 @@ _SAMPLES_PER_SEGMENT = 4
 _FEW_WINDOWS = 8
 
 
+@fill_doc
 class TemporalPyramid(BaseSequenceEncoder):
     """Means and mean velocities of every feature over a temporal pyramid.
 
@@ -34,12 +36,7 @@ class TemporalPyramid(BaseSequenceEncoder):
     velocity : bool, default=True
         Add the mean velocity of every segment.
 
-    Attributes
-    ----------
-    n_features_in_ : int
-        Number of features of one (flattened) input frame.
-    frame_shape_in_ : tuple of int
-        Shape of one input frame.
+    %(frame_attributes)s
 
     Examples
     --------

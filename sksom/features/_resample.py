@@ -5,6 +5,7 @@ from numbers import Integral
 import numpy as np
 
 from ..base import BaseSequenceEncoder
+from ..utils._docstrings import fill_doc
 from ..utils._search_space import Int
 from ..utils._sklearn_compat import Interval
 
@@ -40,6 +41,7 @@ def resample_sequences(batch, n_frames):
     return (1 - weight) * frames[start + before] + weight * frames[start + after]
 
 
+@fill_doc
 class TemporalResampler(BaseSequenceEncoder):
     """Resample every sequence to a fixed number of frames and flatten it.
 
@@ -53,12 +55,7 @@ class TemporalResampler(BaseSequenceEncoder):
     n_frames : int, default=20
         Number of frames each sequence is resampled to.
 
-    Attributes
-    ----------
-    n_features_in_ : int
-        Number of features of one (flattened) input frame.
-    frame_shape_in_ : tuple of int
-        Shape of one input frame.
+    %(frame_attributes)s
 
     Examples
     --------

@@ -18,6 +18,7 @@ from sklearn.utils.validation import check_is_fitted
 from threadpoolctl import threadpool_limits
 
 from ..base import BaseSequenceTransformer, PerFrameMixin
+from ..utils._docstrings import fill_doc
 from ..utils._sequences import last_frames
 from ..utils._sklearn_compat import Interval, StrOptions, _check_feature_names_in, _fit_context
 from ..utils._threads import blocks_in_threads, thread_buffer
@@ -119,6 +120,7 @@ def decay_schedule(kind, start, final, steps, n_steps, rate=None):
     return np.where(fraction >= 1.0, final, values)
 
 
+@fill_doc
 class BaseMap(ClassNamePrefixFeaturesOutMixin, PerFrameMixin, BaseSequenceTransformer):
     """Base class of self-organizing maps on frames of sequences.
 
@@ -221,12 +223,7 @@ class BaseMap(ClassNamePrefixFeaturesOutMixin, PerFrameMixin, BaseSequenceTransf
         trains is the map's own (its class's description says): an online
         epoch of the SOM, more fine-tuning at a fixed size of the growing grid.
 
-        Parameters
-        ----------
-        X : list of array-like of shape (T_i, ...), or ndarray
-            Training sequences (any form of the sequence contract).
-        y : None
-            Ignored.
+        %(fit_parameters)s
 
         Returns
         -------
@@ -452,10 +449,7 @@ class BaseMap(ClassNamePrefixFeaturesOutMixin, PerFrameMixin, BaseSequenceTransf
     def predict(self, X):
         """Index of the winning unit of every frame.
 
-        Parameters
-        ----------
-        X : list of array-like of shape (T_i, ...), or ndarray
-            Sequences (any form of the sequence contract).
+        %(X_parameters)s
 
         Returns
         -------
@@ -472,10 +466,7 @@ class BaseMap(ClassNamePrefixFeaturesOutMixin, PerFrameMixin, BaseSequenceTransf
     def quantization_error(self, X):
         """Mean Euclidean distance of every frame to its winning unit.
 
-        Parameters
-        ----------
-        X : list of array-like of shape (T_i, ...), or ndarray
-            Sequences (any form of the sequence contract).
+        %(X_parameters)s
 
         Returns
         -------
@@ -490,10 +481,7 @@ class BaseMap(ClassNamePrefixFeaturesOutMixin, PerFrameMixin, BaseSequenceTransf
         Adjacent means at grid distance 1: the four direct neighbours on a
         rectangular grid, the six on a hexagonal one.
 
-        Parameters
-        ----------
-        X : list of array-like of shape (T_i, ...), or ndarray
-            Sequences (any form of the sequence contract).
+        %(X_parameters)s
 
         Returns
         -------
@@ -511,10 +499,8 @@ class BaseMap(ClassNamePrefixFeaturesOutMixin, PerFrameMixin, BaseSequenceTransf
 
         Parameters
         ----------
-        X : list of array-like of shape (T_i, ...), or ndarray
-            Sequences (any form of the sequence contract).
-        y : None
-            Ignored.
+        %(X)s
+        %(y_ignored)s
 
         Returns
         -------
@@ -525,10 +511,7 @@ class BaseMap(ClassNamePrefixFeaturesOutMixin, PerFrameMixin, BaseSequenceTransf
     def hit_counts(self, X):
         """How many frames each unit wins, on the grid.
 
-        Parameters
-        ----------
-        X : list of array-like of shape (T_i, ...), or ndarray
-            Sequences (any form of the sequence contract).
+        %(X_parameters)s
 
         Returns
         -------

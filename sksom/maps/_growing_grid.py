@@ -5,6 +5,7 @@ from numbers import Integral, Real
 import numpy as np
 from sklearn.utils import check_random_state
 
+from ..utils._docstrings import fill_doc
 from ..utils._search_space import Categorical, Float, Int
 from ..utils._sklearn_compat import Interval, StrOptions
 from ._base import BaseMap, _as_dtype, decay_schedule
@@ -71,6 +72,7 @@ def insert_between(weights_grid, axis, index):
     return np.insert(weights_grid, index + 1, middle, axis=axis)
 
 
+@fill_doc
 class GrowingGridTransformer(BaseMap):
     """Fritzke's growing grid over the frames of sequences.
 
@@ -155,8 +157,7 @@ class GrowingGridTransformer(BaseMap):
     random_state : int, RandomState instance or None, default=None
         Seeds the initialisation and the order of the frames.
 
-    Attributes
-    ----------
+    %(frame_attributes)s
     weights_ : ndarray of shape (n_units, `n_features_in_`)
         Unit weights, row-major on the grid.
     grid_shape_ : tuple of int
@@ -179,10 +180,6 @@ class GrowingGridTransformer(BaseMap):
         Updates made by the end of every epoch.
     epoch_units_ : ndarray of shape (`n_iter_`,)
         Number of units at the end of every epoch.
-    n_features_in_ : int
-        Number of features of a (flattened) frame.
-    frame_shape_in_ : tuple of int
-        Shape of a training frame.
     feature_names_in_ : ndarray of shape (`n_features_in_`,)
         Names of the features, when ``X`` is a DataFrame.
 

@@ -5,6 +5,7 @@ from numbers import Integral, Real
 import numpy as np
 from sklearn.utils import check_random_state
 
+from ..utils._docstrings import fill_doc
 from ..utils._search_space import Float, Int
 from ..utils._sklearn_compat import Interval, StrOptions
 from ._base import BaseMap, _as_dtype, decay_schedule
@@ -24,6 +25,7 @@ _BATCH_CHUNK = 65536
 __all__ = ["SOMTransformer"]
 
 
+@fill_doc
 class SOMTransformer(BaseMap):
     """Kohonen self-organizing map over the frames of sequences.
 
@@ -108,8 +110,7 @@ class SOMTransformer(BaseMap):
         Seeds the initialisation and the order of the frames. The same seed
         gives the same weights whatever the number of threads.
 
-    Attributes
-    ----------
+    %(frame_attributes)s
     weights_ : ndarray of shape (n_units, `n_features_in_`)
         Unit weights, row-major on the grid (:meth:`weights_grid` gives them
         as ``(n_rows, n_columns, n_features)``).
@@ -124,10 +125,6 @@ class SOMTransformer(BaseMap):
         Per epoch, the mean distance of the frames to their winners at the
         moment they were matched (during the online pass, or before the batch
         step): a learning curve at no extra cost.
-    n_features_in_ : int
-        Number of features of a (flattened) frame.
-    frame_shape_in_ : tuple of int
-        Shape of a training frame.
     feature_names_in_ : ndarray of shape (`n_features_in_`,)
         Names of the features, when ``X`` is a DataFrame.
 

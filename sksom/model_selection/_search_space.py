@@ -64,10 +64,9 @@ def search_space(estimator, overrides=None):
     Examples
     --------
     >>> from sklearn.pipeline import make_pipeline
-    >>> from sklearn.preprocessing import StandardScaler
     >>> from sklearn.svm import SVC
     >>> from sksom.model_selection import Categorical, search_space
-    >>> pipe = make_pipeline(StandardScaler(), SVC())
+    >>> pipe = make_pipeline(SVC())
     >>> sorted(search_space(pipe))
     ['svc__C', 'svc__gamma']
     >>> sorted(search_space(pipe, {"svc__gamma": None, "svc__kernel": Categorical(("rbf", "poly"))}))

@@ -9,12 +9,14 @@ from sklearn.utils.validation import check_is_fitted, column_or_1d
 
 from ..base import SequenceEstimatorMixin
 from ..utils import check_targets
+from ..utils._docstrings import fill_doc
 from ..utils._sklearn_compat import Interval, StrOptions, _fit_context
 from ._search import nearest_frames
 
 __all__ = ["FrameVoteClassifier"]
 
 
+@fill_doc
 class FrameVoteClassifier(SequenceEstimatorMixin, ClassifierMixin, BaseEstimator):
     """Classify a sequence by the votes of its frames' nearest training frames.
 
@@ -50,8 +52,7 @@ class FrameVoteClassifier(SequenceEstimatorMixin, ClassifierMixin, BaseEstimator
         the first frame, 1 at the last) before the neighbour search, so that
         frames match frames at a similar point of the action. 0 ignores time.
 
-    Attributes
-    ----------
+    %(frame_attributes)s
     classes_ : ndarray of shape (n_classes,)
         Class labels.
     frames_ : ndarray of shape (n_training_frames, n_features + 1)
@@ -60,10 +61,6 @@ class FrameVoteClassifier(SequenceEstimatorMixin, ClassifierMixin, BaseEstimator
         Index into ``classes_`` of every training frame's label.
     frame_weights_ : ndarray of shape (n_training_frames,)
         Vote weight of every training frame.
-    n_features_in_ : int
-        Number of values of a frame.
-    frame_shape_in_ : tuple of int
-        Shape of a frame.
 
     Examples
     --------
@@ -94,8 +91,7 @@ class FrameVoteClassifier(SequenceEstimatorMixin, ClassifierMixin, BaseEstimator
 
         Parameters
         ----------
-        X : list of array-like of shape (T_i, ...), or ndarray
-            Training sequences (any form of the sequence contract).
+        %(X_fit)s
         y : array-like of shape (n_sequences,)
             Label of every sequence.
 
@@ -144,10 +140,7 @@ class FrameVoteClassifier(SequenceEstimatorMixin, ClassifierMixin, BaseEstimator
     def predict_proba(self, X):
         """Share of the weighted votes of every class.
 
-        Parameters
-        ----------
-        X : list of array-like of shape (T_i, ...), or ndarray
-            Sequences to classify.
+        %(X_parameters)s
 
         Returns
         -------
@@ -163,10 +156,7 @@ class FrameVoteClassifier(SequenceEstimatorMixin, ClassifierMixin, BaseEstimator
     def predict(self, X):
         """The class with most weighted votes of every sequence.
 
-        Parameters
-        ----------
-        X : list of array-like of shape (T_i, ...), or ndarray
-            Sequences to classify.
+        %(X_parameters)s
 
         Returns
         -------

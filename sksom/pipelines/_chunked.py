@@ -16,12 +16,14 @@ from ..utils import (
     unpad_sequences,
 )
 from ..utils._dask import add_statistics
+from ..utils._docstrings import fill_doc
 from ..utils._sklearn_compat import Interval, _final_estimator_has, _print_elapsed_time
 from ..utils._threads import in_threads
 
 __all__ = ["SequencePipeline"]
 
 
+@fill_doc
 class SequencePipeline(Pipeline):
     """A :class:`~sklearn.pipeline.Pipeline` whose per-frame steps stream chunks of sequences.
 
@@ -103,8 +105,7 @@ class SequencePipeline(Pipeline):
 
         Parameters
         ----------
-        X : list of array-like of shape (T_i, ...), or ndarray
-            Training sequences (any form of the sequence contract).
+        %(X_fit)s
         y : array-like of shape (n_sequences,), default=None
             Targets, for the steps after the encoder.
         **params

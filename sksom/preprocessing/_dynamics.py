@@ -7,6 +7,7 @@ from scipy.signal import savgol_filter
 from sklearn.utils.validation import check_is_fitted
 
 from ..base import BaseSequenceTransformer, SkeletonMixin
+from ..utils._docstrings import fill_doc
 from ..utils._search_space import Categorical
 from ..utils._sklearn_compat import Interval, StrOptions
 from ._common import LAYOUT_CONSTRAINT, frame_feature_names
@@ -30,6 +31,7 @@ _WINDOWS = {
 _PREFIXES = {0: "", 1: "v", 2: "a"}
 
 
+@fill_doc
 def sequence_derivative(frames, offsets, order, scheme="central"):
     """Finite-difference derivative of packed sequences, frame by frame.
 
@@ -51,10 +53,7 @@ def sequence_derivative(frames, offsets, order, scheme="central"):
 
     Parameters
     ----------
-    frames : ndarray of shape (n_frames, ...)
-        Packed frames.
-    offsets : ndarray of shape (n_sequences + 1,)
-        Sequence boundaries.
+    %(packed_frames)s
     order : {1, 2}
         Order of the derivative, per frame step.
     scheme : {"central", "backward"}, default="central"
@@ -157,6 +156,7 @@ class DynamicsFeatureNamesMixin:
         return dynamics_feature_names(names, self._output_orders())
 
 
+@fill_doc
 class DynamicsAugmenter(DynamicsFeatureNamesMixin, SkeletonMixin, BaseSequenceTransformer):
     """Append velocities and accelerations to the positions of every frame.
 
@@ -203,15 +203,7 @@ class DynamicsAugmenter(DynamicsFeatureNamesMixin, SkeletonMixin, BaseSequenceTr
         Only names the output features of skeleton frames that carry no
         layout; in a pipeline they carry the previous step's.
 
-    Attributes
-    ----------
-    n_features_in_ : int
-        Number of values of an input frame.
-    frame_shape_in_ : tuple of int
-        Shape of an input frame.
-    layout_in_ : SkeletonLayout or None
-        Layout of the frames seen in ``fit``: the one they carried, else
-        ``layout``; the output frames carry it on.
+    %(frame_layout_attributes)s
 
     Examples
     --------

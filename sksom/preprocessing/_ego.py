@@ -5,6 +5,7 @@ from functools import partial
 import numpy as np
 
 from ..base import BaseSequenceTransformer, SkeletonMixin
+from ..utils._docstrings import fill_doc
 from ..utils._search_space import Categorical
 from ..utils._sklearn_compat import StrOptions
 from ._common import (
@@ -120,6 +121,7 @@ def image_axes(origin, left_hip, right_hip, up_joint):
     return axes, good
 
 
+@fill_doc
 class EgoCentricTransformer(SameFeatureNamesMixin, SkeletonMixin, BaseSequenceTransformer):
     """Express every joint in a body-centred, right-handed coordinate frame.
 
@@ -168,12 +170,8 @@ class EgoCentricTransformer(SameFeatureNamesMixin, SkeletonMixin, BaseSequenceTr
 
     Parameters
     ----------
-    layout : str, SkeletonLayout or None, default="msr_action3d"
-        Skeleton layout of frames that carry none (the user's own arrays);
-        frames from another skeleton step carry theirs
-        (:class:`~sksom.utils.SkeletonSequences`), which comes first.
-        ``None``: only such frames. It
-        must have the roles ``origin``, ``left_hip`` and ``right_hip`` and,
+    %(skeleton_layout)s
+        It must have the roles ``origin``, ``left_hip`` and ``right_hip`` and,
         for ``"robust"``, the ``up`` joint.
     method : {"thesis", "robust"}, default="thesis"
         Definition of the Z axis, see above. The thesis's axes jitter more
@@ -192,19 +190,11 @@ class EgoCentricTransformer(SameFeatureNamesMixin, SkeletonMixin, BaseSequenceTr
         costs accuracy (``docs/preprocessing.md``). Per-frame axes suit
         streams, where a sequence's average is not known.
 
-    Attributes
-    ----------
+    %(skeleton_attributes)s
     reference_joints_ : dict
         Indices of the ``origin``, ``left_hip``, ``right_hip`` and ``up``
         joints in the layout: an int, or a tuple of the joints whose midpoint
         the role is.
-    n_features_in_ : int
-        Number of values of a frame (``n_joints * 3``).
-    frame_shape_in_ : tuple of int
-        ``(n_joints, 3)``.
-    layout_in_ : SkeletonLayout
-        Layout of the frames seen in ``fit``: the one they carried, else
-        ``layout``.
 
     Examples
     --------

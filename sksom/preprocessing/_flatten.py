@@ -3,11 +3,13 @@
 import numpy as np
 
 from ..base import BaseSequenceTransformer, PerFrameMixin, SkeletonMixin
+from ..utils._docstrings import fill_doc
 from ._common import LAYOUT_CONSTRAINT, SameFeatureNamesMixin
 
 __all__ = ["FrameFlattener"]
 
 
+@fill_doc
 class FrameFlattener(SameFeatureNamesMixin, SkeletonMixin, PerFrameMixin, BaseSequenceTransformer):
     """Flatten every frame ``(J, C)`` into a feature vector ``(J * C,)``, joint by joint.
 
@@ -21,15 +23,7 @@ class FrameFlattener(SameFeatureNamesMixin, SkeletonMixin, PerFrameMixin, BaseSe
         Names the joints of frames that carry no layout; in a pipeline they
         carry the previous step's. The flat output frames carry none.
 
-    Attributes
-    ----------
-    n_features_in_ : int
-        Number of values of a frame.
-    frame_shape_in_ : tuple of int
-        Shape of an input frame.
-    layout_in_ : SkeletonLayout or None
-        Layout of the frames seen in ``fit``: the one they carried, else
-        ``layout``.
+    %(frame_layout_attributes)s
 
     Examples
     --------

@@ -6,6 +6,7 @@ import numpy as np
 from sklearn.utils.validation import check_is_fitted
 
 from ..base import BaseSequenceTransformer, PerFrameMixin, SkeletonMixin
+from ..utils._docstrings import fill_doc
 from ..utils._sklearn_compat import Interval
 from ._common import LAYOUT_CONSTRAINT, frame_feature_names
 
@@ -32,6 +33,7 @@ def motion_energy(batch):
     return np.square(steps[within], dtype=np.float64).sum(axis=-1).mean(axis=0)
 
 
+@fill_doc
 class JointSelector(SkeletonMixin, PerFrameMixin, BaseSequenceTransformer):
     """Keep a subset of the joints (the thesis's attention mechanism).
 
@@ -45,11 +47,8 @@ class JointSelector(SkeletonMixin, PerFrameMixin, BaseSequenceTransformer):
 
     Parameters
     ----------
-    layout : str, SkeletonLayout or None, default="msr_action3d"
-        Skeleton layout of frames that carry none (the user's own arrays).
-        Frames from another skeleton step carry theirs
-        (:class:`~sksom.utils.SkeletonSequences`), which comes first: after a
-        :class:`JointSelector` the reduced one. ``None``: only such frames.
+    %(skeleton_layout)s
+        After a :class:`JointSelector`, the frames carry the reduced layout.
     joints : str, int or sequence of str / int, default=None
         Joints to keep, in the order given: joint names, indices, roles or
         layout groups such as ``"left_arm"``, ``"arms"``, ``"torso"``.
@@ -58,8 +57,7 @@ class JointSelector(SkeletonMixin, PerFrameMixin, BaseSequenceTransformer):
         Number of joints to choose by motion energy on the training frames;
         kept in the layout's order. With neither option all joints are kept.
 
-    Attributes
-    ----------
+    %(skeleton_attributes)s
     joints_ : ndarray of int
         Indices of the kept joints in the input layout.
     layout_ : SkeletonLayout
@@ -68,13 +66,6 @@ class JointSelector(SkeletonMixin, PerFrameMixin, BaseSequenceTransformer):
     motion_energy_ : ndarray of shape (n_joints_in,)
         Motion energy of every input joint on the training data; only when
         ``n_joints`` is given.
-    n_features_in_ : int
-        Number of values of an input frame.
-    frame_shape_in_ : tuple of int
-        ``(n_joints, n_coords)``.
-    layout_in_ : SkeletonLayout
-        Layout of the frames seen in ``fit``: the one they carried, else
-        ``layout``.
 
     Examples
     --------

@@ -4,6 +4,7 @@ import numpy as np
 from sklearn.utils import gen_batches
 
 from ..base import BaseSequenceTransformer, PerFrameMixin, SkeletonMixin
+from ..utils._docstrings import fill_doc
 from ._common import LAYOUT_CONSTRAINT, SameFeatureNamesMixin, row_norms
 from ._kernels import scale_links
 
@@ -14,6 +15,7 @@ _FIT_BLOCK = 65536
 __all__ = ["LinkScaler"]
 
 
+@fill_doc
 class LinkScaler(SameFeatureNamesMixin, SkeletonMixin, PerFrameMixin, BaseSequenceTransformer):
     """Give every bone a standard length while keeping its direction.
 
@@ -30,30 +32,18 @@ class LinkScaler(SameFeatureNamesMixin, SkeletonMixin, PerFrameMixin, BaseSequen
 
     Parameters
     ----------
-    layout : str, SkeletonLayout or None, default="msr_action3d"
-        Skeleton layout of frames that carry none (the user's own arrays);
-        frames from another skeleton step carry theirs
-        (:class:`~sksom.utils.SkeletonSequences`), which comes first.
-        ``None``: only such frames. The
-        layout's ``bones`` are walked root to leaves.
+    %(skeleton_layout)s
+        The layout's ``bones`` are walked root to leaves.
     lengths : array-like of shape (n_bones,), default=None
         Standard bone lengths in the order of ``layout.bones``. By default
         they are learned in ``fit``: the mean length of every bone over the
         training frames (frames where the bone has length zero do not count).
 
-    Attributes
-    ----------
+    %(skeleton_attributes)s
     lengths_ : ndarray of shape (n_bones,)
         Standard length of each bone of ``layout.bones``.
     bone_names_ : list of str
         ``"parent-child"`` name of each bone.
-    n_features_in_ : int
-        Number of values of a frame.
-    frame_shape_in_ : tuple of int
-        ``(n_joints, n_coords)``.
-    layout_in_ : SkeletonLayout
-        Layout of the frames seen in ``fit``: the one they carried, else
-        ``layout``.
 
     Examples
     --------

@@ -8,6 +8,7 @@ from sklearn.utils.validation import check_is_fitted
 
 from ..base import BaseSequenceTransformer, SkeletonMixin
 from ..utils import offsets_from_lengths
+from ..utils._docstrings import fill_doc
 from ..utils._sequences import last_frames, window_rows
 from ..utils._sklearn_compat import Interval
 from ._common import LAYOUT_CONSTRAINT, joint_or_midpoint
@@ -26,6 +27,7 @@ __all__ = ["MovingPoseDescriptor", "gaussian_smooth_sequences"]
 _DIFFERENCE_FRAMES = 3
 
 
+@fill_doc
 def gaussian_smooth_sequences(frames, offsets, sigma, radius):
     """Gaussian smoothing along time, within each sequence.
 
@@ -36,10 +38,7 @@ def gaussian_smooth_sequences(frames, offsets, sigma, radius):
 
     Parameters
     ----------
-    frames : ndarray of shape (n_frames, ...)
-        Packed frames.
-    offsets : ndarray of shape (n_sequences + 1,)
-        Sequence boundaries.
+    %(packed_frames)s
     sigma : float
         Standard deviation of the kernel, in frames.
     radius : int
@@ -86,6 +85,7 @@ def _side_by_side(flat_out, frames):
     return flat_out.reshape(*frames.shape[:-1], 3 * frames.shape[-1])
 
 
+@fill_doc
 class MovingPoseDescriptor(DynamicsFeatureNamesMixin, SkeletonMixin, BaseSequenceTransformer):
     """The moving pose of Zanfir, Leordeanu and Sminchisescu (ICCV 2013).
 
@@ -133,19 +133,11 @@ class MovingPoseDescriptor(DynamicsFeatureNamesMixin, SkeletonMixin, BaseSequenc
         features. Without any: joints by index (``origin`` a joint index,
         ``"centroid"`` or ``None``; ``"auto"`` is the centroid).
 
-    Attributes
-    ----------
+    %(frame_layout_attributes)s
     origin_ : int, tuple of int, "centroid" or None
         The resolved origin of skeleton frames: a joint, the joints whose
         midpoint it is (a role such as COCO's hip centre), the centroid, or
         none.
-    n_features_in_ : int
-        Number of values of an input frame.
-    frame_shape_in_ : tuple of int
-        Shape of an input frame.
-    layout_in_ : SkeletonLayout or None
-        Layout of the frames seen in ``fit``: the one they carried, else
-        ``layout``; the output frames carry it on.
 
     Examples
     --------

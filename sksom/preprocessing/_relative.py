@@ -4,6 +4,7 @@ import numpy as np
 from sklearn.utils.validation import check_is_fitted
 
 from ..base import BaseSequenceTransformer, PerFrameMixin, SkeletonMixin
+from ..utils._docstrings import fill_doc
 from ..utils._sklearn_compat import StrOptions
 from ._common import LAYOUT_CONSTRAINT, frame_feature_names, row_norms
 
@@ -23,6 +24,7 @@ def joint_pairs(n_joints):
     return np.stack([first, second], axis=1).astype(np.intp)
 
 
+@fill_doc
 class RelativeJointPositions(SkeletonMixin, PerFrameMixin, BaseSequenceTransformer):
     """Posture as the positions of all joints relative to each other.
 
@@ -44,17 +46,9 @@ class RelativeJointPositions(SkeletonMixin, PerFrameMixin, BaseSequenceTransform
         they carry the previous step's); joints are ``j0, j1, ...`` without
         any.
 
-    Attributes
-    ----------
+    %(frame_layout_attributes)s
     pairs_ : ndarray of shape (n_pairs, 2)
         Joint index pairs of the output, ``n_pairs = J (J - 1) / 2``.
-    n_features_in_ : int
-        Number of values of an input frame.
-    frame_shape_in_ : tuple of int
-        ``(n_joints, n_coords)``.
-    layout_in_ : SkeletonLayout or None
-        Layout of the frames seen in ``fit``: the one they carried, else
-        ``layout``.
 
     Examples
     --------

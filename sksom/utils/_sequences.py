@@ -189,6 +189,11 @@ class SkeletonSequences(list):
     layout : SkeletonLayout
         Layout of their frames (``J`` joints).
 
+    See Also
+    --------
+    SkeletonArray : The padded counterpart.
+    carried_layout : The layout a collection carries, if any.
+
     Examples
     --------
     >>> import numpy as np
@@ -219,6 +224,10 @@ class SkeletonArray(np.ndarray):
     layout : SkeletonLayout
         Layout of their frames (``J`` joints).
 
+    See Also
+    --------
+    SkeletonSequences : The list counterpart.
+
     Examples
     --------
     >>> import numpy as np
@@ -244,11 +253,21 @@ def carried_layout(X):
     Parameters
     ----------
     X : object
-        A collection of sequences.
+        Anything; only :class:`SkeletonSequences`, :class:`SkeletonArray` and
+        :class:`SequenceBatch` carry a layout.
 
     Returns
     -------
     layout : SkeletonLayout or None
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from sksom.preprocessing import LinkScaler
+    >>> from sksom.utils import carried_layout
+    >>> X = [np.random.default_rng(0).normal(size=(3, 20, 3))]
+    >>> carried_layout(LinkScaler().fit_transform(X)).name, carried_layout(X)
+    ('msr_action3d', None)
     """
     if isinstance(X, (SkeletonSequences, SkeletonArray, SequenceBatch)):
         return X.layout

@@ -1,15 +1,7 @@
 import numpy as np
 import pytest
 
-from sksom.datasets import (
-    NTU_BENCHMARKS,
-    NTUSkeletons,
-    iter_ntu_rgbd,
-    load_ntu_rgbd,
-    parse_ntu_name,
-    read_ntu_skeleton,
-    write_ntu_skeleton,
-)
+from sksom import datasets
 
 # Two frames of one body, written out by hand in the published format: frame count, per
 # frame the body count, ten body values, the joint count and 25 lines of 12 joint values.
@@ -32,12 +24,12 @@ def _moving(n_frames, seed):
 
 def _write_sample(folder, name, n_frames=6, seed=0):
     bodies = _moving(n_frames, seed)[:, None]
-    write_ntu_skeleton(folder / f"{name}.skeleton", bodies)
+    datasets.write_ntu_skeleton(folder / f"{name}.skeleton", bodies)
     return bodies[:, 0]
 
 
 def test_reads_the_coordinates_of_a_hand_written_file(tmp_path):
-    skeletons, info = read_ntu_skeleton(_hand_written_file(tmp_path / "a.skeleton"),
+    skeletons, info = datasets.read_ntu_skeleton(_hand_written_file(tmp_path / "a.skeleton"),
                                         return_info=True)  # fmt: skip
 
     assert skeletons.shape == (2, 25, 3) and skeletons.dtype == np.float64
@@ -49,9 +41,9 @@ def test_write_then_read_round_trips_and_untracked_frames_are_zero(tmp_path):
     bodies = np.stack([_moving(7, 0), _moving(7, 1)], axis=1)
     bodies[2:4, 1] = 0.0  # the second body is not tracked in frames 2 and 3
     path = tmp_path / "S001C001P001R001A050.skeleton"
-    write_ntu_skeleton(path, bodies)
+    datasets.write_ntu_skeleton(path, bodies)
 
-    both = read_ntu_skeleton(path, n_bodies=2)
+    both = datasets.read_ntu_skeleton(path, n_bodies=2)
 
     assert both.shape == (7, 50, 3)
     by_slot = both.reshape(7, 2, 25, 3)
@@ -65,10 +57,10 @@ def test_the_main_actor_is_the_body_that_moves_most(tmp_path):
     actor = _moving(8, 3)
     path = tmp_path / "x.skeleton"
     # The still body is listed first in every frame and tracked as long as the actor.
-    write_ntu_skeleton(path, np.stack([still, actor], axis=1), body_ids=["still", "actor"])
+    datasets.write_ntu_skeleton(path, np.stack([still, actor], axis=1), body_ids=["still", "actor"])
 
-    main, info = read_ntu_skeleton(path, return_info=True)
-    pair = read_ntu_skeleton(path, n_bodies=2, return_info=True)[1]
+    main, info = datasets.read_ntu_skeleton(path, return_info=True)
+    pair = datasets.read_ntu_skeleton(path, n_bodies=2, return_info=True)[1]
 
     np.testing.assert_allclose(main, actor, atol=1e-6)
     assert info["body_ids"] == ["actor"]
@@ -77,9 +69,9 @@ def test_the_main_actor_is_the_body_that_moves_most(tmp_path):
 
 def test_more_bodies_asked_than_tracked_leaves_the_extra_slots_empty(tmp_path):
     path = tmp_path / "x.skeleton"
-    write_ntu_skeleton(path, _moving(4, 0)[:, None])
+    datasets.write_ntu_skeleton(path, _moving(4, 0)[:, None])
 
-    skeletons = read_ntu_skeleton(path, n_bodies=2)
+    skeletons = datasets.read_ntu_skeleton(path, n_bodies=2)
 
     assert skeletons.shape == (4, 50, 3)
     assert not skeletons[:, 25:].any()
@@ -102,7 +94,7 @@ def test_malformed_files_name_the_file_and_line(tmp_path, edit, message):
     path.write_text("\n".join(edit(path.read_text().splitlines())) + "\n")
 
     with pytest.raises(ValueError, match=message) as error:
-        read_ntu_skeleton(path)
+        datasets.read_ntu_skeleton(path)
     assert "bad.skeleton" in str(error.value)
 
 
@@ -113,17 +105,17 @@ def test_a_file_without_bodies_or_text_is_rejected_clearly(tmp_path):
     binary.write_bytes(b"\xff\xfe\x00\x81")
 
     with pytest.raises(ValueError, match="empty.skeleton: no body is tracked in any of its 3"):
-        read_ntu_skeleton(empty)
+        datasets.read_ntu_skeleton(empty)
     with pytest.raises(ValueError, match="binary.skeleton is not a text file"):
-        read_ntu_skeleton(binary)
+        datasets.read_ntu_skeleton(binary)
 
 
 def test_parse_ntu_name_reads_every_field_and_rejects_other_names():
-    assert parse_ntu_name("/data/S017C003P020R002A120.skeleton") == {
+    assert datasets.parse_ntu_name("/data/S017C003P020R002A120.skeleton") == {
         "setup": 17, "camera": 3, "subject": 20, "replication": 2, "action": 120,
     }  # fmt: skip
     with pytest.raises(ValueError, match="not an NTU RGB"):
-        parse_ntu_name("a01_s01_e01_skeleton3D.txt")
+        datasets.parse_ntu_name("a01_s01_e01_skeleton3D.txt")
 
 
 @pytest.fixture
@@ -140,30 +132,33 @@ def ntu_folder(tmp_path):
     return tmp_path, truth
 
 
-@pytest.mark.parametrize("benchmark", sorted(NTU_BENCHMARKS))
+@pytest.mark.parametrize("benchmark", sorted(datasets.NTU_BENCHMARKS))
 def test_benchmark_splits_follow_the_file_names(ntu_folder, benchmark):
     folder, _ = ntu_folder
-    data = load_ntu_rgbd(folder, benchmark=benchmark)
+    data = datasets.load_ntu_rgbd(folder, benchmark=benchmark)
 
-    field, training = NTU_BENCHMARKS[benchmark]
-    expected = [parse_ntu_name(i)[field] in training for i in data.ids]
+    field, training = datasets.NTU_BENCHMARKS[benchmark]
+    expected = [datasets.parse_ntu_name(i)[field] in training for i in data.ids]
     assert data.train.tolist() == expected
     assert data.train.any() and not data.train.all()
 
 
 def test_published_training_sets():
-    assert len(NTU_BENCHMARKS["cross-subject"][1]) == 20
-    assert len(NTU_BENCHMARKS["cross-subject-120"][1]) == 53
-    assert NTU_BENCHMARKS["cross-subject"][1] < NTU_BENCHMARKS["cross-subject-120"][1]
-    assert NTU_BENCHMARKS["cross-view"][1] == {2, 3}
+    assert len(datasets.NTU_BENCHMARKS["cross-subject"][1]) == 20
+    assert len(datasets.NTU_BENCHMARKS["cross-subject-120"][1]) == 53
+    assert (
+        datasets.NTU_BENCHMARKS["cross-subject"][1]
+        < datasets.NTU_BENCHMARKS["cross-subject-120"][1]
+    )
+    assert datasets.NTU_BENCHMARKS["cross-view"][1] == {2, 3}
 
 
 def test_lazy_and_eager_loads_agree_and_read_the_right_files(ntu_folder):
     folder, truth = ntu_folder
-    lazy = load_ntu_rgbd(folder)
-    eager = load_ntu_rgbd(folder, lazy=False)
+    lazy = datasets.load_ntu_rgbd(folder)
+    eager = datasets.load_ntu_rgbd(folder, lazy=False)
 
-    assert isinstance(lazy.sequences, NTUSkeletons) and isinstance(eager.sequences, list)
+    assert isinstance(lazy.sequences, datasets.NTUSkeletons) and isinstance(eager.sequences, list)
     assert lazy.ids.tolist() == sorted(truth) == eager.ids.tolist()
     for name, seq, read in zip(lazy.ids, lazy.sequences, eager.sequences):
         np.testing.assert_allclose(seq, truth[name], atol=1e-6)
@@ -174,32 +169,32 @@ def test_lazy_and_eager_loads_agree_and_read_the_right_files(ntu_folder):
 
 def test_lazy_sequences_select_by_mask_slice_and_index(ntu_folder):
     folder, _ = ntu_folder
-    data = load_ntu_rgbd(folder)
+    data = datasets.load_ntu_rgbd(folder)
 
     train = data.sequences[data.train]
-    assert isinstance(train, NTUSkeletons) and len(train) == int(data.train.sum())
+    assert isinstance(train, datasets.NTUSkeletons) and len(train) == int(data.train.sum())
     assert [len(s) for s in data.sequences[1:3]] == [len(data.sequences[1]), len(data.sequences[2])]
     assert [len(s) for s in data.sequences[[4, 0]]] == [9, 5]
 
 
 def test_actions_and_exclude_filter_the_samples(ntu_folder):
     folder, _ = ntu_folder
-    data = load_ntu_rgbd(folder, actions=[2, 3], exclude=["S002C003P002R001A002.skeleton"])
+    data = datasets.load_ntu_rgbd(folder, actions=[2, 3], exclude=["S002C003P002R001A002.skeleton"])
 
     assert data.ids.tolist() == ["S002C001P045R001A002", "S003C002P008R002A003"]
     with pytest.raises(ValueError, match="matches actions"):
-        load_ntu_rgbd(folder, actions=[99])
+        datasets.load_ntu_rgbd(folder, actions=[99])
 
 
 def test_eager_load_skips_files_without_bodies_and_says_so(ntu_folder):
     folder, _ = ntu_folder
     (folder / "S001C001P002R001A001.skeleton").write_text("2\n0\n0\n")
 
-    data = load_ntu_rgbd(folder, lazy=False)
+    data = datasets.load_ntu_rgbd(folder, lazy=False)
 
     assert data.skipped == [("S001C001P002R001A001", "no body is tracked")]
     assert len(data.sequences) == len(data.ids) == 5
-    names = [name for name, _, _ in iter_ntu_rgbd(folder)]
+    names = [name for name, _, _ in datasets.iter_ntu_rgbd(folder)]
     assert "S001C001P002R001A001" not in names and len(names) == 5
 
 
@@ -207,7 +202,7 @@ def test_loaded_sequences_feed_a_pipeline_under_the_kinect_v2_layout(ntu_folder)
     from sksom.pipelines import make_svm_baseline
 
     folder, _ = ntu_folder
-    data = load_ntu_rgbd(folder, lazy=False)
+    data = datasets.load_ntu_rgbd(folder, lazy=False)
     model = make_svm_baseline(layout=data.layout, kernel="linear", C=1.0)
 
     assert model.fit(data.sequences, data.target).predict(data.sequences).shape == (5,)
@@ -215,4 +210,4 @@ def test_loaded_sequences_feed_a_pipeline_under_the_kinect_v2_layout(ntu_folder)
 
 def test_write_rejects_arrays_of_the_wrong_shape(tmp_path):
     with pytest.raises(ValueError, match=r"shape \(n_frames, n_bodies, 25, 3\)"):
-        write_ntu_skeleton(tmp_path / "x.skeleton", np.zeros((4, 25, 3)))
+        datasets.write_ntu_skeleton(tmp_path / "x.skeleton", np.zeros((4, 25, 3)))

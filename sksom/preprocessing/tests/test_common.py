@@ -8,37 +8,27 @@ from sklearn.base import clone
 from sklearn.pipeline import make_pipeline
 from sklearn.preprocessing import StandardScaler
 
-from sksom.preprocessing import (
-    DynamicsAugmenter,
-    EgoCentricTransformer,
-    FrameFlattener,
-    FrameWise,
-    JointSelector,
-    LinkScaler,
-    LostTrackingInterpolator,
-    MovingPoseDescriptor,
-    RelativeJointPositions,
-)
+from sksom import preprocessing as pre
 from sksom.utils import pad_sequences
 
 from ._bodies import waving_sequences
 
 TRANSFORMERS = [
-    LostTrackingInterpolator(),
-    LostTrackingInterpolator(pose_model="blend"),
-    EgoCentricTransformer(),
-    EgoCentricTransformer(method="thesis", per_sequence=True),
-    LinkScaler(),
-    JointSelector(n_joints=5),
-    JointSelector(joints="arms"),
-    DynamicsAugmenter(),
-    DynamicsAugmenter(window_length=5, scheme="backward", frame_rate=15.0),
-    FrameFlattener(),
-    FrameWise(StandardScaler()),
-    RelativeJointPositions(),
-    RelativeJointPositions(kind="distance", layout="msr_action3d"),
-    MovingPoseDescriptor(layout="msr_action3d"),
-    MovingPoseDescriptor(sigma=None, origin="centroid"),
+    pre.LostTrackingInterpolator(),
+    pre.LostTrackingInterpolator(pose_model="blend"),
+    pre.EgoCentricTransformer(),
+    pre.EgoCentricTransformer(method="thesis", per_sequence=True),
+    pre.LinkScaler(),
+    pre.JointSelector(n_joints=5),
+    pre.JointSelector(joints="arms"),
+    pre.DynamicsAugmenter(),
+    pre.DynamicsAugmenter(window_length=5, scheme="backward", frame_rate=15.0),
+    pre.FrameFlattener(),
+    pre.FrameWise(StandardScaler()),
+    pre.RelativeJointPositions(),
+    pre.RelativeJointPositions(kind="distance", layout="msr_action3d"),
+    pre.MovingPoseDescriptor(layout="msr_action3d"),
+    pre.MovingPoseDescriptor(sigma=None, origin="centroid"),
 ]
 
 
@@ -97,13 +87,13 @@ def test_float32_stays_float32(transformer, sequences):
 
 def full_chain():
     return make_pipeline(
-        LostTrackingInterpolator(),
-        EgoCentricTransformer(),
-        LinkScaler(),
-        JointSelector(joints="left_arm"),
-        DynamicsAugmenter(orders=(0, 1)),
-        FrameFlattener(),
-        FrameWise(StandardScaler()),
+        pre.LostTrackingInterpolator(),
+        pre.EgoCentricTransformer(),
+        pre.LinkScaler(),
+        pre.JointSelector(joints="left_arm"),
+        pre.DynamicsAugmenter(orders=(0, 1)),
+        pre.FrameFlattener(),
+        pre.FrameWise(StandardScaler()),
     )
 
 
@@ -141,7 +131,7 @@ def test_fit_returns_self_records_the_frame_shape_and_refits_the_same(transforme
 
 
 @pytest.mark.parametrize(
-    "transformer", [EgoCentricTransformer(), LinkScaler(), JointSelector()], ids=_id
+    "transformer", [pre.EgoCentricTransformer(), pre.LinkScaler(), pre.JointSelector()], ids=_id
 )
 def test_skeleton_steps_name_a_layout_that_does_not_fit(transformer, sequences):
     with pytest.raises(ValueError, match="frames have 15 joints but layout 'msr_action3d'"):
@@ -155,6 +145,6 @@ def test_flattened_output_is_never_a_view_of_the_input(sequences):
     n = min(len(s) for s in sequences)
     padded = np.stack([s[:n] for s in sequences])
     for X in (padded, [s[:n] for s in sequences]):
-        out = FrameFlattener().fit(X).transform(X)
+        out = pre.FrameFlattener().fit(X).transform(X)
         assert not any(np.shares_memory(o, x) for o in out for x in X)
         np.testing.assert_array_equal(np.asarray(out), np.asarray(X).reshape(len(X), n, -1))
