@@ -21,7 +21,8 @@ _TYPE_MIXINS = {
 }
 
 
-def _public_classes():
+def _public_names():
+    """Every public name of sksom's sub-packages, as ``(qualified name, value)`` pairs."""
     import sksom
 
     for subpackage in sksom._SUBPACKAGES:
@@ -31,8 +32,13 @@ def _public_classes():
                 value = getattr(module, name)
             except ImportError:  # an optional dependency (e.g. optuna for OptunaSearchCV)
                 continue
-            if inspect.isclass(value):
-                yield name, value
+            yield f"sksom.{subpackage}.{name}", value
+
+
+def _public_classes():
+    for qualified, value in _public_names():
+        if inspect.isclass(value):
+            yield qualified.rsplit(".", 1)[1], value
 
 
 def all_estimators(type_filter=None):

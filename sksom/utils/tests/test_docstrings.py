@@ -1,32 +1,25 @@
 """Shared docstring entries: filled everywhere, at the marker's indent, typos caught."""
 
-import importlib
 import inspect
 import re
 
 import pytest
 
-import sksom
 from sksom.utils._docstrings import SHARED_DOCS, fill_doc
+from sksom.utils.discovery import _public_names
 
 MARKER = re.compile(r"^\s*%\(\w+\)s\s*$", re.MULTILINE)
 
 
 def _public_objects():
-    for subpackage in sksom._SUBPACKAGES:
-        module = importlib.import_module(f"sksom.{subpackage}")
-        for name in module.__all__:
-            try:
-                value = getattr(module, name)
-            except ImportError:  # an optional dependency
-                continue
-            if inspect.isclass(value):
-                yield f"sksom.{subpackage}.{name}", value
-                for method_name, method in inspect.getmembers(value, callable):
-                    if not method_name.startswith("_") or method_name == "__init__":
-                        yield f"sksom.{subpackage}.{name}.{method_name}", method
-            elif callable(value):
-                yield f"sksom.{subpackage}.{name}", value
+    for qualified, value in _public_names():
+        if inspect.isclass(value):
+            yield qualified, value
+            for method_name, method in inspect.getmembers(value, callable):
+                if not method_name.startswith("_") or method_name == "__init__":
+                    yield f"{qualified}.{method_name}", method
+        elif callable(value):
+            yield qualified, value
 
 
 def test_no_public_docstring_keeps_a_marker():
