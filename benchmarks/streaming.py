@@ -503,10 +503,12 @@ BOUNDARY_FRAMES = 8
 # The halves of the training persons: one trains, the other's recordings are run.
 DIAGNOSIS_HALVES = (((1, 2, 3), (4, 5, 6)), ((4, 5, 6), (1, 2, 3)))
 # Changes of the default scored by leave-one-person-out inside persons 1-6 (--diagnose):
-# the map-votes head on short trajectories instead of one frame's features (refitted), and a
-# longer lag of the final labels (the same fits).
+# the map-votes head on short trajectories instead of one frame's features, every action as
+# a left-to-right chain of phases (both refitted), and a longer lag of the final labels (the
+# same fits).
 DIAGNOSIS_HEADS = {"default": {}, "scales=(5,) points=2": {"scales": (5,), "points": 2},
-                   "scales=(3, 9) points=2": {"scales": (3, 9), "points": 2}}  # fmt: skip
+                   "scales=(3, 9) points=2": {"scales": (3, 9), "points": 2},
+                   "n_phases=2": {"n_phases": 2}, "n_phases=3": {"n_phases": 3}}  # fmt: skip
 DIAGNOSIS_LAGS = (15, 25, 40)
 
 

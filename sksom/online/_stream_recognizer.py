@@ -172,7 +172,10 @@ class StreamRecognizer(BaseEstimator):
        training durations; ``"hmm"``: the same with no minimum duration;
        ``"change"``: a change rule on the frame-wise most likely class (a
        label opens a segment once it has lasted ``min_segment_length``
-       frames, dated back to its first frame).
+       frames, dated back to its first frame). With ``n_phases > 1`` every
+       action is a left-to-right chain of phases (its first, middle and last
+       third for 3), each with its own evidence and durations, so that the
+       order of the postures within an action counts, not only which they are.
 
     :meth:`fit` learns everything from annotated recordings (their real
     gaps are the background) and/or cut-out actions, which it joins into
@@ -229,6 +232,11 @@ class StreamRecognizer(BaseEstimator):
         that the ``"hsmm"`` decoder makes its minimum duration.
     min_segment_length : int, default=5
         Frames a new label must persist, ``"change"`` only.
+    n_phases : int, default=1
+        Phases of every action, in time order: the head learns a class for
+        each phase of each action (a training frame's phase its share of
+        its action's frames), and the decoder passes through an action's
+        phases in order. 1: an action is one class.
     head : {"map_votes", "neighbours", "map", "window"}, default="map_votes"
         The evidence, see above: the class counts of the best-matching units
         of a map of the training-stream frames, the votes of the nearest
@@ -278,6 +286,10 @@ class StreamRecognizer(BaseEstimator):
     ----------
     classes_ : ndarray
         The actions' labels.
+    action_of_code_ : ndarray of shape (n_classes * n_phases + 1,)
+        The action code (index into ``classes_``; ``n_classes`` for the
+        background) of every class of the head and the decoder, phase by
+        phase of each action, the background last.
     head_ : FrameNeighbours, MapVotes, MapEvidence or WindowEvidence
     pipeline_ : sklearn.pipeline.Pipeline
         The fitted pipeline of the front end.
@@ -316,6 +328,7 @@ class StreamRecognizer(BaseEstimator):
         shown_evidence_weight=1.5,
         duration_fraction=1.0,
         min_segment_length=5,
+        n_phases=1,
         head="map_votes",
         n_neighbors=10,
         first="som",
@@ -338,6 +351,7 @@ class StreamRecognizer(BaseEstimator):
         self.shown_evidence_weight = shown_evidence_weight
         self.duration_fraction = duration_fraction
         self.min_segment_length = min_segment_length
+        self.n_phases = n_phases
         self.head = head
         self.n_neighbors = n_neighbors
         self.first = first
@@ -361,6 +375,7 @@ class StreamRecognizer(BaseEstimator):
         "shown_evidence_weight": [Interval(Real, 0, None, closed="neither")],
         "duration_fraction": [Interval(Real, 0, None, closed="left")],
         "min_segment_length": [Interval(Integral, 1, None, closed="left")],
+        "n_phases": [Interval(Integral, 1, None, closed="left")],
         "head": [StrOptions(set(HEADS))],
         "n_neighbors": [Interval(Integral, 1, None, closed="left")],
         "first": [StrOptions(set(FIRST_MAPS))],
@@ -433,12 +448,16 @@ class StreamRecognizer(BaseEstimator):
             *self._training_streams(X, actions, action_labels, groups, rng),
         ]
         codes = [self._codes(stream.labels) for stream in streams]
+        self.action_of_code_ = np.append(
+            np.repeat(np.arange(len(self.classes_)), self.n_phases), len(self.classes_)
+        )
+        phase_codes = [self._phase_codes(stream_codes) for stream_codes in codes]
         self._front = CausalFrontEnd(self.front_end_, self.context)
         if self.head == "map":
-            self.head_ = self._fitted_map_head(streams, codes)
+            self.head_ = self._fitted_map_head(streams, phase_codes)
         else:
-            self.head_ = self._fitted_head(streams, codes, rng)
-        self._fit_decoder(codes)
+            self.head_ = self._fitted_head(streams, phase_codes, rng)
+        self._fit_decoder(codes, phase_codes)
         return self.reset()
 
     def _scales(self):
@@ -549,7 +568,7 @@ class StreamRecognizer(BaseEstimator):
         distributions, then for the window features they give.
         """
         head = MapEvidence(self._scales(), _UNIT_PSEUDO_FRAMES, self.C)
-        n_codes = len(self.classes_) + 1
+        n_codes = len(self.action_of_code_)
 
         def activity(stream, stream_codes):
             outputs, _, observed = self._front.frame_outputs([stream.frames])
@@ -637,25 +656,43 @@ class StreamRecognizer(BaseEstimator):
         codes[background] = len(self.classes_)
         return codes
 
-    def _fit_decoder(self, codes):
+    def _phase_codes(self, codes):
+        """Every frame's class of the head and decoder: its action's phase, or the background.
+
+        A frame ``i`` of an action run of ``n`` frames is in phase
+        ``floor(n_phases * i / n)``, so the phases split the run into equal
+        shares of its frames.
+        """
+        if self.n_phases == 1:
+            return codes
+        starts, lengths, run_codes = runs(codes)
+        within = np.arange(len(codes)) - np.repeat(starts, lengths)
+        phase = (self.n_phases * within) // np.repeat(lengths, lengths)
+        background = codes == len(self.classes_)
+        return np.where(background, len(self.action_of_code_) - 1, codes * self.n_phases + phase)
+
+    def _fit_decoder(self, codes, phase_codes):
         """Durations of every class, and transitions that do not learn any order of actions.
 
-        Durations are those of the training streams' runs. Of the transitions
-        only what holds for any order is learnt: how often an action is
-        followed by "no action" rather than straight by another action, and
-        how often each class starts a stream or follows a gap (its share of
-        the actions). The next action after an action is any other, equally
-        likely, so a scripted order of the training recordings is not learnt.
+        Durations are those of the training streams' runs (of every phase's
+        run, with phases). Of the transitions only what holds for any order
+        is learnt: how often an action is followed by "no action" rather than
+        straight by another action, and how often each class starts a stream
+        or follows a gap (its share of the actions). The next action after an
+        action is any other, equally likely, so a scripted order of the
+        training recordings is not learnt. An action's phases follow each
+        other in order; only its last leaves it.
         """
         n_actions = len(self.classes_)
         background = n_actions
-        durations = [[] for _ in range(n_actions + 1)]
+        durations = [[] for _ in self.action_of_code_]
         to_gap, to_action = 1.0, 1.0  # add-one: both stay possible
         frequency, first_gap = np.ones(n_actions), np.ones(2)
-        for stream in codes:
-            _, lengths, classes = runs(stream)
+        for stream, stream_phases in zip(codes, phase_codes):
+            _, lengths, classes = runs(stream_phases)
             for code, length in zip(classes, lengths):
                 durations[code].append(length)
+            _, lengths, classes = runs(stream)
             ends = classes[:-1] != background
             to_gap += np.count_nonzero(classes[1:][ends] == background)
             to_action += np.count_nonzero(classes[1:][ends] != background)
@@ -672,9 +709,10 @@ class StreamRecognizer(BaseEstimator):
             switch[0, background] = 1.0
         self.shortest_duration_ = np.array([np.percentile(d, 10) if d else 1 for d in durations])
         self.mean_duration_ = np.array([np.mean(d) if d else 1 for d in durations])
-        self.switch_ = switch
         start_gap = first_gap[1] / first_gap.sum()
-        self.start_ = np.append((1 - start_gap) * share, start_gap)
+        self.switch_, self.start_ = _with_phases(
+            switch, np.append((1 - start_gap) * share, start_gap), self.n_phases
+        )
 
     def _durations(self):
         """Minimum durations and stay probabilities of the decoder's classes."""
@@ -701,10 +739,15 @@ class StreamRecognizer(BaseEstimator):
         check_is_fitted(self, "head_")
         self._check_params()
         self._labels = np.array([*self.classes_.tolist(), self.unknown_label], dtype=object)
-        self._background = len(self.classes_)
+        self._background = len(self.action_of_code_) - 1  # the head's and decoder's code
+        # A phase's evidence is its posterior over the action's share of it, 1 / n_phases: a
+        # phase posterior that says nothing of the order then weighs an action as one class.
+        self._phase_gain = np.log(self.n_phases) * (
+            np.arange(self._background + 1) < self._background
+        )
         self._stream = self._front.stream()
         self._outputs = None  # the head's frame values of the last lookback - 1 observed frames
-        self._pending = np.empty((0, len(self._labels)))  # posteriors of undecided frames
+        self._pending = np.empty((0, len(self._labels)))  # action posteriors, undecided frames
         self._viterbi = self._shown_viterbi = None
         if self.decoder == "change":
             self._segmenter = LabelSegmenter(self._labels, self.min_segment_length)
@@ -737,7 +780,7 @@ class StreamRecognizer(BaseEstimator):
         """
         segmenter = copy.deepcopy(self._segmenter)
         if self._viterbi is not None and len(self._pending):
-            pending = self._viterbi.pending()
+            pending = self.action_of_code_[self._viterbi.pending()]
             segmenter.feed(pending, self._confidences(self._pending, pending))
         open_segment = segmenter.open_segment()
         return list(segmenter.closed) + ([open_segment] if open_segment is not None else [])
@@ -811,28 +854,37 @@ class StreamRecognizer(BaseEstimator):
         )
         with single_threaded(len(frames) <= FEW_FRAMES):
             log_posterior = self._log_posterior(frames)
-        evidence = self.evidence_weight * log_posterior
+        posterior = self._action_posterior(np.exp(log_posterior))
+        log_posterior = log_posterior + self._phase_gain
         if self._viterbi is None:
-            codes = np.argmax(evidence, axis=1)
-            shown = self._segmenter.feed(codes, self._confidences(np.exp(log_posterior), codes))
+            codes = np.argmax(posterior, axis=1)
+            shown = self._segmenter.feed(codes, self._confidences(posterior, codes))
         else:
-            _, decided = self._viterbi.feed(evidence)
+            _, decided = self._viterbi.feed(self.evidence_weight * log_posterior)
+            decided = self.action_of_code_[decided]
             # The label of the moment: the newest frame's class on the best path of the same
             # model with less tempered evidence (its own final decisions are not used).
             shown = self._shown_viterbi.feed(self.shown_evidence_weight * log_posterior)[0]
-            pending = np.concatenate([self._pending, np.exp(log_posterior)])
+            shown = self.action_of_code_[shown]
+            pending = np.concatenate([self._pending, posterior])
             self._segmenter.feed(decided, self._confidences(pending[: len(decided)], decided))
             self._pending = pending[len(decided) :]
         self._n_frames += len(frames)
-        self._confidence = float(np.exp(log_posterior[-1, shown[-1]]))
+        self._confidence = float(posterior[-1, shown[-1]])
         return shown
+
+    def _action_posterior(self, posterior):
+        """Posterior of every action (and the background): the sum over its phases."""
+        if self.n_phases == 1:
+            return posterior
+        return np.add.reduceat(posterior, np.arange(0, posterior.shape[1], self.n_phases), axis=1)
 
     def _log_posterior(self, frames):
         """Log posterior of every frame; before the first good frame, surely no action."""
         outputs, observed, state = self._stream.outputs(frames)
         n_observed = 0 if outputs is None else len(outputs)
         if n_observed < len(frames):
-            log_posterior = np.full((len(frames), len(self._labels)), -np.inf)
+            log_posterior = np.full((len(frames), len(self.action_of_code_)), -np.inf)
             log_posterior[:, self._background] = 0.0
             if not n_observed:
                 return log_posterior
@@ -871,3 +923,25 @@ class StreamRecognizer(BaseEstimator):
     def fresh(self):
         """A copy of this fitted recognizer with a new stream's state."""
         return copy.copy(self).reset()
+
+
+def _with_phases(switch, start, n_phases):
+    """Transitions and start probabilities of the classes split into left-to-right phases.
+
+    ``switch`` and ``start`` are the actions' (the background last); every
+    action becomes ``n_phases`` classes, each phase leaving only to the
+    next, the last to what the action left to; the background enters and
+    starts an action at its first phase.
+    """
+    if n_phases == 1:
+        return switch, start
+    n_actions = len(switch) - 1
+    first = np.append(np.arange(n_actions) * n_phases, n_actions * n_phases)
+    last = np.append(first[:-1] + n_phases - 1, first[-1])
+    phased = np.zeros((first[-1] + 1, first[-1] + 1))
+    phased[np.ix_(last, first)] = switch
+    inner = np.setdiff1d(np.arange(first[-1]), last)
+    phased[inner, inner + 1] = 1.0
+    phased_start = np.zeros(first[-1] + 1)
+    phased_start[first] = start
+    return phased, phased_start

@@ -14,7 +14,7 @@ from sksom.online import (
 )
 
 DECODERS = ["hsmm", "hmm", "change"]
-RECOGNIZERS = [*DECODERS, "neighbours", "map_votes", "map_votes_windows"]
+RECOGNIZERS = [*DECODERS, "neighbours", "map_votes", "map_votes_windows", "map_votes_phases"]
 
 
 @pytest.fixture(scope="module")
@@ -55,6 +55,9 @@ def by_decoder(front_end, data):
     fitted["map_votes_windows"] = StreamRecognizer(
         scales=(3, 9), points=2, n_passes=3, random_state=0
     ).fit(X, y, groups)
+    fitted["map_votes_phases"] = StreamRecognizer(n_phases=3, n_passes=3, random_state=0).fit(
+        X, y, groups
+    )
     # The k-NN head with the decoder settings chosen for it.
     earlier = {"evidence_weight": 0.3, "duration_fraction": 0.5, "shown_evidence_weight": 0.7}
     fitted["neighbours"] = StreamRecognizer(
@@ -63,7 +66,7 @@ def by_decoder(front_end, data):
     return fitted
 
 
-@pytest.mark.parametrize("head", ["hsmm", "neighbours", "map_votes"])
+@pytest.mark.parametrize("head", ["hsmm", "neighbours", "map_votes", "map_votes_phases"])
 def test_segments_clearly_separated_actions_with_background(by_decoder, stream, head):
     labels, segments = segment(by_decoder[head], stream.frames)
     assert frame_accuracy(stream.labels, labels) >= 0.7
@@ -144,7 +147,7 @@ def test_the_shown_weight_changes_the_shown_labels_only(by_decoder, stream, deco
         assert segment(same, stream.frames[: t + 1])[0][-1] == same_shown[t]
 
 
-@pytest.mark.parametrize("head", ["hsmm", "neighbours", "map_votes"])
+@pytest.mark.parametrize("head", ["hsmm", "neighbours", "map_votes", "map_votes_phases"])
 def test_idle_frames_open_no_segment(by_decoder, data, head):
     *_, X_test, _ = data
     # A person standing, swaying, walking and turning between spots: background only.
@@ -270,3 +273,57 @@ def test_missing_joints_in_any_chunks_equal_frame_by_frame(by_decoder, stream):
     cuts = np.sort(rng.choice(np.arange(1, len(frames)), 9, replace=False))
     pieces = [recognizer.update_many(part) for part in np.split(frames, cuts)]
     np.testing.assert_array_equal(np.concatenate(pieces), by_frame)
+
+
+def test_phases_split_every_action_run_into_equal_shares(by_decoder):
+    recognizer = by_decoder["map_votes_phases"]
+    n_actions, background = len(recognizer.classes_), len(recognizer.classes_)
+    codes = np.array([background] * 3 + [0] * 7 + [2] * 3 + [background] * 2 + [1] * 9)
+    phases = recognizer._phase_codes(codes)
+    assert phases.tolist() == [3 * n_actions] * 3 + [0, 0, 0, 1, 1, 2, 2] + [6, 7, 8] + [
+        3 * n_actions
+    ] * 2 + [3, 3, 3, 4, 4, 4, 5, 5, 5]
+    np.testing.assert_array_equal(recognizer.action_of_code_[phases], codes)
+
+
+def test_an_actions_phases_follow_each_other_in_order(by_decoder):
+    one, phased = by_decoder["map_votes"], by_decoder["map_votes_phases"]
+    n_actions = len(one.classes_)
+    first = np.append(np.arange(n_actions) * 3, 3 * n_actions)
+    last = np.append(first[:-1] + 2, first[-1])
+    switch = phased.switch_
+    # Only an action's last phase leaves it, to what the action leaves to; the others
+    # pass to the next phase.
+    np.testing.assert_array_equal(switch[np.ix_(last, first)], one.switch_)
+    for phase in np.setdiff1d(np.arange(3 * n_actions), last):
+        assert switch[phase].tolist() == np.eye(len(switch))[phase + 1].tolist()
+    np.testing.assert_array_equal(phased.start_[first], one.start_)
+    assert phased.start_.sum() == pytest.approx(1.0, abs=1e-12)
+    np.testing.assert_allclose(switch.sum(axis=1), 1.0, atol=1e-12)
+
+
+def test_phases_tell_apart_actions_that_differ_only_in_order(three_actions):
+    """Two actions made of the same two movements in opposite orders: their frames and
+    velocities are alike, so one class an action cannot tell them apart; phases can."""
+    d = three_actions
+    first = [s for s, label in zip(d.X, d.y) if label == 1]
+    second = [s for s, label in zip(d.X, d.y) if label == 13]
+    X = [np.concatenate(pair) for pair in zip(first, second)]
+    X += [np.concatenate(pair) for pair in zip(second, first)]
+    y = np.repeat([0, 1], len(first))
+    groups = np.tile(d.subject[d.y == 1], 2)
+    test_first = [s for s, label in zip(d.X_test, d.y_test) if label == 1]
+    test_second = [s for s, label in zip(d.X_test, d.y_test) if label == 13]
+    X_test = [np.concatenate(p) for p in zip(test_first, test_second)]
+    X_test += [np.concatenate(p) for p in zip(test_second, test_first)]
+    stream = make_action_stream(
+        X_test, np.repeat([0, 1], len(test_first)), idle="realistic", random_state=0
+    )
+    accuracy = {}
+    for n_phases in (1, 2):
+        recognizer = StreamRecognizer(n_phases=n_phases, n_passes=3, random_state=0)
+        labels = segment(recognizer.fit(X, y, groups), stream.frames)[0]
+        action = stream.labels != -1
+        accuracy[n_phases] = np.mean(labels[action] == stream.labels[action])
+    assert accuracy[2] >= 0.8
+    assert accuracy[2] >= accuracy[1] + 0.15
