@@ -652,7 +652,7 @@ def precog_diagnose(data, args, train):
         error_breakdown(recognizer, items, data.action_names)
     print("\nChanges scored by leave-one-person-out inside persons 1-6 (mean ± sd over the six "
           "left-out persons of their recordings' mean):")  # fmt: skip
-    rows = {}
+    rows, per_person = {}, {}
     for name, settings in DIAGNOSIS_HEADS.items():
         folds = []
         for person in PRECOG_TRAIN_PERSONS:
@@ -667,11 +667,31 @@ def precog_diagnose(data, args, train):
         for lag in lags:
             means = [mean_scores(scored_recordings(with_settings(fitted, lag=lag), items))
                      for fitted, items in folds]  # fmt: skip
+            per_person[f"{name} lag={lag}"] = means
             rows[f"{name} lag={lag}"] = {
                 c: (np.mean([m[c][0] for m in means]), np.std([m[c][0] for m in means]))
                 for c in COLUMNS
             }
     print_table(rows)
+    print_paired_gains(per_person, PAIRED_COLUMNS)
+
+
+# The scores whose person-by-person gains over the default --diagnose prints.
+PAIRED_COLUMNS = ("frame acc", "F1@0.5", "edit")
+
+
+def print_paired_gains(per_person, columns):
+    """Mean ± standard error of every row's paired differences from the first, person by person."""
+    (base_name, base), *others = per_person.items()
+    print(f"\nGains over {base_name!r}, person by person (mean ± standard error of the paired "
+          "differences):")  # fmt: skip
+    for name, means in others:
+        cells = []
+        for c in columns:
+            gains = np.array([m[c][0] - b[c][0] for m, b in zip(means, base, strict=True)])
+            error = gains.std(ddof=1) / np.sqrt(len(gains))
+            cells.append(f"{c} {gains.mean():+.3f} ± {error:.3f}")
+        print(f"  {name:<28}" + "; ".join(cells))
 
 
 def precog_main(args):
