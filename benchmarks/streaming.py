@@ -685,13 +685,14 @@ def print_paired_gains(per_person, columns):
     (base_name, base), *others = per_person.items()
     print(f"\nGains over {base_name!r}, person by person (mean ± standard error of the paired "
           "differences):")  # fmt: skip
+    width = max(len(name) for name, _ in others) + 2
     for name, means in others:
         cells = []
         for c in columns:
             gains = np.array([m[c][0] - b[c][0] for m, b in zip(means, base, strict=True)])
             error = gains.std(ddof=1) / np.sqrt(len(gains))
             cells.append(f"{c} {gains.mean():+.3f} ± {error:.3f}")
-        print(f"  {name:<28}" + "; ".join(cells))
+        print(f"  {name:<{width}}" + "; ".join(cells))
 
 
 def precog_main(args):
