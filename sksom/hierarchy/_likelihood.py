@@ -9,6 +9,7 @@ from sklearn.utils.validation import check_is_fitted, column_or_1d
 
 from ..base import SequenceEstimatorMixin
 from ..utils import check_targets
+from ..utils._dask import add_statistics
 from ..utils._search_space import Categorical, Float, Int
 from ..utils._sklearn_compat import Interval, StrOptions, _fit_context
 from ..utils._threads import blocks_in_threads
@@ -63,6 +64,15 @@ class MapLikelihoodClassifier(
     do. The weight is a function of the frame's own scores: nothing is
     learned for it.
 
+    **Class frequencies.** Classes are equally likely unless
+    ``fit_prior=True``: then every class's score adds the log of its share of
+    the labelled training sequences, relative to the equal share,
+    ``log(n_classes * n_c / n)``. The scores are the log-posterior of one
+    typical frame (see :meth:`proba_from_scores`), so the prior counts once,
+    as for one frame: a class seen in few training actions, whose
+    distribution comes from few frames, is then not chosen on evidence that
+    a frequent class explains nearly as well.
+
     **Scale.** It works on blocks of frames and never makes a frames × units
     temporary: a frame's division by its sum is applied to its class-sized
     results. Float32 activity is multiplied in float32 (scores equal to
@@ -89,6 +99,9 @@ class MapLikelihoodClassifier(
     weighting : {"uniform", "certainty"}, default="uniform"
         Weights of the frames in a sequence's mean: equal, or by how certain
         each frame's class posterior is (see "Certain frames").
+    fit_prior : bool, default=False
+        Weigh the classes by their shares of the labelled training sequences
+        (see "Class frequencies"); False takes them as equally likely.
 
     Attributes
     ----------
@@ -99,6 +112,9 @@ class MapLikelihoodClassifier(
     part_probabilities_ : ndarray of shape (n_parts, n_classes, `n_features_in_`)
         ``p_k(u | c)`` of every temporal part ``k`` (with ``n_parts=1``, the
         whole sequence's ``unit_probabilities_``).
+    class_log_prior_ : ndarray of shape (n_classes,)
+        Log of every class's share of the labelled training sequences, or
+        of the equal share ``1 / n_classes`` without ``fit_prior``.
     n_features_in_ : int
         Number of map units (values of a frame; frames of other shapes are
         flattened).
@@ -125,18 +141,21 @@ class MapLikelihoodClassifier(
         "alpha": [Interval(Real, 0, None, closed="neither")],
         "n_parts": [Interval(Integral, 1, None, closed="left")],
         "weighting": [StrOptions({"uniform", "certainty"})],
+        "fit_prior": ["boolean"],
     }
 
-    def __init__(self, alpha=1e-3, n_parts=1, weighting="uniform"):
+    def __init__(self, alpha=1e-3, n_parts=1, weighting="uniform", fit_prior=False):
         self.alpha = alpha
         self.n_parts = n_parts
         self.weighting = weighting
+        self.fit_prior = fit_prior
 
     def _search_space(self):
         return {
             "alpha": Float(1e-4, 1.0, log=True),
             "n_parts": Int(1, 4),
             "weighting": Categorical(("uniform", "certainty")),
+            "fit_prior": Categorical((False, True)),
         }
 
     @_fit_context(prefer_skip_nested_validation=True)
@@ -175,7 +194,7 @@ class MapLikelihoodClassifier(
         if activity_of is not None:
             self.n_features_in_ = activity_of.n_units_
             self.frame_shape_in_ = (activity_of.n_units_,)
-        counts, start = 0.0, 0
+        statistics, start = None, 0
         for batch in batches:
             stop = start + batch.n_sequences
             if stop > len(y):
@@ -183,10 +202,13 @@ class MapLikelihoodClassifier(
                     f"X has more sequences than y has labels ({len(y)}); every sequence needs "
                     "exactly one label."
                 )
-            counts = counts + self._fit_statistics(batch, y[start:stop], activity_of)[0]
+            batch_statistics = self._fit_statistics(batch, y[start:stop], activity_of)
+            statistics = batch_statistics if statistics is None else add_statistics(
+                statistics, batch_statistics
+            )  # fmt: skip
             start = stop
         check_targets(y, start)
-        self._fit_from_statistics((counts,))
+        self._fit_from_statistics(statistics)
         return self
 
     def _set_classes(self, y):
@@ -197,7 +219,11 @@ class MapLikelihoodClassifier(
         self.classes_ = np.unique(y[labelled])
 
     def _fit_statistics(self, batch, y, activity_of=None):
-        """Every class's summed assignments over ``batch``'s frames, shape (n_classes, n_units).
+        """Every class's summed assignments over ``batch``'s frames, and its sequences.
+
+        ``(counts, sequences)``: the summed assignments, shape (groups,
+        n_units) (:meth:`_n_groups`), and every class's number of labelled
+        sequences, shape (n_classes,).
 
         Counts of disjoint parts of the training sequences add up to those of
         the whole, so a cluster can reduce them part by part
@@ -218,7 +244,8 @@ class MapLikelihoodClassifier(
 
         for _, block_counts in self._block_results(batch.flat_frames, class_sums, activity_of):
             counts += block_counts
-        return (counts,)
+        sequences = np.bincount(sequence_classes[labelled], minlength=len(self.classes_))
+        return counts, sequences.astype(np.float64)
 
     def _n_groups(self):
         """Rows of the statistics: the classes, then with parts every part's classes."""
@@ -246,13 +273,22 @@ class MapLikelihoodClassifier(
         return weights.T @ activity
 
     def _fit_from_statistics(self, statistics):
-        """``unit_probabilities_`` and ``part_probabilities_`` from summed :meth:`_fit_statistics`."""
+        """The fitted distributions and ``class_log_prior_`` from summed :meth:`_fit_statistics`."""
         counts = statistics[0] + self.alpha
         probabilities = counts / counts.sum(axis=1, keepdims=True)
         n_classes = len(self.classes_)
         self.unit_probabilities_ = probabilities[:n_classes]
         parts = probabilities[n_classes:] if self.n_parts > 1 else self.unit_probabilities_
         self.part_probabilities_ = parts.reshape(self.n_parts, n_classes, -1)
+        shares = np.ones(n_classes) / n_classes
+        if self.fit_prior:
+            shares = statistics[1] / statistics[1].sum()
+        # A class without labelled sequences (only in a distributed fit's classes) stays possible.
+        self.class_log_prior_ = np.log(np.maximum(shares, np.finfo(np.float64).tiny))
+
+    def _log_prior_ratio(self):
+        """Every class's log prior relative to equally likely classes: 0 without ``fit_prior``."""
+        return self.class_log_prior_ + np.log(len(self.classes_))
 
     @staticmethod
     def _block_results(frames, function, activity_of=None):
@@ -272,7 +308,8 @@ class MapLikelihoodClassifier(
         return blocks_in_threads(lambda rows: function(rows, activity[rows]), len(activity), _BLOCK)
 
     def _class_scores(self, X):
-        """Mean log-likelihood of every sequence's frames (those with activity) per class."""
+        """Mean log-likelihood of every sequence's frames (those with activity) per class,
+        plus its log prior ratio (:meth:`_log_prior_ratio`)."""
         check_is_fitted(self)
         return self._batch_scores(self._validate_sequences(X, reset=False))
 
@@ -296,12 +333,12 @@ class MapLikelihoodClassifier(
             weights = _certainty(frame_scores, evidence)
             totals = np.add.reduceat(weights, starts)
             scores = np.add.reduceat(frame_scores * weights[:, None], starts, axis=0)
-            return scores / np.where(totals > 0, totals, 1.0)[:, None]
+            return scores / np.where(totals > 0, totals, 1.0)[:, None] + self._log_prior_ratio()
         scores = np.add.reduceat(frame_scores, starts, axis=0)
         # The mean, not the sum: neighbouring frames repeat much of each other's evidence,
         # so that a product over all frames would be far too sure of itself.
         n_evidence = np.add.reduceat(evidence.astype(np.int64), starts)
-        return scores / np.maximum(n_evidence, 1)[:, None]
+        return scores / np.maximum(n_evidence, 1)[:, None] + self._log_prior_ratio()
 
     # -- the online interface: evidence frame by frame, without validation -----
 
@@ -374,7 +411,11 @@ class MapLikelihoodClassifier(
         return np.ascontiguousarray(columns, dtype=dtype)
 
     def proba_from_scores(self, scores):
-        """Class probabilities from class scores, as :meth:`predict_proba` makes them.
+        """Class probabilities from mean frame log-likelihoods, as :meth:`predict_proba`.
+
+        The posterior of one typical frame: the softmax of the scores plus
+        the log prior of every class (``class_log_prior_``; equal without
+        ``fit_prior``).
 
         Parameters
         ----------
@@ -385,7 +426,8 @@ class MapLikelihoodClassifier(
         -------
         proba : ndarray of shape (n_samples, n_classes)
         """
-        return self._probabilities(scores)
+        check_is_fitted(self)
+        return self._probabilities(scores + self._log_prior_ratio())
 
     def _probabilities(self, scores):
         # The posterior of one typical frame (the mean log-likelihood's softmax).

@@ -254,3 +254,52 @@ def test_one_class_weights_every_frame_with_evidence_alike():
     certain = MapLikelihoodClassifier(weighting="certainty").fit(X, ["only"])
     np.testing.assert_allclose(certain.decision_function(X),
                                MapLikelihoodClassifier().fit(X, ["only"]).decision_function(X))  # fmt: skip
+
+
+# -- class frequencies: fit_prior ------------------------------------------------------
+
+
+def test_the_prior_adds_every_class_share_of_the_labelled_sequences():
+    X, y = _visits()
+    keep = np.flatnonzero((y != 2) | (np.arange(len(y)) % 3 == 0))  # class 2: a third left
+    X, y = [X[i] for i in keep], y[keep]
+    y_partly = y.copy()
+    y_partly[0] = -1  # unlabelled: no share
+    prior = MapLikelihoodClassifier(fit_prior=True).fit(X, y_partly)
+    equal = MapLikelihoodClassifier().fit(X, y_partly)
+    shares = np.bincount(y_partly[1:]) / (len(y) - 1)
+    np.testing.assert_allclose(np.exp(prior.class_log_prior_), shares, rtol=1e-12)
+    np.testing.assert_allclose(np.exp(equal.class_log_prior_), 1 / 3, rtol=1e-12)
+    np.testing.assert_array_equal(prior.unit_probabilities_, equal.unit_probabilities_)
+    np.testing.assert_allclose(prior.decision_function(X),
+                               equal.decision_function(X) + np.log(3 * shares), rtol=1e-12)  # fmt: skip
+
+
+def test_the_prior_decides_frames_two_classes_explain_alike_for_the_frequent_one():
+    X, y = _visits()
+    keep = np.flatnonzero((y != 2) | (np.arange(len(y)) % 6 == 0))
+    X, y = [X[i] for i in keep], y[keep]
+    n_units = X[0].shape[1]
+    # Between class 1's units and the rare class 2's: a little closer to class 2's.
+    between = np.zeros((1, n_units))
+    between[0, 3:6], between[0, 6:9] = 0.9, 1.0
+    prior = MapLikelihoodClassifier(fit_prior=True).fit(X, y)
+    equal = MapLikelihoodClassifier().fit(X, y)
+    assert equal.predict([between])[0] == 2
+    assert prior.predict([between])[0] == 1
+    # The online interface gives the same posterior from the frames' own scores.
+    scores, _ = prior.frame_scores(between)
+    np.testing.assert_allclose(prior.proba_from_scores(scores), prior.predict_proba([between]))
+
+
+def test_the_prior_adds_up_over_batches_of_sequences():
+    X, y = _visits()
+    keep = np.flatnonzero((y != 0) | (np.arange(len(y)) % 2 == 0))
+    X, y = [X[i] for i in keep], y[keep]
+    whole = MapLikelihoodClassifier(fit_prior=True).fit(X, y)
+    # As a SequencePipeline streams its chunks: validated, the first with reset=True.
+    split = MapLikelihoodClassifier(fit_prior=True)
+    batches = [split._validate_sequences(X[:5], reset=True),
+               split._validate_sequences(X[5:], reset=False)]  # fmt: skip
+    split._fit_batches(batches, y)
+    np.testing.assert_allclose(split.class_log_prior_, whole.class_log_prior_, rtol=1e-12)
