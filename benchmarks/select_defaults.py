@@ -18,6 +18,13 @@ and their preprocessing, as a script you can rerun on your own data:
    default ``generic8``, MSR-Action3D reduced to its 8 arm points (shoulders, elbows,
    wrists, hands) under ``SkeletonLayout.generic(8)`` — no bones, no body roles — where
    a default that needs a Kinect body is seen to fail. The test subjects play no part.
+   ``--combined`` replaces this for the models of ``CANDIDATES`` (the hierarchy) by a
+   selection declared before any score is made (:func:`select_combined`, which prints
+   its rule first): a few candidates, each a set of options from the diagnosis of
+   ``benchmarks/diagnose_gap.py``, are tried in every combination; a combination's
+   score is the worse of its inner scores on *every* data set loaded (the rule's and
+   ``--also``'s: MSR-Action3D, PRECOG and generic8), and it must beat the default's
+   by more than one standard error of its paired fold differences from the default.
 2. **One test.** With ``--final``, the selected model is fitted on all training subjects
    of every data set and scored once on its test subjects — for MSR-Action3D on all
    readable sequences and on the 557-sequence list of the papers (``cvpr12=True``) —
@@ -33,6 +40,7 @@ Usage::
     python -m benchmarks.select_defaults --data generated --models svm-linear      # no data needed
     python -m benchmarks.select_defaults --final --no-selection                    # defaults only
     python -m benchmarks.select_defaults --final --no-selection --models moving-pose   # the baseline
+    SKSOM_DATA=/path/to/data python -m benchmarks.select_defaults --combined --models hierarchy [--final]
 
 Inner scores are cached in ``--cache`` (a JSON file), so that a rerun only scores what
 changed. The hierarchy's selection on the three data sets (``--models hierarchy
@@ -41,12 +49,14 @@ at a load of about 6.
 """
 
 import argparse
+import itertools
 import json
 import time
 from pathlib import Path
 
 import numpy as np
 from sklearn.base import clone
+from sklearn.model_selection import GroupKFold
 from sklearn.utils import Bunch
 
 from sksom.datasets import (
@@ -124,6 +134,24 @@ MODELS = {
     # beside the defaults' on every data set.
     "moving-pose": (make_moving_pose_baseline, {}, {}),
 }  # fmt: skip
+# The candidates of the combined selection (--combined), each a set of options that a
+# finding of benchmarks/diagnose_gap.py (PRECOG persons 1-6, leave one person out) calls for:
+CANDIDATES = {
+    "hierarchy": {
+        # The rare elbow strike (5 of 151 training actions in a fold) took 12 actions of
+        # other classes that Moving Pose's kNN, which weighs classes by their frames, gets
+        # right: the classes' shares of the training actions as their prior.
+        "prior": {"label__fit_prior": True},
+        # Side kicks taken for front kicks of the same leg (14 actions; Moving Pose 3):
+        # the kNN on the same features separates them with the frames' time (11 -> 6
+        # confusions), and the frames that tell them apart are few among shared ones.
+        "order + certainty": {"label__n_parts": 3, "label__weighting": "certainty"},
+        # The kNN on the winners' prototypes beats the hierarchy on PRECOG (0.851 against
+        # 0.828) although the first map has 1.6 training frames per unit: a frame's soft
+        # assignment spreads over a median 23 units; a sharper one stays nearer its winner.
+        "sharper assignment": {"activation_contrast": 8.0},
+    },
+}
 DEFAULT_MODELS = ("hierarchy", "hierarchy-pyramid", "svm-rbf", "svm-linear")
 N_RANDOM_SPLITS = 5
 # MSR-Action3D's arm points (0-based): shoulders, elbows, wrists, hands.
@@ -163,10 +191,13 @@ class InnerScores:
         )
         key = self.key_prefix + repr(leaves)
         if key not in self.cache:
-            self.cache[key] = inner_score(model, self.X, self.y, self.groups)
+            self.cache[key] = self._score(model)
             if self.path:
                 self.path.write_text(json.dumps(self.cache, indent=1))
         return self.cache[key]
+
+    def _score(self, model):
+        return inner_score(model, self.X, self.y, self.groups)
 
 
 class WorseOf:
@@ -181,6 +212,76 @@ class WorseOf:
         """``(the worse of the rule's scores, every data set's score)``."""
         scores = [inner(name, params) for inner in self.rule + self.also]
         return min(scores[: len(self.rule)]), scores
+
+
+def inner_fold_scores(model, X, y, groups):
+    """Accuracy on every held-out training subject (``inner_score`` is their mean)."""
+    scores = []
+    for fit_idx, val_idx in GroupKFold(n_splits=len(np.unique(groups))).split(X, y, groups):
+        fitted = clone(model).fit([X[i] for i in fit_idx], y[fit_idx])
+        scores.append(float(np.mean(fitted.predict([X[i] for i in val_idx]) == y[val_idx])))
+    return scores
+
+
+class InnerFoldScores(InnerScores):
+    """:class:`InnerScores` fold by fold: the paired differences need every fold's score."""
+
+    def __init__(self, data, path, cache):
+        super().__init__(data, path, cache)
+        self.name = data.name
+        self.key_prefix = "folds|" + self.key_prefix
+
+    def _score(self, model):
+        return inner_fold_scores(model, self.X, self.y, self.groups)
+
+
+COMBINED_RULE = """\
+Rule, declared before any score: every combination of the candidates (the default: none of
+them) is scored by leave-one-subject-out inside the training subjects of {sets}. Its
+score is the worse of its mean accuracies on these data sets. It beats the default if its
+score exceeds the default's by more than one standard error of the paired fold differences
+(combination - default, sd with ddof=1 / sqrt(folds)) on the data set of its worse score.
+Of the combinations that beat the default, the one with the highest score is picked (a
+tie: the one with fewer candidates); if none does, the default stays. Only the pick's test
+subjects are scored (--final), once."""
+
+
+def select_combined(name, inners, echo=print):
+    """The pre-declared selection: every combination of ``CANDIDATES[name]``, see COMBINED_RULE.
+
+    ``inners`` are :class:`InnerFoldScores` of every data set of the rule. Returns the
+    options of the pick (``{}``: the default stays) and one table row per combination.
+    """
+    candidates = CANDIDATES[name]
+    echo(COMBINED_RULE.format(sets=", ".join(inner.name for inner in inners)))
+    echo("Candidates: " + "; ".join(f"{c}: {_options_text(o)}" for c, o in candidates.items()))
+    combinations = [combo for size in range(len(candidates) + 1)
+                    for combo in itertools.combinations(candidates, size)]  # fmt: skip
+    folds = {}
+    for combo in combinations:
+        params = {option: value for c in combo for option, value in candidates[c].items()}
+        folds[combo] = [inner(name, params) for inner in inners]
+        echo(f"  {' + '.join(combo) or 'default'}: "
+             + " / ".join(f"{np.mean(f):.3f}" for f in folds[combo]))  # fmt: skip
+    default = folds[()]
+    default_score = min(np.mean(f) for f in default)
+    rows, beating = [], []
+    for combo in combinations:
+        means = [float(np.mean(f)) for f in folds[combo]]
+        worst = int(np.argmin(means))
+        differences = np.subtract(folds[combo][worst], default[worst])
+        margin = float(np.std(differences, ddof=1) / np.sqrt(len(differences)))
+        gain = means[worst] - default_score
+        beats = bool(combo) and gain > margin
+        if beats:
+            beating.append((means[worst], -len(combo), combo))
+        rows.append((" + ".join(combo) or "default", *means, means[worst], f"{gain:+.3f}",
+                     f"{margin:.3f}", "yes" if beats else "no"))  # fmt: skip
+    pick = max(beating)[2] if beating else ()
+    chosen = {option: value for c in pick for option, value in candidates[c].items()}
+    echo(f"Pick: {' + '.join(pick) or 'the default'}"
+         + (f" ({_options_text(chosen)})" if chosen else ""))  # fmt: skip
+    return chosen, rows
 
 
 def select(name, inner, echo=print):
@@ -313,6 +414,11 @@ def main(argv=None):
     )
     parser.add_argument("--final", action="store_true", help="score the test subjects once")
     parser.add_argument("--no-selection", action="store_true", help="keep the factory defaults")
+    parser.add_argument(
+        "--combined",
+        action="store_true",
+        help="the pre-declared selection over every combination of CANDIDATES, on all data sets",
+    )
     parser.add_argument("--cache", type=Path, default=None, help="JSON file of inner scores")
     args = parser.parse_args(argv)
     if args.train_subjects and len(args.data) + len(args.also) > 1:
@@ -328,10 +434,17 @@ def main(argv=None):
         print(f"{data.name}: {len(data.sequences)} sequences; selection inside training "
               f"subjects {data.train_subjects}" + ("" if data.name in args.data else
                                                    " (beside the rule)"))  # fmt: skip
-    selection_rows, final_rows = [], []
+    if args.combined and (args.no_selection or set(args.models) - set(CANDIDATES)):
+        parser.error(f"--combined selects {', '.join(CANDIDATES)} only, and needs a selection.")
+    fold_inners = [InnerFoldScores(data, args.cache, cache) for data in sets]
+    selection_rows, combined_rows, final_rows = [], [], []
     for name in args.models:
-        chosen, rows = ({}, []) if args.no_selection else select(name, inner, _echo)
-        selection_rows += rows
+        if args.combined:
+            chosen, rows = select_combined(name, fold_inners, _echo)
+            combined_rows += [(name, *row) for row in rows]
+        else:
+            chosen, rows = ({}, []) if args.no_selection else select(name, inner, _echo)
+            selection_rows += rows
         if args.final:
             factory, fixed, _ = MODELS[name]
             print(f"{name}: scoring {chosen or 'the defaults'} on the test subjects")
@@ -345,6 +458,12 @@ def main(argv=None):
               "the rule's score is the worse of " + " and ".join(args.data) + ":\n")  # fmt: skip
         header = ("model", "option", "value", *(d.name for d in sets), "worse of the rule's")
         print(markdown(header, selection_rows))
+    if combined_rows:
+        print("\nInner CV (leave one training subject out), every combination of the candidates; "
+              "the score is the worse of " + ", ".join(d.name for d in sets) + ":\n")  # fmt: skip
+        header = ("model", "candidates", *(d.name for d in sets), "worse", "gain",
+                  "margin (1 SE)", "beats the default")  # fmt: skip
+        print(markdown(header, combined_rows))
     if final_rows:
         print("\nTest subjects, scored once with the selected options:\n")
         header = list(dict.fromkeys(h for row in final_rows for h in row))
