@@ -430,12 +430,12 @@ def main(argv=None):
     cache = json.loads(args.cache.read_text()) if args.cache and args.cache.exists() else {}
     inners = [InnerScores(data, args.cache, cache) for data in sets]
     inner = WorseOf(inners[: len(args.data)], inners[len(args.data) :])
-    for data in sets:
-        print(f"{data.name}: {len(data.sequences)} sequences; selection inside training "
-              f"subjects {data.train_subjects}" + ("" if data.name in args.data else
-                                                   " (beside the rule)"))  # fmt: skip
     if args.combined and (args.no_selection or set(args.models) - set(CANDIDATES)):
         parser.error(f"--combined selects {', '.join(CANDIDATES)} only, and needs a selection.")
+    for data in sets:
+        beside = data.name not in args.data and not args.combined  # --combined: all in the rule
+        print(f"{data.name}: {len(data.sequences)} sequences; selection inside training "
+              f"subjects {data.train_subjects}" + (" (beside the rule)" if beside else ""))  # fmt: skip
     fold_inners = [InnerFoldScores(data, args.cache, cache) for data in sets]
     selection_rows, combined_rows, final_rows = [], [], []
     for name in args.models:

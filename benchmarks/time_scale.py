@@ -8,6 +8,15 @@ its actions cut out of the recordings) with every sequence kept whole or reduced
 every ``k``-th frame, and the descriptor's smoothing (``dynamics__sigma``,
 ``dynamics__radius``) scaled along. The test subjects play no part.
 
+Beside the scores it prints what the frames of the two data sets' training subjects say of
+their time scale, from the raw joints (frames with every joint at zero, lost tracking,
+left out): the median number of frames of an action, the median speed of a joint per frame
+(``|P(t+1) - P(t)|``), and the median ratio of the second difference to the first
+(``|P(t+1) + P(t-1) - 2 P(t)| / |P(t+1) - P(t)|``, over a sequence's joints and frames).
+The ratio is near 0 for motion that is smooth at the frame rate and near ``sqrt(3)`` for
+independent noise at every frame: actions as long in frames with a larger ratio point to
+tracking noise that a longer span of the descriptor smooths away, not to another frame rate.
+
 Usage::
 
     SKSOM_DATA=/path/to/data python -m benchmarks.time_scale                 # both data sets
@@ -46,11 +55,37 @@ def scores(name, scales=SCALES):
     return rows
 
 
+def motion_statistics(name):
+    """``(name, frames, speed per frame, ratio of 2nd to 1st difference)``, medians."""
+    data = _load(name)
+    train = np.isin(data.subject, data.train_subjects)
+    lengths, speeds, ratios = [], [], []
+    for sequence in subset(data, train)[0]:
+        tracked = sequence[np.any(sequence != 0, axis=(1, 2))]
+        if len(tracked) < 3:
+            continue
+        first = np.linalg.norm(np.diff(tracked, axis=0), axis=2)
+        second = np.linalg.norm(tracked[2:] + tracked[:-2] - 2 * tracked[1:-1], axis=2)
+        lengths.append(len(sequence))
+        speeds.append(np.median(first))
+        ratios.append(np.median(second) / max(np.median(first), np.finfo(float).tiny))
+    return (name, float(np.median(lengths)), f"{np.median(speeds) * 1000:.1f} mm",
+            float(np.median(ratios)))  # fmt: skip
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--data", nargs="+", default=["msr_action3d", "precog"],
                         choices=("msr_action3d", "precog"))  # fmt: skip
+    parser.add_argument("--motion-only", action="store_true",
+                        help="only the frames' motion statistics (no fits)")  # fmt: skip
     args = parser.parse_args(argv)
+    print("\nThe training subjects' raw joints (medians):\n")
+    header = ("data", "frames of an action", "joint speed per frame",
+              "2nd / 1st difference")  # fmt: skip
+    print(markdown(header, [motion_statistics(name) for name in args.data]))
+    if args.motion_only:
+        return
     rows = [row for name in args.data for row in scores(name)]
     header = ("data", "every k-th frame", "sigma", "radius", "inner LOSO accuracy")
     print("\nInner CV (leave one training subject out), the default hierarchy:\n")
