@@ -61,16 +61,19 @@ def test_chunked_fit_and_predict_equal_the_plain_pipeline(data, variant, chunk_f
     _assert_same_labels(chunked.predict(X), plain.predict(X), plain.predict_proba(X))
 
 
-@pytest.mark.parametrize("n_parts", [1, 3])  # 3: every frame's part from its chunk's sequences
+# n_parts=3: every frame's part from its chunk's sequences; fit_prior: class shares over chunks.
+@pytest.mark.parametrize(("n_parts", "fit_prior"), [(1, False), (3, True)])
 @pytest.mark.parametrize("chunk_frames", [1, 97, 10**6])  # 1 frame: a sequence a chunk
-def test_streamed_likelihood_labelling_equals_the_plain_pipeline(data, chunk_frames, n_parts):
-    X, y = data.sequences, data.target
-    chunked, plain = _fitted_pair("likelihood", chunk_frames, X, y, label__n_parts=n_parts)
-    assert_allclose(
-        chunked.named_steps["label"].unit_probabilities_,
-        plain.named_steps["label"].unit_probabilities_,
-        rtol=1e-9,
+def test_streamed_likelihood_labelling_equals_the_plain_pipeline(
+    data, chunk_frames, n_parts, fit_prior
+):
+    X, y = data.sequences[:-2], data.target[:-2]  # classes of unequal shares
+    chunked, plain = _fitted_pair(
+        "likelihood", chunk_frames, X, y, label__n_parts=n_parts, label__fit_prior=fit_prior
     )
+    for attribute in ("unit_probabilities_", "class_log_prior_"):
+        assert_allclose(getattr(chunked.named_steps["label"], attribute),
+                        getattr(plain.named_steps["label"], attribute), rtol=1e-9)  # fmt: skip
     assert_allclose(chunked.decision_function(X), plain.decision_function(X), rtol=1e-9)
     assert_allclose(chunked.predict_proba(X), plain.predict_proba(X), rtol=1e-9, atol=1e-12)
     _assert_same_labels(chunked.predict(X), plain.predict(X), plain.predict_proba(X))

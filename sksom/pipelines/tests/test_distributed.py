@@ -37,6 +37,7 @@ def _split(values, ends=(15, 40)):
 def _assert_same_fit(on_cluster, local, rtol):
     for name, attribute in [
         ("links", "lengths_"), ("first", "weights_"), ("label", "unit_probabilities_"),
+        ("label", "class_log_prior_"),
     ]:  # fmt: skip
         assert_allclose(
             getattr(on_cluster.named_steps[name], attribute),
@@ -73,6 +74,15 @@ def test_default_hierarchy_on_the_cluster_equals_the_local_fit(client, data, dty
             np.concatenate(client.gather(futures)), getattr(local, method)(data.sequences),
             rtol=rtol,
         )  # fmt: skip
+
+
+def test_class_prior_on_the_cluster_equals_the_local_fit(client, data):
+    X, y = data.sequences[:-2], data.target[:-2]  # classes of unequal shares
+    params = {"label__fit_prior": True}
+    on_cluster = fit_pipeline_distributed(_default(**params), _split(X), _split(y), client=client)
+    local = _default(**params).fit(X, y)
+    _assert_same_fit(on_cluster, local, rtol=1e-10)
+    assert np.ptp(local.named_steps["label"].class_log_prior_) > 0
 
 
 def _read_sequences(path):
