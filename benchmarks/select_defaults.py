@@ -86,8 +86,9 @@ _FIRST = "first_n_rows=first_n_columns"
 MODELS = {
     "hierarchy": (make_action_pipeline, {}, {
         _FIRST: [60, 50, 70],
-        "activation_contrast": [4.0, 8.0],
+        "activation_contrast": [8.0, 4.0],
         "label__alpha": [1e-3, 1e-4, 1e-2],
+        "label__fit_prior": [True, False],
         "label__n_parts": [1, 2, 3],
         "label__weighting": ["uniform", "certainty"],
         "ego": [None, "thesis"],
@@ -152,6 +153,10 @@ CANDIDATES = {
         "sharper assignment": {"activation_contrast": 8.0},
     },
 }
+# The defaults the combined selection started from, before its pick (prior + sharper
+# assignment) became the factory's default: a rerun scores the same models as the run that
+# chose (docs/evaluation.md), and its "default" row is that starting point.
+COMBINED_BASE = {"hierarchy": {"activation_contrast": 4.0, "label__fit_prior": False}}
 DEFAULT_MODELS = ("hierarchy", "hierarchy-pyramid", "svm-rbf", "svm-linear")
 N_RANDOM_SPLITS = 5
 # MSR-Action3D's arm points (0-based): shoulders, elbows, wrists, hands.
@@ -250,18 +255,21 @@ def select_combined(name, inners, echo=print):
     """The pre-declared selection: every combination of ``CANDIDATES[name]``, see COMBINED_RULE.
 
     ``inners`` are :class:`InnerFoldScores` of every data set of the rule. Returns the
-    options of the pick (``{}``: the default stays) and one table row per combination.
+    options of the pick (from ``COMBINED_BASE``) and one table row per combination.
     """
-    candidates = CANDIDATES[name]
+    candidates, base = CANDIDATES[name], COMBINED_BASE.get(name, {})
     echo(COMBINED_RULE.format(sets=", ".join(inner.name for inner in inners)))
     echo("Candidates: " + "; ".join(f"{c}: {_options_text(o)}" for c, o in candidates.items()))
     combinations = [combo for size in range(len(candidates) + 1)
                     for combo in itertools.combinations(candidates, size)]  # fmt: skip
     folds = {}
     for combo in combinations:
-        params = {option: value for c in combo for option, value in candidates[c].items()}
+        params = {
+            **base,
+            **{option: value for c in combo for option, value in candidates[c].items()},
+        }
         folds[combo] = [inner(name, params) for inner in inners]
-        echo(f"  {' + '.join(combo) or 'default'}: "
+        echo(f"  {' + '.join(combo) or 'none'}: "
              + " / ".join(f"{np.mean(f):.3f}" for f in folds[combo]))  # fmt: skip
     default = folds[()]
     default_score = min(np.mean(f) for f in default)
@@ -275,10 +283,10 @@ def select_combined(name, inners, echo=print):
         beats = bool(combo) and gain > margin
         if beats:
             beating.append((means[worst], -len(combo), combo))
-        rows.append((" + ".join(combo) or "default", *means, means[worst], f"{gain:+.3f}",
+        rows.append((" + ".join(combo) or "none", *means, means[worst], f"{gain:+.3f}",
                      f"{margin:.3f}", "yes" if beats else "no"))  # fmt: skip
     pick = max(beating)[2] if beating else ()
-    chosen = {option: value for c in pick for option, value in candidates[c].items()}
+    chosen = {**base, **{option: value for c in pick for option, value in candidates[c].items()}}
     echo(f"Pick: {' + '.join(pick) or 'the default'}"
          + (f" ({_options_text(chosen)})" if chosen else ""))  # fmt: skip
     return chosen, rows

@@ -21,10 +21,12 @@ ENCODINGS = ("prototype", "coordinates")
 
 VARIANTS = ("likelihood", "pyramid", "ordered", "thesis")
 
-# Defaults of every variant, chosen inside the training subjects (benchmarks/select_defaults.py).
+# Defaults of every variant, chosen inside the training subjects (benchmarks/select_defaults.py);
+# the likelihood variant's activation_contrast and its labelling layer's class prior by the
+# combined selection over MSR-Action3D, PRECOG and generic8 (select_defaults.py --combined).
 _VARIANT_DEFAULTS = {
     "likelihood": {
-        "first_n_rows": 60, "first_n_columns": 60, "activation_contrast": 4.0,
+        "first_n_rows": 60, "first_n_columns": 60, "activation_contrast": 8.0,
         "dynamics": "moving_pose", "n_components": 40,
     },
     "pyramid": {
@@ -58,6 +60,11 @@ def _two_d_with_bones(layout):
 # foreshortening and no ego frame, 0.854 against 0.840 with the image-plane frame and
 # without the depth; a first map of 70 x 70, 0.867.
 _TWO_D_LIKELIHOOD = {"ego": None, "foreshortening": True}
+
+# The likelihood variant's labelling layer: the classes weighed by their shares of the training
+# actions (select_defaults.py --combined, with activation_contrast 8: the worse of the inner
+# scores on MSR-Action3D, PRECOG and generic8 0.865 against the default's 0.828).
+_LIKELIHOOD_LABEL = {"fit_prior": True}
 _TWO_D_LIKELIHOOD_MAP = 70
 
 
@@ -167,8 +174,10 @@ def make_action_pipeline(
     - ``"likelihood"`` (default): the first map's activity of every frame,
       sharpened around the winner (``activation_contrast``), labelled frame
       by frame: every class is a distribution over the map's units, and a
-      sequence gets the class under which its frames' activity is most likely
-      (:class:`~sksom.hierarchy.MapLikelihoodClassifier`). Frames are Moving
+      sequence gets the class under which its frames' activity is most likely,
+      the classes weighed by their shares of the training sequences
+      (:class:`~sksom.hierarchy.MapLikelihoodClassifier` with
+      ``fit_prior=True``). Frames are Moving
       Pose descriptors (``dynamics="moving_pose"``) without an ego frame,
       projected on their first 40 principal components (``n_components``);
       the SOM computes in float32 and trains on every 2nd frame of each
@@ -195,7 +204,10 @@ def make_action_pipeline(
 
     The defaults of every variant were chosen by leave-one-subject-out
     cross-validation inside the training subjects of MSR-Action3D's
-    cross-subject protocol (``benchmarks/select_defaults.py`` reruns it).
+    cross-subject protocol (``benchmarks/select_defaults.py`` reruns it);
+    the likelihood variant's contrast and class prior inside those of
+    MSR-Action3D, PRECOG and MSR-Action3D's 8 arm points together
+    (``--combined``, ``docs/evaluation.md``).
 
     Parameters
     ----------
@@ -232,9 +244,9 @@ def make_action_pipeline(
     levels : int, default=None
         Levels of the temporal pyramid (``"pyramid"``), 3.
     activation_contrast : float, default=None
-        Exponent of the first map's max-normalised activity (``"likelihood"``
-        and ``"pyramid"``), 4: a frame excites its winner and, less and less,
-        the units whose weights are nearly as close.
+        Exponent of the first map's max-normalised activity, 8 for
+        ``"likelihood"`` and 4 for ``"pyramid"``: a frame excites its winner
+        and, less and less, the units whose weights are nearly as close.
     labelling : {"delta", "vote", "softmax"}, default=None
         Rule of the labelling layer of the pooled and ordered variants
         (:class:`MapLabelClassifier`): ``"softmax"`` for ``"pyramid"``,
@@ -336,7 +348,7 @@ def make_action_pipeline(
             ("first", _make_map(first, first_size, "activation", first_n_epochs, random_state, **map_options))
         )  # fmt: skip
     if variant == "likelihood":
-        return SequencePipeline([*steps, ("label", MapLikelihoodClassifier())])
+        return SequencePipeline([*steps, ("label", MapLikelihoodClassifier(**_LIKELIHOOD_LABEL))])
     labeller = MapLabelClassifier(
         options["labelling"], learning_rate=0.02, max_iter=300, C=options["C"],
         random_state=random_state,

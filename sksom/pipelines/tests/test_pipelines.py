@@ -168,6 +168,20 @@ def test_default_labels_every_frames_activity():
     assert type(label).__name__ == "MapLikelihoodClassifier"
 
 
+def test_default_weighs_the_classes_by_their_training_shares(generated):
+    # The combined selection's pick (select_defaults.py --combined): a class prior and a
+    # sharper assignment than the pyramid's.
+    X, y, _ = generated
+    keep = np.flatnonzero((y != y[0]) | (np.arange(len(y)) % 2 == 0))  # one class at half
+    pipe = _small_default().fit([X[i] for i in keep], y[keep])
+    label = pipe.named_steps["label"]
+    shares = [np.mean(y[keep] == c) for c in label.classes_]
+    np.testing.assert_allclose(np.exp(label.class_log_prior_), shares, rtol=1e-12)
+    contrast = {v: make_action_pipeline(variant=v).named_steps["first"].activation_contrast
+                for v in ("likelihood", "pyramid")}  # fmt: skip
+    assert contrast["likelihood"] > contrast["pyramid"]
+
+
 @pytest.mark.parametrize("make", [_small_default, _small_pyramid])
 def test_frame_activity_variants_learn_from_a_share_of_labels(generated, make):
     X, y, _ = generated
