@@ -27,11 +27,14 @@ Usage::
 
     SKSOM_DATA=/path/to/data python -m benchmarks.diagnose_gap                  # PRECOG
     SKSOM_DATA=/path/to/data python -m benchmarks.diagnose_gap --data msr_action3d
+    SKSOM_DATA=/path/to/data python -m benchmarks.diagnose_gap \
+        --option activation_contrast=4.0 label__fit_prior=False      # the default before
 
 PRECOG takes about two minutes on the shared 2-core machine; MSR-Action3D about ten.
 """
 
 import argparse
+import ast
 
 import numpy as np
 from sklearn.model_selection import GroupKFold
@@ -48,9 +51,14 @@ MODELS = ("hierarchy", "moving pose", "knn features", "knn features, no time",
 N_PAIRS = 8
 
 
-def _fold_predictions(data, X_fit, y_fit, X_val):
+def _hierarchy(data, options):
+    """The default hierarchy with ``options`` (factory options, or step parameters with __)."""
+    return _with_seed(make_action_pipeline, {}, options, data.options)
+
+
+def _fold_predictions(data, X_fit, y_fit, X_val, options):
     """Every model's predictions of ``X_val`` after fitting on ``X_fit``."""
-    hierarchy = _with_seed(make_action_pipeline, {}, {}, data.options).fit(X_fit, y_fit)
+    hierarchy = _hierarchy(data, options).fit(X_fit, y_fit)
     moving_pose = make_moving_pose_baseline(**data.options).fit(X_fit, y_fit)
     features = hierarchy[:-2]  # every step before the first map
     first = hierarchy.named_steps["first"]
@@ -70,14 +78,16 @@ def _fold_predictions(data, X_fit, y_fit, X_val):
     }
 
 
-def loso_predictions(data):
+def loso_predictions(data, options):
     """``(y, groups, {model: predictions})`` leaving one training subject out at a time."""
     train = np.isin(data.subject, data.train_subjects)
     X, y = subset(data, train)
     groups = np.asarray(data.subject)[train]
     predictions = {name: np.empty_like(y) for name in MODELS}
     for fit_idx, val_idx in GroupKFold(n_splits=len(np.unique(groups))).split(X, y, groups):
-        fold = _fold_predictions(data, [X[i] for i in fit_idx], y[fit_idx], [X[i] for i in val_idx])
+        fold = _fold_predictions(
+            data, [X[i] for i in fit_idx], y[fit_idx], [X[i] for i in val_idx], options
+        )
         for name, predicted in fold.items():
             predictions[name][val_idx] = predicted
         print(f"  held out subject {groups[val_idx[0]]}: " + ", ".join(
@@ -104,11 +114,11 @@ def confused_pairs(y, predictions, n_pairs=N_PAIRS):
     return [tuple(pairs[i]) for i in order]
 
 
-def map_statistics(data, pairs):
+def map_statistics(data, pairs, options):
     """The first map's resolution on all training subjects, and the pairs' overlap."""
     train = np.isin(data.subject, data.train_subjects)
     X, y = subset(data, train)
-    hierarchy = _with_seed(make_action_pipeline, {}, {}, data.options).fit(X, y)
+    hierarchy = _hierarchy(data, options).fit(X, y)
     first, label = hierarchy.named_steps["first"], hierarchy.named_steps["label"]
     frames = hierarchy[:-2].transform(X)
     winners = first.predict(frames)
@@ -142,11 +152,18 @@ def map_statistics(data, pairs):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--data", default="precog", choices=("precog", "msr_action3d"))
+    parser.add_argument("--option", nargs="*", default=[], metavar="NAME=VALUE",
+                        help="options of the hierarchy, e.g. label__fit_prior=False")  # fmt: skip
     args = parser.parse_args(argv)
+    options = {}
+    for option in args.option:
+        name, _, value = option.partition("=")
+        options[name] = ast.literal_eval(value)
     data = _load(args.data)
     names = data.action_names
-    print(f"{data.name}: leave one of the training subjects {data.train_subjects} out")
-    y, groups, predictions = loso_predictions(data)
+    print(f"{data.name}: leave one of the training subjects {data.train_subjects} out; "
+          f"the hierarchy: the default{' with ' + repr(options) if options else ''}")  # fmt: skip
+    y, groups, predictions = loso_predictions(data, options)
     print("\nAccuracy, leave one training subject out (mean ± sd over the held-out subjects):\n")
     print(markdown(("model", "accuracy", "sd"), accuracy_rows(y, groups, predictions)))
     print("\nPer class: the share of its held-out sequences every model recognises:\n")
@@ -155,7 +172,7 @@ def main(argv=None):
             for c in np.unique(y)]  # fmt: skip
     print(markdown(("class", "sequences", *MODELS), rows))
     pairs = confused_pairs(y, predictions)
-    summary, pair_rows = map_statistics(data, pairs)
+    summary, pair_rows = map_statistics(data, pairs, options)
     print("\nThe hierarchy's most frequent confusions (true -> predicted, held-out sequences), "
           "every model's count of the same confusion, and the first map's overlap of the two "
           "classes (fitted on all training subjects):\n")  # fmt: skip
