@@ -251,6 +251,10 @@ tie: the one with fewer candidates); if none does, the default stays. Only the p
 subjects are scored (--final), once."""
 
 
+def _standard_error(differences):
+    return float(np.std(differences, ddof=1) / np.sqrt(len(differences)))
+
+
 def select_combined(name, inners, echo=print):
     """The pre-declared selection: every combination of ``CANDIDATES[name]``, see COMBINED_RULE.
 
@@ -277,14 +281,17 @@ def select_combined(name, inners, echo=print):
     for combo in combinations:
         means = [float(np.mean(f)) for f in folds[combo]]
         worst = int(np.argmin(means))
-        differences = np.subtract(folds[combo][worst], default[worst])
-        margin = float(np.std(differences, ddof=1) / np.sqrt(len(differences)))
+        # One standard error of the paired fold differences on every data set (printed
+        # beside the rule's, which is that of the data set of the worse score).
+        errors = [_standard_error(np.subtract(f, d)) for f, d in zip(folds[combo], default)]
+        margin = errors[worst]
         gain = means[worst] - default_score
         beats = bool(combo) and gain > margin
         if beats:
             beating.append((means[worst], -len(combo), combo))
         rows.append((" + ".join(combo) or "none", *means, means[worst], f"{gain:+.3f}",
-                     f"{margin:.3f}", "yes" if beats else "no"))  # fmt: skip
+                     f"{margin:.3f}", " / ".join(f"{e:.3f}" for e in errors),
+                     "yes" if beats else "no"))  # fmt: skip
     pick = max(beating)[2] if beating else ()
     chosen = {**base, **{option: value for c in pick for option, value in candidates[c].items()}}
     echo(f"Pick: {' + '.join(pick) or 'the default'}"
@@ -470,7 +477,7 @@ def main(argv=None):
         print("\nInner CV (leave one training subject out), every combination of the candidates; "
               "the score is the worse of " + ", ".join(d.name for d in sets) + ":\n")  # fmt: skip
         header = ("model", "candidates", *(d.name for d in sets), "worse", "gain",
-                  "margin (1 SE)", "beats the default")  # fmt: skip
+                  "margin (1 SE)", "1 SE on each", "beats the default")  # fmt: skip
         print(markdown(header, combined_rows))
     if final_rows:
         print("\nTest subjects, scored once with the selected options:\n")
