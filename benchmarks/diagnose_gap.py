@@ -180,7 +180,12 @@ def main(argv=None):
     rows = [(f"{names[t]} -> {names[p]}",
              *(int(np.sum((y == t) & (predictions[m] == p))) for m in MODELS),
              *overlap[(t, p)]) for t, p in pairs]  # fmt: skip
-    header = ("confusion", *MODELS, "overlap of p(u|c)", "share of true's units won by predicted")
+    header = (
+        "confusion",
+        *MODELS,
+        "overlap of the unit distributions",
+        "share of true's units won by predicted",
+    )
     print(markdown(header, rows))
     print("\nThe first map, fitted on all training subjects:\n")
     print(markdown(("", "value"), summary))

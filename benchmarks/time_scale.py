@@ -69,7 +69,7 @@ def motion_statistics(name):
         lengths.append(len(sequence))
         speeds.append(np.median(first))
         ratios.append(np.median(second) / max(np.median(first), np.finfo(float).tiny))
-    return (name, float(np.median(lengths)), f"{np.median(speeds) * 1000:.1f} mm",
+    return (name, f"{np.median(lengths):g}", f"{np.median(speeds) * 1000:.1f} mm",
             float(np.median(ratios)))  # fmt: skip
 
 
