@@ -45,7 +45,8 @@ Usage::
 Inner scores are cached in ``--cache`` (a JSON file), so that a rerun only scores what
 changed. The hierarchy's selection on the three data sets (``--models hierarchy
 hierarchy-parts hierarchy-parts-certainty``) took 12 minutes on the shared 2-core machine
-at a load of about 6.
+at a load of about 6; ``--combined --models hierarchy --final`` (8 combinations on three
+data sets, then the pick's test scores) about 5 minutes on a quiet one.
 """
 
 import argparse
