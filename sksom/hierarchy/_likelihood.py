@@ -283,8 +283,8 @@ class MapLikelihoodClassifier(
         shares = np.ones(n_classes) / n_classes
         if self.fit_prior:
             shares = statistics[1] / statistics[1].sum()
-        # A class without labelled sequences (only in a distributed fit's classes) stays possible.
-        self.class_log_prior_ = np.log(np.maximum(shares, np.finfo(np.float64).tiny))
+        # Every class of classes_ has a labelled sequence (_set_classes): no share is 0.
+        self.class_log_prior_ = np.log(shares)
 
     def _log_prior_ratio(self):
         """Every class's log prior relative to equally likely classes: 0 without ``fit_prior``."""
