@@ -157,8 +157,9 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
 
     @property
     def _fit_reads_frames(self):
-        """Only the pose model learns from the frames; the tracks' fill from their shape
-        alone (so chunked and distributed fits fit it on a first chunk)."""
+        """Only the pose model learns from the frames (from sums over them); the tracks'
+        fill from their shape alone, so without it a chunked or distributed fit fits the
+        step on a first chunk."""
         return self.pose_model is not None
 
     def _fit(self, batch, y):
