@@ -374,22 +374,30 @@ def run_filling(seeds, fractions, fillings=None):
         print(f"| {name} | {' | '.join(cells)} |", flush=True)
 
 
-def compare_fold_logs(log, baseline):
+def compare_fold_logs(log, baseline, fillings=None):
     """Two ``--part filling`` runs fold by fold: for every filling and condition that both
     printed, the paired differences ``log - baseline`` over the (fold, seed) scores, mean ±
-    std (the spread, against which a difference is noise)."""
+    std (the spread, against which a difference is noise). With ``fillings`` (two parts of
+    names), the filling of ``log`` that holds the first against that of ``baseline`` that
+    holds the second (the two may be one run)."""
 
-    def folds(path):
+    def folds(path, part=None):
         scores = {}
         with open(path) as lines:
             for line in lines:
                 if line.lstrip().startswith("folds |"):
                     _, name, condition, seed, values = (part.strip() for part in line.split("|"))
-                    scores[name, condition, seed] = np.array(values.split(), dtype=float)
+                    if part is None or part in name:
+                        key = (name if part is None else part, condition, seed)
+                        scores[key] = np.array(values.split(), dtype=float)
         return scores
 
-    ours, theirs = folds(log), folds(baseline)
-    print(f"\nFold by fold, {log} less {baseline} (mean ± std over folds and seeds)")
+    first, second = fillings or (None, None)
+    ours, theirs = folds(log, first), folds(baseline, second)
+    if fillings:  # one key for both sides
+        theirs = {(first, *key[1:]): values for key, values in theirs.items()}
+    versus = f" ({first} against {second})" if fillings else ""
+    print(f"\nFold by fold, {log} less {baseline}{versus} (mean ± std over folds and seeds)")
     print("| filling | condition | pairs | difference |")
     print("|---|---|---|---|")
     for name, condition in dict.fromkeys((name, condition) for name, condition, _ in ours):
@@ -687,7 +695,10 @@ def main():
         "(default: the library's, 'blend')",
     )
     parser.add_argument(
-        "--fillings", nargs="+", help="--part filling: only the fillings whose name holds one"
+        "--fillings",
+        nargs="+",
+        help="--part filling: only the fillings whose name holds one; --compare-folds: the "
+        "two fillings compared (a part of each name)",
     )
     parser.add_argument(
         "--compare-folds", nargs=2, metavar=("LOG", "BASELINE"),
@@ -695,7 +706,7 @@ def main():
     )  # fmt: skip
     args = parser.parse_args()
     if args.compare_folds:
-        compare_fold_logs(*args.compare_folds)
+        compare_fold_logs(*args.compare_folds, args.fillings)
         return
     if args.part == "select":
         run_select(args.seeds)

@@ -87,8 +87,8 @@ class LostTrackingInterpolator(SameFeatureNamesMixin, SkeletonMixin, BaseSequenc
         only; :meth:`transform_last` (the online path) always fills from the
         tracks, causally. By leave-one-subject-out on MSR-Action3D's training
         subjects with 3-D / 2-D joints, 10 % / 30 % of them missing in runs
-        (seeds 0, 1, 2), the default hierarchy scores 0.877 / 0.855 / 0.849 /
-        0.842 with the blend and 0.881 / 0.841 / 0.840 / 0.806 with the tracks
+        (seeds 0, 1, 2), the default hierarchy scores 0.876 / 0.855 / 0.854 /
+        0.849 with the blend and 0.874 / 0.843 / 0.833 / 0.791 with the tracks
         only (``benchmarks/pose_estimators.py --part filling``); complete
         frames come out as they went in.
 
