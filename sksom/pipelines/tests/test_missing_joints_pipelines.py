@@ -99,3 +99,22 @@ def test_the_stream_recognizer_learns_from_sequences_with_missing_joints(actions
     # the background, which is what it showed before the training joints were held.
     assert set(shown) - {recognizer.unknown_label}
     assert np.isnan(damaged[0]).any(), "the training sequences must not be modified"
+
+
+def test_the_stream_never_fills_a_joint_from_the_pose_model(actions, monkeypatch):
+    # The offline default blends the pose model in; a stream keeps the tracks' causal fill,
+    # in its training sequences and its frames alike.
+    def pose_fill(*args, **kwargs):
+        raise AssertionError("a joint of the stream was filled from the pose model")
+
+    monkeypatch.setattr("sksom.preprocessing._clean._conditionals", pose_fill)
+    X, y = actions
+    rng = np.random.default_rng(3)
+    recognizer = StreamRecognizer(random_state=0).fit(_with_missing_joints(X, rng, 0.2), y)
+    stream = make_action_stream(X, y, random_state=0)
+    frames = _with_missing_joints([stream.frames], rng, 0.2)[0]
+    assert set(recognizer.fresh().update_many(frames)) <= {*y, recognizer.unknown_label}
+    with pytest.raises(AssertionError, match="pose model"):  # the offline default does
+        make_action_pipeline(first_n_rows=5, first_n_columns=5).fit(
+            _with_missing_joints(X, rng, 0.2), y
+        ).predict(_with_missing_joints(X, rng, 0.2))
