@@ -10,8 +10,12 @@ from importlib.metadata import entry_points
 from pathlib import Path
 
 import pytest
+from sklearn.utils import Bunch
 
 from sksom.cli import build_parser, main
+from sksom.cli._jobs import _layout_of, _models
+from sksom.pipelines import MAP_KINDS
+from sksom.skeleton import get_layout
 from sksom.utils._testing import needs_data_set
 
 
@@ -213,6 +217,20 @@ def test_data_describes_precog(capsys):
     out = capsys.readouterr().out
     assert "the actions of 70 continuous recordings, cut out" in out
     assert "353 sequences" in out and "12 subjects" in out and "skipped Seq2_10" in out
+
+
+def test_every_compared_model_reads_the_data_sets_layout():
+    """PRECOG's skeletons are Kinect v1's: a model built for MSR-Action3D's layout would take
+    another joint for the hip centre and rescale the wrong bones (0.83 instead of 0.92 for the
+    hierarchy on PRECOG's test persons, when `sksom compare --data precog` did that)."""
+    data = Bunch(layout=get_layout("kinect_v1"))
+    for name, model in _models(MAP_KINDS, 0, _layout_of(data)).items():
+        given = {
+            getattr(value, "name", value) for key, value in model.get_params().items()
+            if key.endswith("layout") and value is not None
+        }  # fmt: skip
+        assert given == {"kinect_v1"}, name
+    assert _layout_of(Bunch()) == {}
 
 
 def test_msr_subsets_are_refused_for_precog(capsys):

@@ -57,7 +57,14 @@ def make_cv(protocol, *, n_splits=10, seed=0, data="msr_action3d"):
     return ThesisSplit(n_splits=n_splits, random_state=seed)
 
 
-def _models(kinds, seed):
+def _layout_of(data):
+    """The factories' ``layout`` option for the data set's skeletons (PRECOG's are Kinect v1's,
+    not MSR-Action3D's: another joint order and other bones), none if it names no layout."""
+    layout = getattr(data, "layout", None)
+    return {} if layout is None else {"layout": layout}
+
+
+def _models(kinds, seed, layout):
     models = {}
     for kind in kinds:
         if kind == "growing_grid":
@@ -65,14 +72,16 @@ def _models(kinds, seed):
             # grows with the square of its units: bounded by the default 60×60 map it takes
             # minutes. It is compared in the pyramid variant (900 units), as measured there.
             models[f"{kind} hierarchy (pyramid)"] = make_action_pipeline(
-                first=kind, variant="pyramid", random_state=seed
+                first=kind, variant="pyramid", random_state=seed, **layout
             )
         else:
-            models[f"{kind} hierarchy"] = make_action_pipeline(first=kind, random_state=seed)
-    models["SVM (RBF)"] = make_svm_baseline(kernel="rbf")
-    models["SVM (linear)"] = make_svm_baseline(kernel="linear", random_state=seed)
-    models["Moving Pose (Zanfir et al. 2013)"] = make_moving_pose_baseline()
-    models["Cov3DJ (Hussein et al. 2013)"] = make_covariance_baseline(random_state=seed)
+            models[f"{kind} hierarchy"] = make_action_pipeline(
+                first=kind, random_state=seed, **layout
+            )
+    models["SVM (RBF)"] = make_svm_baseline(kernel="rbf", **layout)
+    models["SVM (linear)"] = make_svm_baseline(kernel="linear", random_state=seed, **layout)
+    models["Moving Pose (Zanfir et al. 2013)"] = make_moving_pose_baseline(**layout)
+    models["Cov3DJ (Hussein et al. 2013)"] = make_covariance_baseline(random_state=seed, **layout)
     return models
 
 
@@ -92,7 +101,8 @@ def evaluate(data, title, cv, *, out, seed=0, first="som", verbose=False, echo=p
     ``verbose`` adds the pipeline's own lines (every step as it trains).
     """
     echo(f"Evaluating the SOM hierarchy on {title}, {type(cv).__name__}")
-    pipeline = make_action_pipeline(first=first, random_state=seed).set_params(verbose=verbose)
+    pipeline = make_action_pipeline(first=first, random_state=seed, **_layout_of(data))
+    pipeline.set_params(verbose=verbose)
     (result,) = compare_models({f"{first} hierarchy": pipeline}, data.sequences, data.target,
                                groups=data.subject, cv=cv, verbose=True,
                                return_estimators=True)  # fmt: skip
@@ -167,7 +177,7 @@ def _write_figures(data, cv, result, out, echo):
 def compare(data, title, cv, *, out=None, seed=0, echo=print):
     """Hierarchies and SVM baselines under the same splits: a table and a per-class figure."""
     echo(f"Comparing models on {title}, {type(cv).__name__}")
-    results = compare_models(_models(MAP_KINDS, seed), data.sequences, data.target,
+    results = compare_models(_models(MAP_KINDS, seed, _layout_of(data)), data.sequences, data.target,
                              groups=data.subject, cv=cv, verbose=True)  # fmt: skip
     echo(format_results(results))
     if out is not None:
@@ -208,9 +218,11 @@ def tune(data, title, cv, *, model, n_trials, timeout, storage, study_name, seed
     """
     from ..model_selection import OptunaSearchCV  # optuna is the optional tune extra
 
+    layout = _layout_of(data)
     estimator = (
-        make_action_pipeline(random_state=seed) if model == "hierarchy" else make_svm_baseline()
-    )
+        make_action_pipeline(random_state=seed, **layout) if model == "hierarchy"
+        else make_svm_baseline(**layout)
+    )  # fmt: skip
     if storage is None:
         Path(out).mkdir(parents=True, exist_ok=True)
         database = (Path(out) / "sksom-studies.db").absolute()
