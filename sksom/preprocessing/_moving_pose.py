@@ -9,6 +9,7 @@ from sklearn.utils.validation import check_is_fitted
 from ..base import BaseSequenceTransformer, SkeletonMixin
 from ..utils import offsets_from_lengths
 from ..utils._docstrings import fill_doc
+from ..utils._search_space import Float
 from ..utils._sequences import last_frames, window_rows
 from ..utils._sklearn_compat import Interval
 from ._common import LAYOUT_CONSTRAINT, joint_or_midpoint
@@ -114,8 +115,10 @@ class MovingPoseDescriptor(DynamicsFeatureNamesMixin, SkeletonMixin, BaseSequenc
     sigma : float or None, default=1.0
         Standard deviation of the temporal Gaussian, in frames; ``None`` for
         no smoothing.
-    radius : int, default=2
-        Half-width of the temporal Gaussian (2: the paper's 5-frame window).
+    radius : int or None, default=None
+        Half-width of the temporal Gaussian; ``None`` for two ``sigma``,
+        rounded (at least 1): 2 at the default ``sigma``, the paper's 5-frame
+        window, and a window that widens with ``sigma`` when it is tuned.
     normalize : bool, default=True
         Scale the pose, its velocity and its acceleration to unit norm in
         every frame before weighting them (a part that is zero stays zero).
@@ -160,14 +163,14 @@ class MovingPoseDescriptor(DynamicsFeatureNamesMixin, SkeletonMixin, BaseSequenc
         "alpha": [Interval(Real, 0, None, closed="left")],
         "beta": [Interval(Real, 0, None, closed="left")],
         "sigma": [Interval(Real, 0, None, closed="neither"), None],
-        "radius": [Interval(Integral, 1, None, closed="left")],
+        "radius": [Interval(Integral, 1, None, closed="left"), None],
         "normalize": ["boolean"],
         "origin": [str, Integral, None],
         "layout": [*LAYOUT_CONSTRAINT, None],
     }
 
     def __init__(
-        self, *, alpha=0.75, beta=0.6, sigma=1.0, radius=2, normalize=True, origin="auto",
+        self, *, alpha=0.75, beta=0.6, sigma=1.0, radius=None, normalize=True, origin="auto",
         layout=None,
     ):  # fmt: skip
         self.alpha = alpha
@@ -216,7 +219,16 @@ class MovingPoseDescriptor(DynamicsFeatureNamesMixin, SkeletonMixin, BaseSequenc
         -------
         n_frames : int
         """
-        return _DIFFERENCE_FRAMES + (self.radius if self.sigma is not None else 0)
+        return _DIFFERENCE_FRAMES + (self._radius() if self.sigma is not None else 0)
+
+    def _radius(self):
+        """The Gaussian's half-width: ``radius``, or two ``sigma`` rounded (at least 1)."""
+        return max(1, round(2 * self.sigma)) if self.radius is None else self.radius
+
+    def _search_space(self):
+        # The descriptor's time span, in frames: recordings differ in frame rate and in how
+        # finely the tracker samples motion (benchmarks/time_scale.py).
+        return {"sigma": Float(0.5, 6.0, log=True)}
 
     def _transform(self, batch):
         flat, n_coords = _flat(batch.frames)
@@ -239,7 +251,7 @@ class MovingPoseDescriptor(DynamicsFeatureNamesMixin, SkeletonMixin, BaseSequenc
         dtype = flat.dtype.type
         taps = (
             np.empty(0, dtype) if self.sigma is None
-            else gaussian_taps(self.sigma, self.radius, dtype)
+            else gaussian_taps(self.sigma, self._radius(), dtype)
         )  # fmt: skip
         out = np.empty((len(flat), 3 * flat.shape[1]), dtype=dtype)
         moving_pose(

@@ -115,6 +115,20 @@ def test_moving_pose_equals_the_numpy_formulas(dtype, origin, sigma, radius, nor
     np.testing.assert_allclose(out, expected, rtol=TOLERANCE[dtype], atol=TOLERANCE[dtype])
 
 
+@pytest.mark.parametrize("sigma, radius", [(1.0, 2), (0.5, 1), (0.2, 1), (3.0, 6), (1.7, 3)])
+def test_moving_pose_default_radius_is_two_sigma(sigma, radius):
+    """Without a radius the Gaussian's window is two sigma wide on each side, rounded (at
+    least one frame): the paper's five frames at sigma 1, wider when sigma is tuned; the
+    look-back of the online path widens with it."""
+    sequences = sequences_of_every_length(np.float64, max_length=radius + 4)
+    default = MovingPoseDescriptor(layout=MSR, sigma=sigma).fit(sequences)
+    given = MovingPoseDescriptor(layout=MSR, sigma=sigma, radius=radius).fit(sequences)
+    for out, expected in zip(default.transform(sequences), given.transform(sequences)):
+        np.testing.assert_array_equal(out, expected)
+    assert default.look_back() == given.look_back()
+    assert MovingPoseDescriptor(sigma=None).look_back() < default.look_back()
+
+
 @pytest.mark.parametrize("dtype", [np.float64, np.float32])
 def test_moving_pose_of_feature_frames_equals_the_numpy_formulas(dtype):
     sequences = [s.reshape(len(s), -1)[:, :7] for s in sequences_of_every_length(dtype)]
