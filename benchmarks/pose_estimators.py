@@ -12,6 +12,7 @@ Usage::
     SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --part weights --seeds 0 1 2
     SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --part joint_error --seeds 0
     SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --part directions
+    SKSOM_DATA=/path/to/data python -m benchmarks.pose_estimators --part labelling
     python -m benchmarks.pose_estimators --compare-folds ONE.log OTHER.log  # two filling runs
 
 MSR-Action3D, cross-subject (train on subjects 1, 3, 5, 7, 9, test once on the
@@ -63,7 +64,9 @@ training subjects but subject 1, the hidden joints of subject 1 against their tr
 
 ``--part directions`` asks inside the training subjects, fold by fold against
 the 2-D default, whether bones' directions in place of the joints' positions
-help 2-D keypoints. ``--compare-folds`` reads two saved ``--part filling``
+help 2-D keypoints; ``--part labelling`` the same for the likelihood layer's round-5
+defaults (activation contrast 8 and the class prior, chosen on 3-D data sets) against the
+labelling the 2-D defaults were chosen with. ``--compare-folds`` reads two saved ``--part filling``
 outputs (their ``folds`` lines) and prints their differences fold by fold.
 
 ``--part weights`` asks, inside the training subjects (leave-one-subject-out,
@@ -267,12 +270,17 @@ def _inner_scores(X, data, train, seeds, options, step_params):
     ]  # fmt: skip
 
 
-def run_select(seeds):
-    """The 2-D choices by leave-one-subject-out on the training subjects only."""
+def _two_d_training():
+    """``(data, X, train, layout)``: the training subjects' sequences through the pinhole camera."""
     data = load_msr_action3d()
     train = np.isin(data.subject, TRAIN_SUBJECTS)
     X = [s for s, t in zip(pinhole(data.sequences), train, strict=True) if t]
-    layout = dataclasses.replace(data.layout, name="msr_action3d_2d", n_dims=2)
+    return data, X, train, dataclasses.replace(data.layout, name="msr_action3d_2d", n_dims=2)
+
+
+def run_select(seeds):
+    """The 2-D choices by leave-one-subject-out on the training subjects only."""
+    data, X, train, layout = _two_d_training()
     print("\n2-D choices, leave-one-subject-out on the training subjects 1, 3, 5, 7, 9")
     print("| preprocessing | inner accuracy (mean ± std over folds and seeds) |")
     print("|---|---|")
@@ -310,35 +318,61 @@ class BoneDirections(ForeshorteningDepth):
         return batch.with_frames(out)
 
 
+def compare_two_d_folds(title, variants):
+    """Leave-one-subject-out on the training subjects, every variant (step parameters of
+    the 2-D default, the first the reference) fold by fold against the first; one seed, as
+    the hierarchy is deterministic given its data. The paired differences' standard error
+    (sd with ddof=1 / sqrt(folds)) is the margin a variant must beat."""
+    data, X, train, layout = _two_d_training()
+    scores = {
+        name: _inner_scores(X, data, train, [0], {"layout": layout}, params)[0]
+        for name, params in variants.items()
+    }
+    print(f"\n{title}, leave-one-subject-out on the training subjects 1, 3, 5, 7, 9")
+    print("| variant | inner accuracy (mean ± std over folds) | folds | less the first | 1 SE |")
+    print("|---|---|---|---|---|")
+    base = scores[next(iter(variants))]
+    for name, values in scores.items():
+        diff = values - base
+        error = diff.std(ddof=1) / np.sqrt(len(diff))
+        print(f"| {name} | {values.mean():.3f} ± {values.std():.3f} | "
+              f"{' '.join(f'{v:.3f}' for v in values)} | {diff.mean():+.4f} ± {diff.std():.4f} | "
+              f"{error:.4f} |")  # fmt: skip
+
+
 def run_directions():
-    """The 2-D default against bone directions in place of its positions, by
-    leave-one-subject-out on the training subjects only, fold by fold (one seed: the
-    hierarchy is deterministic given its data)."""
-    data = load_msr_action3d()
-    train = np.isin(data.subject, TRAIN_SUBJECTS)
-    X = [s for s, t in zip(pinhole(data.sequences), train, strict=True) if t]
-    layout = dataclasses.replace(data.layout, name="msr_action3d_2d", n_dims=2)
-    default = make_action_pipeline(layout=layout)
-    depth = default.named_steps["depth"]
-    variants = {
+    """The 2-D default against bone directions in place of its positions."""
+    depth = make_action_pipeline(layout=_two_d_training()[3]).named_steps["depth"]
+    compare_two_d_folds("2-D bone directions", {
         "the 2-D default (positions and bone depth)": {},
         "bone directions (dx, dy, depth) / L": {"depth": BoneDirections(**depth.get_params())},
         "bone directions in the image (dx, dy) / l, depth / L": {
             "depth": BoneDirections(**depth.get_params(), in_plane=True)
         },
-    }
-    scores = {
-        name: _inner_scores(X, data, train, [0], {"layout": layout}, params)[0]
-        for name, params in variants.items()
-    }
-    print("\n2-D bone directions, leave-one-subject-out on the training subjects 1, 3, 5, 7, 9")
-    print("| preprocessing | inner accuracy (mean ± std over folds) | folds | less the default |")
-    print("|---|---|---|---|")
-    base = scores[next(iter(variants))]
-    for name, values in scores.items():
-        diff = values - base
-        print(f"| {name} | {values.mean():.3f} ± {values.std():.3f} | "
-              f"{' '.join(f'{v:.3f}' for v in values)} | {diff.mean():+.4f} ± {diff.std():.4f} |")  # fmt: skip
+    })  # fmt: skip
+
+
+# The likelihood layer's round-5 defaults (select_defaults.py --combined, chosen on 3-D data
+# sets) against the labelling the 2-D defaults were chosen with (--part select), and round
+# 5's third candidate, the thirds of the action with frames weighted by their certainty.
+# Rule, declared before these rows were scored: a row replaces the 2-D default if its gain
+# exceeds one standard error of the paired fold differences; else the default stays.
+LABELLING_2D = {
+    "the 2-D default (activation contrast 8, class prior)": {},
+    "activation contrast 4": {"first__activation_contrast": 4.0},
+    "classes equally likely": {"label__fit_prior": False},
+    "contrast 4, classes equally likely (before round 5)": {
+        "first__activation_contrast": 4.0, "label__fit_prior": False,
+    },
+    "thirds of the action, frames weighted by certainty": {
+        "label__n_parts": 3, "label__weighting": "certainty",
+    },
+}  # fmt: skip
+
+
+def run_labelling():
+    """The 2-D default's labelling layer, round 5's against the one before it."""
+    compare_two_d_folds("2-D labelling layer", LABELLING_2D)
 
 
 def run_filling(seeds, fractions, fillings=None):
@@ -683,6 +717,7 @@ def main():
             "weights",
             "joint_error",
             "directions",
+            "labelling",
         ],
         default="all",
     )
@@ -720,6 +755,8 @@ def main():
         run_joint_error(args.seeds, args.fractions)
     if args.part == "directions":
         run_directions()
+    if args.part == "labelling":
+        run_labelling()
     if args.part == "weights":
         run_weights(args.seeds)
     if args.part in ("msr", "all"):

@@ -66,6 +66,10 @@ _TWO_D_LIKELIHOOD = {"ego": None, "foreshortening": True}
 # scores on MSR-Action3D, PRECOG and generic8 0.865 against the default's 0.828).
 _LIKELIHOOD_LABEL = {"fit_prior": True}
 _TWO_D_LIKELIHOOD_MAP = 70
+# ... and on 2-D keypoints also the thirds of the action beside the whole, frames weighted by
+# how much they tell the classes apart (benchmarks/pose_estimators.py --part labelling: 0.892
+# against 0.861, a paired gain of 0.032 over a standard error of 0.013).
+_TWO_D_LIKELIHOOD_LABEL = {**_LIKELIHOOD_LABEL, "n_parts": 3, "weighting": "certainty"}
 
 
 def _activity_ego(layout):
@@ -268,8 +272,11 @@ def make_action_pipeline(
         frame in the image plane). On 2-D keypoints of a layout with bones,
         ``"likelihood"`` also sets ``foreshortening=True``: every joint gets
         the depth of its bone from its foreshortening
-        (:class:`~sksom.preprocessing.ForeshorteningDepth`), chosen inside
-        the training subjects (``docs/pose_estimators.md``).
+        (:class:`~sksom.preprocessing.ForeshorteningDepth`), and its
+        labelling layer also scores the thirds of the action, frames
+        weighted by their certainty (``label__n_parts=3``,
+        ``label__weighting="certainty"``), both chosen inside the training
+        subjects (``docs/pose_estimators.md``).
 
     Returns
     -------
@@ -307,7 +314,8 @@ def make_action_pipeline(
         "C": C, "dynamics": dynamics, "n_components": n_components,
     }  # fmt: skip
     layout = preprocessing.get("layout", "msr_action3d")
-    if variant == "likelihood" and _two_d_with_bones(layout):
+    two_d_likelihood = variant == "likelihood" and _two_d_with_bones(layout)
+    if two_d_likelihood:
         for option, value in _TWO_D_LIKELIHOOD.items():
             preprocessing.setdefault(option, value)
         for option in ("first_n_rows", "first_n_columns"):
@@ -348,7 +356,8 @@ def make_action_pipeline(
             ("first", _make_map(first, first_size, "activation", first_n_epochs, random_state, **map_options))
         )  # fmt: skip
     if variant == "likelihood":
-        return SequencePipeline([*steps, ("label", MapLikelihoodClassifier(**_LIKELIHOOD_LABEL))])
+        label = _TWO_D_LIKELIHOOD_LABEL if two_d_likelihood else _LIKELIHOOD_LABEL
+        return SequencePipeline([*steps, ("label", MapLikelihoodClassifier(**label))])
     labeller = MapLabelClassifier(
         options["labelling"], learning_rate=0.02, max_iter=300, C=options["C"],
         random_state=random_state,

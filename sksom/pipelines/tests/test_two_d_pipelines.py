@@ -71,7 +71,12 @@ def test_the_2d_default_adds_the_bones_depth_and_never_passes_a_nan(image_keypoi
     model = make_action_pipeline(layout=layout, first_n_rows=6, first_n_columns=6, random_state=0)
     names = [name for name, _ in model.steps]
     assert names[:3] == ["clean", "depth", "dynamics"]  # no ego frame, the bones' depth
-    assert make_action_pipeline(layout=layout).named_steps["first"].n_rows == 70
+    default = make_action_pipeline(layout=layout)
+    assert default.named_steps["first"].n_rows == 70
+    # The labelling layer also scores the thirds of the action (3-D: the whole only).
+    label = default.named_steps["label"]
+    assert (label.n_parts, label.weighting, label.fit_prior) == (3, "certainty", True)
+    assert make_action_pipeline().named_steps["label"].n_parts == 1
     model.fit(damaged, y)
     Xt = damaged
     for name, step in model.steps[:-1]:
