@@ -17,10 +17,19 @@ The ratio is near 0 for motion that is smooth at the frame rate and near ``sqrt(
 independent noise at every frame: actions as long in frames with a larger ratio point to
 tracking noise that a longer span of the descriptor smooths away, not to another frame rate.
 
+``--product`` asks whether two spans together suit every data set: the default hierarchy
+with the descriptor's ``sigma`` 1 and 4 (the window ``radius`` two sigma), and the two
+fitted side by side with their class scores summed (a product of the two maps' frame
+likelihoods), fold by fold on MSR-Action3D, PRECOG and generic8 (MSR-Action3D's 8 arm
+points as tracked points), each against the default with its paired differences' standard
+error.
+
 Usage::
 
     SKSOM_DATA=/path/to/data python -m benchmarks.time_scale                 # both data sets
     SKSOM_DATA=/path/to/data python -m benchmarks.time_scale --data precog
+    SKSOM_DATA=/path/to/data python -m benchmarks.time_scale --product \
+        --data msr_action3d precog generic8
 
 About a minute per data set and row on the shared 2-core machine.
 """
@@ -28,6 +37,7 @@ About a minute per data set and row on the shared 2-core machine.
 import argparse
 
 import numpy as np
+from sklearn.model_selection import GroupKFold
 
 from sksom.pipelines import make_action_pipeline
 
@@ -55,6 +65,43 @@ def scores(name, scales=SCALES):
     return rows
 
 
+# The two spans of --product: the default's and PRECOG's best above.
+PRODUCT_SIGMAS = (1.0, 4.0)
+
+
+def product_rows(name, sigmas=PRODUCT_SIGMAS):
+    """Fold by fold on ``name``'s training subjects: every span alone and their product.
+
+    Rows ``(name, model, mean accuracy, folds, mean ± SE of the paired differences from
+    the first span alone)``.
+    """
+    data = _load(name)
+    train = np.isin(data.subject, data.train_subjects)
+    X, y = subset(data, train)
+    groups = np.asarray(data.subject)[train]
+    names = [f"sigma {sigma:g}" for sigma in sigmas] + [" x ".join(f"sigma {s:g}" for s in sigmas)]
+    folds = {model: [] for model in names}
+    for fit_idx, val_idx in GroupKFold(n_splits=len(np.unique(groups))).split(X, y, groups):
+        summed = 0.0
+        for model, sigma in zip(names, sigmas):
+            fitted = _with_seed(make_action_pipeline, {}, {"dynamics__sigma": sigma},
+                                data.options).fit([X[i] for i in fit_idx], y[fit_idx])  # fmt: skip
+            scores = fitted.decision_function([X[i] for i in val_idx])
+            folds[model].append(np.mean(fitted.classes_[scores.argmax(1)] == y[val_idx]))
+            summed = summed + scores
+        folds[names[-1]].append(np.mean(fitted.classes_[summed.argmax(1)] == y[val_idx]))
+        print(f"  {name}: fold {len(folds[names[0]])} " + " / ".join(
+            f"{folds[m][-1]:.3f}" for m in names), flush=True)  # fmt: skip
+    base = np.array(folds[names[0]])
+    rows = []
+    for model, values in folds.items():
+        gains = np.array(values) - base
+        error = gains.std(ddof=1) / np.sqrt(len(gains))
+        rows.append((name, model, float(np.mean(values)), " ".join(f"{v:.3f}" for v in values),
+                     f"{gains.mean():+.3f} ± {error:.3f}"))  # fmt: skip
+    return rows
+
+
 def motion_statistics(name):
     """``(name, frames, speed per frame, ratio of 2nd to 1st difference)``, medians."""
     data = _load(name)
@@ -76,10 +123,18 @@ def motion_statistics(name):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--data", nargs="+", default=["msr_action3d", "precog"],
-                        choices=("msr_action3d", "precog"))  # fmt: skip
+                        choices=("msr_action3d", "precog", "generic8"))  # fmt: skip
+    parser.add_argument("--product", action="store_true",
+                        help="two spans alone and their product, fold by fold")  # fmt: skip
     parser.add_argument("--motion-only", action="store_true",
                         help="only the frames' motion statistics (no fits)")  # fmt: skip
     args = parser.parse_args(argv)
+    if args.product:
+        rows = [row for name in args.data for row in product_rows(name)]
+        header = ("data", "model", "inner LOSO accuracy", "folds", "less sigma 1 (± 1 SE)")
+        print("\nInner CV (leave one training subject out), the default hierarchy:\n")
+        print(markdown(header, rows))
+        return
     print("\nThe training subjects' raw joints (medians):\n")
     header = ("data", "frames of an action", "joint speed per frame",
               "2nd / 1st difference")  # fmt: skip

@@ -4,10 +4,11 @@ Usage::
 
     SKSOM_DATA=/path/to/data python -m benchmarks.tuning                # 5 trials, seed 0
     SKSOM_DATA=/path/to/data python -m benchmarks.tuning --seeds 0 1    # a row per seed
+    SKSOM_DATA=/path/to/data python -m benchmarks.tuning --data precog  # persons 1-6 / 7-12
     python -m benchmarks.tuning --data generated --model svm            # no data needed
 
 Every row runs the job behind ``sksom tune`` (``sksom.cli._jobs.tune``) under the
-cross-subject protocol: the search cross-validates inside the training subjects only
+cross-subject protocol (PRECOG: its actions cut out of the recordings, persons 1-6 train): the search cross-validates inside the training subjects only
 (leaving one training subject out), starts from the model's defaults and keeps them
 unless a trial beats their inner score. The choice is made there; the test subjects
 play no part in it. Afterwards, for the record, the test subjects score the chosen
@@ -43,9 +44,9 @@ def _best_other_trial(search):
     return max(others, key=lambda t: t.value, default=None)
 
 
-def run(data, title, *, model, n_trials, seed, echo):
-    """One tuning run; returns its row of the table as a dict."""
-    cv = make_cv("cross-subject")  # training subjects 1, 3, 5, 7, 9
+def run(data, title, *, name, model, n_trials, seed, echo):
+    """One tuning run on data set ``name``; returns its row of the table as a dict."""
+    cv = make_cv("cross-subject", data=name)  # training subjects 1, 3, 5, 7, 9; PRECOG 1-6
     with tempfile.TemporaryDirectory(prefix="sksom-tuning-") as folder:
         search, chosen = tune(
             data, title, cv, model=model, n_trials=n_trials, timeout=None, storage=None,
@@ -69,10 +70,17 @@ def run(data, title, *, model, n_trials, seed, echo):
         "defaults_inner": search.default_score_,
         "best_other_inner": None if other is None else other.value,
         "chosen": "defaults" if kept_defaults else f"trial #{other.number}",
+        "sigma": _chosen_sigma(search),
         "defaults_held_out": defaults,
         "best_other_held_out": other_held_out,
         "chosen_held_out": chosen,
     }
+
+
+def _chosen_sigma(search):
+    """The chosen model's time span of the frames' descriptor (the hierarchy's moving pose)."""
+    chosen = clone(search.estimator).set_params(**search.best_params_)
+    return chosen.get_params().get("dynamics__sigma")
 
 
 def _cell(value):
@@ -81,7 +89,9 @@ def _cell(value):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--data", choices=["msr_action3d", "generated"], default="msr_action3d")
+    parser.add_argument(
+        "--data", choices=["msr_action3d", "precog", "generated"], default="msr_action3d"
+    )
     parser.add_argument("--subset", default=None, help="MSR-Action3D action subset (default: all)")
     parser.add_argument("--model", choices=["hierarchy", "svm"], default="hierarchy")
     parser.add_argument("--trials", type=int, default=5, help="trials of every run (default: 5)")
@@ -95,16 +105,18 @@ def main(argv=None):
         data, title = load_data(
             args.data, subset=args.subset, n_subjects=args.n_subjects, seed=seed
         )
-        rows.append(run(data, title, model=args.model, n_trials=args.trials, seed=seed, echo=echo))
+        rows.append(run(data, title, name=args.data, model=args.model, n_trials=args.trials,
+                        seed=seed, echo=echo))  # fmt: skip
     print(f"\nsksom tune --model {args.model} --trials {args.trials} on {title}, "
           "cross-subject: inner CV leaves one training subject out; held-out = the test "
           "subjects, scored after the choice\n")  # fmt: skip
-    print("| seed | trials | defaults' inner | best other trial's inner | chosen "
+    print("| seed | trials | defaults' inner | best other trial's inner | chosen | chosen's sigma "
           "| defaults' held-out | best other trial's held-out | chosen's held-out |")  # fmt: skip
-    print("|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         print(f"| {r['seed']} | {r['trials']} | {_cell(r['defaults_inner'])} "
-              f"| {_cell(r['best_other_inner'])} | {r['chosen']} | {_cell(r['defaults_held_out'])} "
+              f"| {_cell(r['best_other_inner'])} | {r['chosen']} | {_cell(r['sigma'])} "
+              f"| {_cell(r['defaults_held_out'])} "
               f"| {_cell(r['best_other_held_out'])} | {_cell(r['chosen_held_out'])} |")  # fmt: skip
     behind = [r["seed"] for r in rows if r["chosen_held_out"] < r["defaults_held_out"]]
     print(f"\nchosen model behind the defaults on held-out subjects: {len(behind)} of {len(rows)} "
