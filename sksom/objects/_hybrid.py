@@ -161,7 +161,7 @@ class ActorObjectClassifier(ClassifierMixin, BaseEstimator):
         Classifier of skeleton sequences (fitted on a clone). Its
         ``predict_proba`` is used if it has one, else a softmax of its
         ``decision_function``, else its hard predictions. None for
-        ``make_action_pipeline(random_state=...)``.
+        ``make_action_pipeline(layout=layout, random_state=...)``.
     layout : str or SkeletonLayout, default="msr_action3d"
         Layout of the skeletons.
     hands : tuple of str, default=("left_hand", "right_hand")
@@ -320,7 +320,7 @@ class ActorObjectClassifier(ClassifierMixin, BaseEstimator):
             return clone(self.actor)
         from ..pipelines import make_action_pipeline
 
-        return make_action_pipeline(random_state=seed)
+        return make_action_pipeline(layout=self.layout, random_state=seed)
 
     def _make_regression(self, seed):
         return make_pipeline(

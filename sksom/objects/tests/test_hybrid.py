@@ -136,6 +136,16 @@ def test_the_hierarchy_as_actor_path(split):
     assert clf.object_score(X_test, Y_test) >= 0.9
 
 
+def test_the_default_actor_is_built_for_the_classifiers_layout(split):
+    """Without an actor, the hierarchy reads the skeletons with the classifier's layout (a
+    Kinect v1 skeleton has another joint order than MSR-Action3D's: another hip centre)."""
+    X_train, Y_train, _, _ = split
+    clf = ActorObjectClassifier(
+        layout="kinect_v1", object_n_rows=4, object_n_columns=4, random_state=0
+    ).fit(X_train, Y_train)
+    assert clf.actor_.named_steps["clean"].layout_in_.name == "kinect_v1"
+
+
 def test_cross_val_score_across_subjects_and_tuning(data):
     scores = cross_val_score(
         _small(), data.scenes, data.action_object, groups=data.subject,
