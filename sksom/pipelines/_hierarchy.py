@@ -187,9 +187,9 @@ def make_action_pipeline(
       the SOM computes in float32 and trains on every 2nd frame of each
       sequence (``first__dtype="float32"``, ``first__frame_stride=2``). These
       three speed options fit in about a fifth of the time of the float64
-      map trained on all 180 features of every frame, at the same accuracy
-      inside the training subjects (0.889 leave-one-subject-out, both;
-      ``benchmarks/speed_options.py``, ``docs/maps.md``);
+      map trained on all 180 features of every frame, no less accurate
+      inside the training subjects (0.889 leave-one-subject-out against
+      0.878; ``benchmarks/speed_options.py``, ``docs/maps.md``);
       ``make_action_pipeline(n_components="all").set_params(first__dtype="float64",
       first__frame_stride=1)`` is that slower map.
     - ``"pyramid"``: the same first map, its activity averaged over a
@@ -343,9 +343,9 @@ def make_action_pipeline(
             )  # fmt: skip
         if variant == "likelihood" and first == "som":
             # 40 components, float32 and every 2nd frame for the map's training: the fastest
-            # options within one point of the float64 map trained on all 180 features of
-            # every frame, leave-one-training-subject-out (0.889 both;
-            # benchmarks/speed_options.py), at 0.18 of its fit time.
+            # of the timed options costing at most one point of the float64 map trained on
+            # all 180 features of every frame, leave-one-training-subject-out (0.889 against
+            # its 0.878; benchmarks/speed_options.py, docs/maps.md), at 0.22 of its fit time.
             map_options.update(dtype="float32", frame_stride=2)
         if variant == "pyramid" and first == "som":
             # float32 halves the memory and a third of the fit time at the accuracy of
