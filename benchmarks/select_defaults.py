@@ -17,7 +17,9 @@ and their preprocessing, as a script you can rerun on your own data:
    The data sets of ``--also`` are scored and printed but take no part in the rule: by
    default ``generic8``, MSR-Action3D reduced to its 8 arm points (shoulders, elbows,
    wrists, hands) under ``SkeletonLayout.generic(8)`` — no bones, no body roles — where
-   a default that needs a Kinect body is seen to fail. The test subjects play no part.
+   a default that needs a Kinect body is seen to fail; ``msr_2d`` (MSR-Action3D through
+   a pinhole camera, 2-D keypoints, ``--also msr_2d``) shows what a change does to the
+   2-D default, which the same factory builds. The test subjects play no part.
    ``--combined`` replaces this for the models of ``CANDIDATES`` (the hierarchy) by a
    selection declared before any score is made (:func:`select_combined`, which prints
    its rule first): a few candidates, each a set of options from the diagnosis of
@@ -50,6 +52,7 @@ data sets, then the pick's test scores) about 5 minutes on a quiet one.
 """
 
 import argparse
+import dataclasses
 import itertools
 import json
 import time
@@ -372,7 +375,7 @@ def _echo(text):
     print(text, flush=True)  # progress of a long selection, also into a file
 
 
-DATA_SETS = ("msr_action3d", "precog", "generic8", "generated")
+DATA_SETS = ("msr_action3d", "precog", "generic8", "msr_2d", "generated")
 
 
 def _load(name, train_subjects=None):
@@ -387,10 +390,12 @@ def _load(name, train_subjects=None):
         data, data557 = load_msr_action3d(), load_msr_action3d(cvpr12=True)
         if name == "generic8":
             data, data557 = _arm_points(data), _arm_points(data557)
+        if name == "msr_2d":
+            data, data557 = _image_keypoints(data), _image_keypoints(data557)
         data.data557 = data557
     data.name = name
     data.train_subjects = list(train_subjects or _train_subjects(name))
-    data.options = {"layout": data.layout} if name in ("precog", "generic8") else {}
+    data.options = {"layout": data.layout} if name in ("precog", "generic8", "msr_2d") else {}
     return data
 
 
@@ -402,6 +407,16 @@ def _arm_points(data):
     """MSR-Action3D reduced to its 8 arm points, as tracked points without a body model."""
     return Bunch(sequences=[s[:, ARM_POINTS] for s in data.sequences], target=data.target,
                  subject=data.subject, layout=SkeletonLayout.generic(len(ARM_POINTS)))  # fmt: skip
+
+
+def _image_keypoints(data):
+    """MSR-Action3D through a pinhole camera at the sensor, as a pose estimator's 2-D
+    keypoints: a selection made on 3-D data sets is seen to change the 2-D default too."""
+    from .pose_estimators import pinhole
+
+    layout = dataclasses.replace(data.layout, name="msr_action3d_2d", n_dims=2)
+    return Bunch(sequences=pinhole(data.sequences), target=data.target, subject=data.subject,
+                 layout=layout)  # fmt: skip
 
 
 def main(argv=None):
