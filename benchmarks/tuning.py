@@ -8,9 +8,10 @@ Usage::
     python -m benchmarks.tuning --data generated --model svm            # no data needed
 
 Every row runs the job behind ``sksom tune`` (``sksom.cli._jobs.tune``) under the
-cross-subject protocol (PRECOG: its actions cut out of the recordings, persons 1-6 train): the search cross-validates inside the training subjects only
-(leaving one training subject out), starts from the model's defaults and keeps them
-unless a trial beats their inner score. The choice is made there; the test subjects
+cross-subject protocol (PRECOG: its actions cut out of the recordings, persons 1-6
+train): the search cross-validates inside the training subjects only (leaving one
+training subject out), starts from the model's defaults and keeps them unless a trial
+beats their inner score. The choice is made there; the test subjects
 play no part in it. Afterwards, for the record, the test subjects score the chosen
 model, the defaults and the best of the other trials, each fitted on all training
 subjects: the table shows whether the chosen model is behind the defaults on subjects
