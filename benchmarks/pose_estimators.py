@@ -101,6 +101,11 @@ def pinhole(sequences):
         return [s[..., :2] / s[..., 2:] for s in sequences]
 
 
+def image_layout(layout):
+    """The 2-D copy of MSR-Action3D's layout that the pinhole image's keypoints have."""
+    return dataclasses.replace(layout, name="msr_action3d_2d", n_dims=2)
+
+
 def remove_in_runs(sequences, fraction, rng):
     """Copies of the sequences with runs of every joint's track set to NaN.
 
@@ -136,7 +141,7 @@ def missing_fraction(sequences):
 
 def _msr_data(data):
     """(dims, sequences, layout): the sensor's 3-D skeletons and their pinhole image."""
-    layout_2d = dataclasses.replace(data.layout, name="msr_action3d_2d", n_dims=2)
+    layout_2d = image_layout(data.layout)
     return [("3-D", data.sequences, data.layout), ("2-D", pinhole(data.sequences), layout_2d)]
 
 
@@ -275,7 +280,7 @@ def _two_d_training():
     data = load_msr_action3d()
     train = np.isin(data.subject, TRAIN_SUBJECTS)
     X = [s for s, t in zip(pinhole(data.sequences), train, strict=True) if t]
-    return data, X, train, dataclasses.replace(data.layout, name="msr_action3d_2d", n_dims=2)
+    return data, X, train, image_layout(data.layout)
 
 
 def run_select(seeds):

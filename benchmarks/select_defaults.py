@@ -52,7 +52,6 @@ data sets, then the pick's test scores) about 5 minutes on a quiet one.
 """
 
 import argparse
-import dataclasses
 import itertools
 import json
 import time
@@ -82,6 +81,7 @@ from ._common import (
     random_subject_splits,
     subset,
 )
+from .pose_estimators import image_layout, pinhole
 
 # Per model: the factory, its fixed arguments, and the values tried for every option
 # (the factory's default first). A grid size is one option: rows and columns together;
@@ -412,11 +412,8 @@ def _arm_points(data):
 def _image_keypoints(data):
     """MSR-Action3D through a pinhole camera at the sensor, as a pose estimator's 2-D
     keypoints: a selection made on 3-D data sets is seen to change the 2-D default too."""
-    from .pose_estimators import pinhole
-
-    layout = dataclasses.replace(data.layout, name="msr_action3d_2d", n_dims=2)
     return Bunch(sequences=pinhole(data.sequences), target=data.target, subject=data.subject,
-                 layout=layout)  # fmt: skip
+                 layout=image_layout(data.layout))  # fmt: skip
 
 
 def main(argv=None):
